@@ -1,0 +1,31 @@
+# The README's whole set-up: `make reproduce` (the main job) and `make test`.
+# Both create the virtual environment .venv/ on first use and reuse it afterwards.
+
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.installed
+
+.PHONY: reproduce test lint bench .venv
+
+.venv: $(STAMP)
+
+# Reinstalled only when the project's dependencies change.
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e '.[test,bench]'
+	touch $(STAMP)
+
+reproduce: $(STAMP)
+	$(VENV)/bin/study maps list
+
+lint: $(STAMP)
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check .
+
+test: lint
+	$(PY) -m pytest
+
+bench: $(STAMP)
+	$(VENV)/bin/study bench

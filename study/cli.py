@@ -1,0 +1,61 @@
+"""The ``study`` command line: one sub-command per module in :mod:`study.commands`.
+
+Each command module defines ``register(subparsers)``, which adds its parser and sets
+``func`` (called with the parsed arguments, returning an exit status), and may list in
+``USER_ERRORS`` the exception types that mean a user's mistake. Those are printed as one line
+on stderr with exit status 2 — never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import logging
+import sys
+
+from maps.errors import MapFormatError
+
+# The order in which the sub-commands appear in ``study --help``.
+COMMAND_MODULES = ("maps",)
+
+
+def build_parser() -> tuple[argparse.ArgumentParser, tuple[type[BaseException], ...]]:
+    """The top-level parser and the exception types every command treats as user errors."""
+    parser = argparse.ArgumentParser(
+        prog="study",
+        description=(
+            "Grid path planning for indoor service robots: maps, planners (A*, JPS, the "
+            "hotel-robot paper's improved hybrid A* — a grid planner, not Dolgov's kinematic "
+            "Hybrid A*), OMPL benchmarks and the paper's study."
+        ),
+    )
+    parser.add_argument("-v", "--verbose", action="store_true", help="log progress to stderr")
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    user_errors: list[type[BaseException]] = [MapFormatError]
+    for name in COMMAND_MODULES:
+        module = importlib.import_module(f"study.commands.{name}")
+        module.register(subparsers)
+        user_errors.extend(getattr(module, "USER_ERRORS", ()))
+    return parser, tuple(user_errors)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the ``study`` command; returns the exit status."""
+    parser, user_errors = build_parser()
+    args = parser.parse_args(argv)
+    logging.basicConfig(
+        level=logging.INFO if args.verbose else logging.WARNING,
+        format="%(levelname)s %(name)s: %(message)s",
+    )
+    try:
+        return int(args.func(args) or 0)
+    except user_errors as exc:
+        print(f"study {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:
+        # `study maps list | head` closes the pipe early; that is not an error.
+        return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,110 @@
+"""``study maps``: list the catalogue and draw maps."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import yaml
+
+import maps
+from study.errors import UsageError
+from study.mapimage import map_image
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add ``study maps list`` and ``study maps show``."""
+    parser = subparsers.add_parser(
+        "maps", help="list and draw the shipped maps", description="List and draw maps."
+    )
+    commands = parser.add_subparsers(dest="maps_command", metavar="ACTION", required=True)
+
+    listing = commands.add_parser(
+        "list",
+        help="list the catalogue",
+        description="Name, family, size, free cells, resolution and source of every shipped map.",
+    )
+    listing.add_argument("--family", choices=("paper", "movingai", "ros", "rmf"), help="only these")
+    listing.set_defaults(func=run_list)
+
+    show = commands.add_parser(
+        "show",
+        help="draw one map",
+        description="Draw a map (catalogue name or file) as a PNG: obstacles black, free white.",
+    )
+    show.add_argument("map", help="a catalogue name (see `study maps list`) or a map file")
+    show.add_argument("--png", required=True, type=Path, help="the PNG file to write")
+    show.add_argument("--scale", type=int, help="pixels per cell (default: about 800 px across)")
+    add_map_options(show)
+    show.set_defaults(func=run_show)
+
+
+def add_map_options(parser: argparse.ArgumentParser) -> None:
+    """The ``-o KEY=VALUE`` loader options every command that loads a map accepts."""
+    parser.add_argument(
+        "-o",
+        "--option",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="a loader option, e.g. -o level=L2 (Open-RMF), -o resolution_m=0.05 (image/.npy), "
+        "-o threshold=0.5, -o unknown=free (ROS); VALUE is read as a YAML scalar",
+    )
+
+
+def parse_map_options(pairs: list[str]) -> dict[str, object]:
+    """``["a=1", "b=x"]`` → ``{"a": 1, "b": "x"}``; raises ``UsageError`` on a malformed pair."""
+    options: dict[str, object] = {}
+    for pair in pairs:
+        key, sep, value = pair.partition("=")
+        if not sep or not key.strip():
+            raise UsageError(f"option {pair!r} must be KEY=VALUE")
+        try:
+            options[key.strip()] = yaml.safe_load(value) if value.strip() else ""
+        except yaml.YAMLError:
+            raise UsageError(f"option {pair!r}: VALUE is not a YAML scalar") from None
+    return options
+
+
+def run_list(args: argparse.Namespace) -> int:
+    header = ("name", "family", "size (WxH)", "free cells", "resolution", "source")
+    rows = []
+    for item in maps.catalog():
+        if args.family and item.family != args.family:
+            continue
+        grid = maps.load(item.name)
+        rows.append(
+            (
+                item.name,
+                item.family,
+                f"{grid.width}x{grid.height}",
+                f"{grid.free_cells:,}",
+                f"{grid.resolution_m:g} m",
+                f"{item.description}; {item.licence.split(';')[0]}",
+            )
+        )
+    widths = [max(len(r[i]) for r in (header, *rows)) for i in range(len(header) - 1)]
+    for row in (header, *rows):
+        # Left-align text, right-align the count of free cells (column 3).
+        cells = [
+            cell.rjust(width) if i == 3 else cell.ljust(width)
+            for i, (cell, width) in enumerate(zip(row[:-1], widths, strict=True))
+        ]
+        print("  ".join(cells), row[-1], sep="  ")
+    return 0
+
+
+def run_show(args: argparse.Namespace) -> int:
+    grid = maps.load(args.map, **parse_map_options(args.option))
+    image = map_image(grid, args.scale)
+    try:
+        image.save(args.png, format="PNG")
+    except OSError as exc:
+        raise UsageError(f"cannot write {args.png}: {exc.strerror or exc}") from None
+    print(
+        f"{args.png}: {grid.name} {grid.width}x{grid.height} cells, {image.width}x{image.height} px"
+    )
+    return 0
+
+
+USER_ERRORS = (UsageError,)
