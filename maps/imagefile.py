@@ -60,13 +60,14 @@ def read_image_channels(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray
 
 def _channels(img: Image.Image) -> tuple[np.ndarray, np.ndarray | None]:
     mode = img.mode
-    if mode in ("1", "L", "P", "RGB", "RGBA", "LA", "PA", "CMYK", "YCbCr", "HSV", "LAB"):
-        if mode == "P":
-            img = img.convert("RGBA" if "transparency" in img.info else "RGB")
-            mode = img.mode
-        if mode in ("CMYK", "YCbCr", "HSV", "LAB"):
-            img = img.convert("RGB")
-            mode = "RGB"
+    if "transparency" in img.info and mode in ("1", "L", "P", "RGB"):
+        # A tRNS chunk marks a transparent colour: make it a real alpha channel.
+        img, mode = img.convert("RGBA"), "RGBA"
+    elif mode == "P":
+        img, mode = img.convert("RGB"), "RGB"
+    elif mode in ("CMYK", "YCbCr", "HSV", "LAB"):
+        img, mode = img.convert("RGB"), "RGB"
+    if mode in ("1", "L", "RGB", "RGBA", "LA", "PA"):
         arr = np.asarray(img, dtype=np.float64)
         if mode == "1":
             return arr * 255.0, None
@@ -76,10 +77,10 @@ def _channels(img: Image.Image) -> tuple[np.ndarray, np.ndarray | None]:
         colour = arr[..., :-1] if has_alpha else arr
         alpha = arr[..., -1] if has_alpha else None
         return colour.mean(axis=2), alpha
-    if mode in ("I;16", "I;16B", "I;16L", "I"):
+    if mode.startswith("I"):
+        # 16-bit PNG and PGM: Pillow scales a PGM's maxval to the full 16-bit range.
         arr = np.asarray(img, dtype=np.float64)
-        top = 65535.0 if mode.startswith("I;16") or arr.max(initial=0) > 255 else 255.0
-        return arr * (255.0 / top), None
-    if mode == "F":
-        return np.asarray(img, dtype=np.float64), None
+        if arr.size and (arr.min() < 0 or arr.max() > 65535):
+            raise ValueError("only 8- and 16-bit integer images are supported")
+        return arr * (255.0 / 65535.0), None
     raise ValueError(f"unsupported image mode {mode}")

@@ -48,7 +48,7 @@ def test_image_needs_threshold_and_resolution_through_the_dispatcher(tmp_path):
 def test_corrupt_and_missing_images(tmp_path):
     path = tmp_path / "bad.png"
     path.write_bytes(b"\x89PNG\r\n\x1a\n not really")
-    with pytest.raises(MapFormatError, match="bad.png"):
+    with pytest.raises(MapFormatError, match=r"bad\.png"):
         load_image_map(path, threshold=0.5, resolution_m=1)
     with pytest.raises(MapFormatError, match="image file not found"):
         load_image_map(tmp_path / "none.png", threshold=0.5, resolution_m=1)
@@ -81,14 +81,14 @@ def test_npy_rejections(tmp_path, array, kwargs, fragment):
 def test_npy_pickles_are_refused(tmp_path):
     path = tmp_path / "o.npy"
     np.save(path, np.array([[object()]], dtype=object), allow_pickle=True)
-    with pytest.raises(MapFormatError, match="not a readable .npy"):
+    with pytest.raises(MapFormatError, match=r"not a readable \.npy"):
         load_npy_map(path, resolution_m=1)
 
 
 def test_unsupported_suffix_and_unknown_name(tmp_path):
     path = tmp_path / "m.txt"
     path.write_text("x")
-    with pytest.raises(MapFormatError, match="unsupported map suffix '.txt'"):
+    with pytest.raises(MapFormatError, match=r"unsupported map suffix '\.txt'"):
         maps.load(path)
     with pytest.raises(MapFormatError, match="catalogue names: paper-10x10"):
         maps.load("no-such-map")

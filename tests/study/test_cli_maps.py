@@ -61,7 +61,7 @@ def test_show_a_file_with_loader_options(tmp_path, capsys):
     ],
 )
 def test_user_errors_are_one_line_with_status_2(capsys, argv, fragment):
-    status, out, err = run(capsys, *argv)
+    status, _, err = run(capsys, *argv)
     assert status == 2
     assert err.count("\n") == 1 and fragment in err and "Traceback" not in err
 
