@@ -46,6 +46,6 @@ def check_cell_count(height: int, width: int, what: str | os.PathLike | None) ->
         raise MapTooLargeError(
             what,
             f"a {width}x{height} grid has {cells:,} cells "
-            f"({cells / 2**20:,.0f} MiB as booleans), more than the limit of {limit:,} cells "
+            f"({cells // 2**20:,} MiB as booleans), more than the limit of {limit:,} cells "
             "(set STUDY_MAX_CELLS to raise it)",
         )

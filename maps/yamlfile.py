@@ -38,7 +38,8 @@ def read_yaml_mapping(path: str | os.PathLike) -> dict[str, Any]:
     except OSError as exc:
         raise MapFormatError(path, f"cannot read the file ({exc.strerror})") from None
     try:
-        data = yaml.safe_load(text)
+        # libyaml's safe loader when PyYAML has it (about 10x faster on the hotel's building file).
+        data = yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark is not None else None
