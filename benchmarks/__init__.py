@@ -1,0 +1,1 @@
+"""Performance comparisons against peer libraries (not part of the test suite)."""

@@ -1,0 +1,44 @@
+"""Grid search planners: A*, Dijkstra, bidirectional A*, Jump Point Search, bidirectional JPS.
+
+Every planner searches the same graph for a given movement model (see
+:mod:`planners.movement`), runs as a compiled numba kernel, and is called by its registry name:
+
+>>> import numpy as np
+>>> from planners import solve
+>>> grid = np.zeros((5, 5), dtype=bool)
+>>> grid[1:4, 2] = True  # a wall in column 2; the way round passes (2, 0) or (2, 4)
+>>> result = solve("jps", grid, (0, 2), (4, 2))
+>>> result.solved, round(result.cost, 3), result.waypoints
+(True, 6.828, ((0, 2), (1, 1), (1, 0), (3, 0), (4, 1), (4, 2)))
+
+* :func:`solve` runs a query to the end (or to ``max_expansions``); :class:`Search` runs it in
+  slices of a bounded number of expansions, for callers with a time limit.
+* :data:`PLANNERS` maps each name to a :class:`PlannerSpec`: its parameters and whether it is
+  optimal, as data.
+* :func:`validate_path` checks any path against a map and a movement model.
+* :func:`warm_up` compiles (or loads from numba's cache) the kernels ahead of time and returns
+  how long that took; timed runs never include it.
+"""
+
+from planners.api import Search, solve, warm_up
+from planners.errors import PathValidationError, PlannerConfigError, QueryError
+from planners.movement import DEFAULT_MOVEMENT, MOVEMENTS
+from planners.registry import PLANNERS, ParamSpec, PlannerSpec
+from planners.result import SearchResult
+from planners.validation import validate_path
+
+__all__ = [
+    "DEFAULT_MOVEMENT",
+    "MOVEMENTS",
+    "PLANNERS",
+    "ParamSpec",
+    "PathValidationError",
+    "PlannerConfigError",
+    "PlannerSpec",
+    "QueryError",
+    "Search",
+    "SearchResult",
+    "solve",
+    "validate_path",
+    "warm_up",
+]

@@ -1,0 +1,98 @@
+"""Turning search trees into paths: compiled, so that long paths cost no Python per cell."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from planners._jit import jit
+from planners.movement import SQRT2
+
+
+@jit
+def _trace(parent, node, out):
+    n = 0
+    while node >= 0:
+        out[n] = node
+        n += 1
+        node = parent[node]
+    return n
+
+
+def chain(parent: np.ndarray, node: int) -> np.ndarray:
+    """The nodes from the root of ``parent``'s tree to ``node``, inclusive."""
+    out = np.empty(parent.size, dtype=np.int64)
+    n = _trace(parent, node, out)
+    return np.ascontiguousarray(out[:n][::-1])
+
+
+@jit
+def _fill_segments(jumps, wp, out):
+    out[0] = jumps[0]
+    n = 1
+    for i in range(jumps.size - 1):
+        a, b = jumps[i], jumps[i + 1]
+        ax, ay, bx, by = a % wp, a // wp, b % wp, b // wp
+        step = np.sign(by - ay) * wp + np.sign(bx - ax)
+        for _ in range(max(abs(bx - ax), abs(by - ay))):
+            a += step
+            out[n] = a
+            n += 1
+    return n
+
+
+@jit
+def _count_segment_cells(jumps, wp):
+    n = 1
+    for i in range(jumps.size - 1):
+        a, b = jumps[i], jumps[i + 1]
+        n += max(abs(b % wp - a % wp), abs(b // wp - a // wp))
+    return n
+
+
+def interpolate(jumps: np.ndarray, wp: int) -> np.ndarray:
+    """The cells of a chain of straight or diagonal segments (jump points), each cell once."""
+    out = np.empty(_count_segment_cells(jumps, wp), dtype=np.int64)
+    _fill_segments(jumps, wp, out)
+    return out
+
+
+@jit
+def _fill_cells(indices, wp, cells):
+    for i in range(indices.size):
+        y = indices[i] // wp
+        cells[i, 0] = indices[i] - y * wp - 1
+        cells[i, 1] = y - 1
+
+
+def cells_of(indices: np.ndarray, wp: int) -> np.ndarray:
+    """Map cells ``(x, y)`` of padded indices, as an ``(n, 2)`` integer array."""
+    indices = np.ascontiguousarray(indices, dtype=np.int64)
+    cells = np.empty((indices.size, 2), dtype=np.int64)
+    _fill_cells(indices, wp, cells)
+    return cells
+
+
+@jit
+def _geometry(cells, turning):
+    n = cells.shape[0]
+    n_diagonal = 0
+    turning[0] = True
+    turning[n - 1] = True
+    for i in range(1, n):
+        dx, dy = cells[i, 0] - cells[i - 1, 0], cells[i, 1] - cells[i - 1, 1]
+        if dx != 0 and dy != 0:
+            n_diagonal += 1
+        if i < n - 1:
+            turning[i] = (cells[i + 1, 0] - cells[i, 0] != dx) or (
+                cells[i + 1, 1] - cells[i, 1] != dy
+            )
+    return (n - 1 - n_diagonal) + SQRT2 * n_diagonal
+
+
+def geometry(indices: np.ndarray, wp: int) -> tuple[np.ndarray, np.ndarray, float]:
+    """Map cells ``(x, y)`` of a path of padded indices, its turning points (with its ends) and
+    its length in cells (1 per straight move, √2 per diagonal)."""
+    cells = cells_of(indices, wp)
+    turning = np.empty(indices.size, dtype=np.bool_)
+    length = _geometry(cells, turning)
+    return cells, cells[turning], float(length)

@@ -1,0 +1,160 @@
+"""Search state as flat arrays, so that a compiled kernel can stop after a budget and resume.
+
+A kernel never keeps anything between calls: every counter lives in ``counters`` and every
+per-node value in a :class:`Side`, so running it in slices gives exactly the same search as
+one run.
+
+A node's ``g``, parent and open-list slot sit together in one 16-byte record (:data:`NODE`),
+so relaxing a node touches one cache line instead of three; on 512 × 512 maps, where these
+arrays outgrow the caches, that made the searches markedly faster.
+
+The per-node arrays of a map-sized search cost more to allocate (the pages are touched on
+first write) than a short search costs to run, so finished sides go back to a small pool and
+are reused: each side lists the nodes it touched, and only those are reset.
+"""
+
+from __future__ import annotations
+
+import threading
+import weakref
+from dataclasses import dataclass
+
+import numpy as np
+
+from planners._heap import CLOSED, UNSEEN
+from planners._jit import jit
+
+# Kernel outcomes (``counters[STATUS]``).
+RUNNING, FOUND, NO_PATH = 0, 1, 2
+
+# Slots of the int64 ``counters`` array.
+SIZE_F, SIZE_B, EXPANSIONS, GENERATED, STATUS, MEET, TURN = range(7)
+N_COUNTERS = 7
+
+# Per node: cost from the root, parent (-1: none) and open-list slot (or UNSEEN / CLOSED).
+NODE = np.dtype([("g", np.float64), ("parent", np.int32), ("pos", np.int32)], align=True)
+
+# The "other direction" of a unidirectional search: none (kernels test ``size > 0``).
+NO_OTHER = np.zeros(0, dtype=NODE)
+
+NO_DIRECTION = 4  # the ``came`` code of (0, 0)
+
+# Idle sides kept per grid size, and grid sizes kept, before the oldest is dropped.
+_POOL_PER_SIZE = 2
+_POOL_SIZES = 4
+
+
+@dataclass(frozen=True, eq=False)
+class Side:
+    """One search direction: node records and the open list over every padded cell.
+
+    ``state`` holds a :data:`NODE` record per cell. ``came[v]`` is the direction ``v`` was
+    reached in, ``(dx + 1) + 3 (dy + 1)`` (4: none; used by JPS). ``touched[:n_touched[0]]``
+    lists every node whose ``g`` is finite.
+    """
+
+    state: np.ndarray
+    came: np.ndarray
+    nodes: np.ndarray
+    keys: np.ndarray
+    gs: np.ndarray
+    touched: np.ndarray
+    n_touched: np.ndarray
+
+    @property
+    def g(self) -> np.ndarray:
+        """``g`` of every node (a view)."""
+        return self.state["g"]
+
+    @property
+    def parent(self) -> np.ndarray:
+        """The parent of every node (a view)."""
+        return self.state["parent"]
+
+    @property
+    def reached(self) -> np.ndarray:
+        """The nodes this side has reached (``g`` finite), in the order first reached."""
+        return self.touched[: self.n_touched[0]]
+
+
+_pool: dict[int, list[Side]] = {}
+_pool_lock = threading.Lock()
+
+
+@jit
+def _reset(st, came, touched, n_touched):
+    for i in range(n_touched[0]):
+        v = np.uint64(touched[i])
+        st[v].g = np.inf
+        st[v].parent = -1
+        st[v].pos = UNSEEN
+        came[v] = NO_DIRECTION
+    n_touched[0] = 0
+
+
+def acquire_side(n_cells: int, root: int, root_key: float) -> Side:
+    """A direction whose open list holds only ``root`` (``g = 0``, key ``root_key``)."""
+    with _pool_lock:
+        idle = _pool.get(n_cells)
+        side = idle.pop() if idle else None
+    if side is None:
+        state = np.empty(n_cells, dtype=NODE)
+        state["g"], state["parent"], state["pos"] = np.inf, -1, UNSEEN
+        side = Side(
+            state=state,
+            came=np.full(n_cells, NO_DIRECTION, dtype=np.int8),
+            nodes=np.empty(n_cells, dtype=np.int32),
+            keys=np.empty(n_cells),
+            gs=np.empty(n_cells),
+            touched=np.empty(n_cells, dtype=np.int32),
+            n_touched=np.zeros(1, dtype=np.int64),
+        )
+    side.state[root] = (0.0, -1, 0)
+    side.nodes[0], side.keys[0], side.gs[0] = root, root_key, 0.0
+    side.touched[0] = root
+    side.n_touched[0] = 1
+    return side
+
+
+def release_side(side: Side) -> None:
+    """Reset ``side`` and keep it for the next search on a grid of the same size."""
+    _reset(side.state, side.came, side.touched, side.n_touched)
+    with _pool_lock:
+        n_cells = side.state.size
+        idle = _pool.pop(n_cells, [])  # re-inserted last: the most recently used size
+        if len(idle) < _POOL_PER_SIZE:
+            idle.append(side)
+        _pool[n_cells] = idle
+        while len(_pool) > _POOL_SIZES:
+            del _pool[next(iter(_pool))]
+
+
+def release_with(owner: object, *sides: Side) -> None:
+    """Return ``sides`` to the pool once ``owner`` (the engine using them) is collected."""
+    for side in sides:
+        weakref.finalize(owner, release_side, side).atexit = False
+
+
+@jit
+def mark_reached(touched, n_touched, v):
+    """Record that ``v`` got a finite ``g`` for the first time."""
+    touched[np.uint64(n_touched[0])] = v
+    n_touched[0] += 1
+
+
+def closed_nodes(*sides: Side) -> np.ndarray:
+    """The nodes any of ``sides`` took off its open list, sorted."""
+    parts = [side.reached[side.state["pos"][side.reached] == CLOSED] for side in sides]
+    return np.unique(np.concatenate(parts))
+
+
+def new_counters(open_forward: int, open_backward: int = 0) -> np.ndarray:
+    """Counters with the given open-list sizes and nothing expanded yet."""
+    counters = np.zeros(N_COUNTERS, dtype=np.int64)
+    counters[SIZE_F], counters[SIZE_B], counters[MEET] = open_forward, open_backward, -1
+    return counters
+
+
+def scratch_directions() -> np.ndarray:
+    """Room for the successor directions of one JPS node: ``(2, 8)`` of ``(dx, dy)``."""
+    return np.zeros((2, 8), dtype=np.int64)

@@ -1,0 +1,243 @@
+"""Running planners by name: :func:`solve`, the resumable :class:`Search`, and :func:`warm_up`."""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Iterable
+from typing import Any
+
+import numpy as np
+
+from maps.grid import GridMap
+from planners import registry
+from planners._paths import cells_of, geometry
+from planners._state import EXPANSIONS, FOUND, GENERATED, NO_PATH, STATUS
+from planners.errors import PlannerConfigError
+from planners.movement import MOVEMENTS
+from planners.problem import Cell, make_problem
+from planners.result import BUDGET_EXHAUSTED, SOLVED, SearchResult
+from planners.result import NO_PATH as NO_PATH_STATUS
+
+logger = logging.getLogger(__name__)
+
+# A budget no search reaches: the number of cells is far below it.
+_UNLIMITED = 2**62
+
+_warm: set[str] = set()
+
+
+class Search:
+    """One planner query that can run in slices of a bounded number of expansions.
+
+    Parameters
+    ----------
+    planner : str
+        A name in :data:`planners.PLANNERS`.
+    grid : GridMap or array_like of bool, shape (H, W)
+        The map; ``True`` = blocked.
+    start, goal : tuple of int
+        Free cells ``(x, y)``.
+    **params
+        The planner's parameters (see ``PLANNERS[planner].params``).
+
+    Examples
+    --------
+    >>> grid = np.zeros((20, 20), dtype=bool)
+    >>> search = Search("astar", grid, (0, 0), (19, 19))
+    >>> search.step(5)
+    False
+    >>> search.step(1000)
+    True
+    >>> round(search.result().cost, 6) == round(19 * 2**0.5, 6)
+    True
+    """
+
+    def __init__(
+        self, planner: str, grid: GridMap | np.ndarray, start: Cell, goal: Cell, **params: Any
+    ) -> None:
+        self.spec = registry.get(planner)
+        self.params = self.spec.resolve(params)
+        problem = make_problem(grid, start, goal, self.params["movement"])
+        self.start, self.goal = (int(start[0]), int(start[1])), (int(goal[0]), int(goal[1]))
+        _ensure_compiled(self.spec.name)
+        t0 = time.perf_counter()
+        self._engine = self.spec.make_engine(problem, self.params)
+        self._time_s = time.perf_counter() - t0
+        self._status = int(self._engine.counters[STATUS])
+        self._result: SearchResult | None = None
+
+    @property
+    def done(self) -> bool:
+        """Whether the search has found a path or proven that there is none."""
+        return self._status in (FOUND, NO_PATH)
+
+    def step(self, max_expansions: int) -> bool:
+        """Run at most ``max_expansions`` more expansions; returns :attr:`done`."""
+        if isinstance(max_expansions, bool) or not isinstance(max_expansions, (int, np.integer)):
+            raise PlannerConfigError(
+                f"max_expansions must be a whole number, got {max_expansions!r}"
+            )
+        if max_expansions < 1:
+            raise PlannerConfigError(f"max_expansions must be at least 1, got {max_expansions}")
+        if not self.done:
+            t0 = time.perf_counter()
+            self._status = int(self._engine.advance(int(max_expansions)))
+            self._time_s += time.perf_counter() - t0
+            self._result = None
+        return self.done
+
+    def result(self, *, return_expanded: bool = False) -> SearchResult:
+        """The outcome so far: ``"budget-exhausted"`` while the search is not done.
+
+        Parameters
+        ----------
+        return_expanded : bool
+            Also list the expanded cells (for figures).
+        """
+        if self._result is None or (return_expanded and self._result.expanded is None):
+            self._result = self._build(return_expanded)
+        return self._result
+
+    def _build(self, return_expanded: bool) -> SearchResult:
+        engine = self._engine
+        problem = engine.problem
+        path: tuple[Cell, ...] = ()
+        waypoints: tuple[Cell, ...] = ()
+        cost = length = float("inf")
+        t0 = time.perf_counter()
+        if self._status == FOUND:
+            cells_idx, jumps, cost = engine.route()
+            cells, corners, length = geometry(cells_idx, problem.padded_width)
+            if jumps is not None:
+                corners = cells_of(jumps, problem.padded_width)
+            path, waypoints = _as_tuples(cells), _as_tuples(corners)
+        status = {FOUND: SOLVED, NO_PATH: NO_PATH_STATUS}.get(self._status, BUDGET_EXHAUSTED)
+        time_s = self._time_s + time.perf_counter() - t0
+        expanded = None
+        if return_expanded:
+            expanded = cells_of(engine.expanded(), problem.padded_width)
+            expanded.setflags(write=False)
+        counters = engine.counters
+        return SearchResult(
+            planner=self.spec.name,
+            params=dict(self.params),
+            optimal=self.spec.is_optimal(self.params),
+            start=self.start,
+            goal=self.goal,
+            status=status,
+            path=path,
+            waypoints=waypoints,
+            cost=cost,
+            length_cells=length,
+            expansions=int(counters[EXPANSIONS]),
+            generated=int(counters[GENERATED]),
+            time_s=time_s,
+            expanded=expanded,
+        )
+
+
+def solve(
+    planner: str,
+    grid: GridMap | np.ndarray,
+    start: Cell,
+    goal: Cell,
+    *,
+    max_expansions: int | None = None,
+    return_expanded: bool = False,
+    **params: Any,
+) -> SearchResult:
+    """Plan a path from ``start`` to ``goal`` with the planner called ``planner``.
+
+    Parameters
+    ----------
+    planner : str
+        A name in :data:`planners.PLANNERS`: ``"dijkstra"``, ``"astar"``,
+        ``"bidirectional-astar"``, ``"jps"`` or ``"bidirectional-jps"``.
+    grid : GridMap or array_like of bool, shape (H, W)
+        The map; ``True`` = blocked, row 0 at the top, ``x`` = column.
+    start, goal : tuple of int
+        Free cells ``(x, y)``.
+    max_expansions : int, optional
+        Stop after this many expansions with status ``"budget-exhausted"``.
+    return_expanded : bool
+        Also return the expanded cells (``SearchResult.expanded``).
+    **params
+        The planner's parameters, e.g. ``movement="4"`` or ``stop="first-meeting"``.
+
+    Returns
+    -------
+    SearchResult
+        ``solved`` is false when the goal is unreachable (never an exception).
+
+    Raises
+    ------
+    PlannerConfigError
+        Unknown planner or parameter name, or a bad parameter value (the message lists the
+        valid ones).
+    QueryError
+        ``start`` or ``goal`` outside the map or on a blocked cell.
+
+    Examples
+    --------
+    >>> grid = np.array([[0, 0, 0],
+    ...                  [1, 1, 0],
+    ...                  [0, 0, 0]], dtype=bool)
+    >>> r = solve("astar", grid, (0, 0), (0, 2))
+    >>> r.path
+    ((0, 0), (1, 0), (2, 0), (2, 1), (2, 2), (1, 2), (0, 2))
+    >>> r.cost, r.waypoints
+    (6.0, ((0, 0), (2, 0), (2, 2), (0, 2)))
+    >>> r = solve("jps", grid, (0, 0), (0, 2), movement="8-corner-cutting")
+    >>> round(r.cost, 4), r.waypoints
+    (4.8284, ((0, 0), (1, 0), (2, 1), (1, 2), (0, 2)))
+    """
+    search = Search(planner, grid, start, goal, **params)
+    search.step(_UNLIMITED if max_expansions is None else max_expansions)
+    return search.result(return_expanded=return_expanded)
+
+
+def warm_up(planners: Iterable[str] | None = None) -> float:
+    """Compile (or load from numba's cache) the kernels of ``planners`` (default: all).
+
+    Every timed run does this implicitly before its clock starts; call it to pay the cost up
+    front and to know it.
+
+    Returns
+    -------
+    float
+        Seconds spent compiling or loading.
+    """
+    names = (
+        list(registry.PLANNERS) if planners is None else [registry.get(n).name for n in planners]
+    )
+    t0 = time.perf_counter()
+    for name in names:
+        _ensure_compiled(name)
+    elapsed = time.perf_counter() - t0
+    logger.info("warm-up of %s took %.3f s", ", ".join(names), elapsed)
+    return elapsed
+
+
+def _ensure_compiled(name: str) -> None:
+    """Run a planner on a tiny grid in every movement model, path reconstruction included, so
+    that every kernel it uses is compiled (or loaded from the cache) before any clock starts."""
+    if name in _warm:
+        return
+    spec = registry.PLANNERS[name]
+    grid = np.zeros((3, 3), dtype=bool)
+    for movement in MOVEMENTS:
+        problem = make_problem(grid, (0, 0), (2, 2), movement)
+        engine = spec.make_engine(problem, spec.resolve({"movement": movement}))
+        engine.advance(_UNLIMITED)
+        cells, jumps, _ = engine.route()
+        geometry(cells, problem.padded_width)
+        if jumps is not None:
+            cells_of(jumps, problem.padded_width)
+        cells_of(engine.expanded(), problem.padded_width)
+        del engine  # returns its arrays to the pool, which resets them (compiled too)
+    _warm.add(name)
+
+
+def _as_tuples(cells: np.ndarray) -> tuple[Cell, ...]:
+    return tuple(zip(cells[:, 0].tolist(), cells[:, 1].tolist(), strict=True))

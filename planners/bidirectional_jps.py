@@ -1,0 +1,144 @@
+"""Bidirectional Jump Point Search: the search half of the paper's improved algorithm (§II.B).
+
+OpenList1 holds the forward search's jump points (from the start, scans stopping at the goal)
+and OpenList2 the reverse search's (from the goal, scans stopping at the start); the two
+alternate one expanded jump point at a time, as in the paper. Every movement model is
+symmetric, so the reverse search is JPS from the goal with the same rules (see
+:mod:`planners.jps`).
+
+Stopping rules
+--------------
+``stop="optimal"``: μ is the cheapest start-goal path through a jump point both searches have
+put on their open lists (each search's root is on its own list from the outset, so reaching
+the other's root counts). Stop when ``μ ≤ max(min F1, min F2)`` with the front-to-end keys
+``F = G + H`` (Pohl's rule, as in :mod:`planners.bidirectional`): each search alone is A* over
+its jump points, so while an optimal path is not complete in it, one of that path's jump
+points is open with its optimal ``G`` and ``F ≤ C*``. A search that runs out of open nodes
+also ends the search.
+
+``stop="first-meeting"``: the paper's literal rule — stop when a search puts on its open list
+a jump point that is already on (or has been taken off) the other's, and join the halves
+there. It is not optimal.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from planners._heap import pop
+from planners._jit import jit
+from planners._moves import heuristic
+from planners._paths import chain, interpolate
+from planners._state import (
+    EXPANSIONS,
+    FOUND,
+    GENERATED,
+    MEET,
+    NO_PATH,
+    RUNNING,
+    SIZE_B,
+    SIZE_F,
+    STATUS,
+    TURN,
+    acquire_side,
+    closed_nodes,
+    new_counters,
+    release_with,
+    scratch_directions,
+)
+from planners.bidirectional import proven
+from planners.jps import jps_expand, reject_enter_cost
+from planners.problem import GridProblem
+
+
+@jit
+def _bidirectional_jps_kernel(
+    free, wp, start, goal, model, hmode, bias, first_meeting,
+    st_f, came_f, nodes_f, keys_f, gs_f, touched_f, nt_f,
+    st_b, came_b, nodes_b, keys_b, gs_b, touched_b, nt_b,
+    counters, mu_box, budget, out_dx, out_dy,
+):  # fmt: skip
+    size_f, size_b = counters[SIZE_F], counters[SIZE_B]
+    expansions, generated = counters[EXPANSIONS], counters[GENERATED]
+    status, meet, turn = counters[STATUS], counters[MEET], counters[TURN]
+    mu = mu_box[0]
+    sx, sy, tx, ty = start % wp, start // wp, goal % wp, goal // wp
+    start_u, goal_u = np.uint64(start), np.uint64(goal)
+    done = 0
+    while status == RUNNING:
+        if size_f == 0 or size_b == 0:
+            status = FOUND if meet >= 0 else NO_PATH
+            break
+        if meet >= 0 and not first_meeting and proven(mu, max(keys_f[0], keys_b[0])):
+            status = FOUND
+            break
+        if done >= budget:
+            break
+        done += 1
+        expansions += 1
+        if turn == 0:
+            u, size_f = pop(nodes_f, keys_f, gs_f, st_f, size_f)
+            size_f, gen, cand, node, hit = jps_expand(
+                free, wp, model, hmode, tx, ty, goal_u, bias, st_f, came_f, nodes_f, keys_f, gs_f,
+                touched_f, nt_f, size_f, u, st_b, first_meeting, out_dx, out_dy,
+            )  # fmt: skip
+        else:
+            u, size_b = pop(nodes_b, keys_b, gs_b, st_b, size_b)
+            size_b, gen, cand, node, hit = jps_expand(
+                free, wp, model, hmode, sx, sy, start_u, bias, st_b, came_b, nodes_b, keys_b, gs_b,
+                touched_b, nt_b, size_b, u, st_f, first_meeting, out_dx, out_dy,
+            )  # fmt: skip
+        turn = 1 - turn
+        generated += gen
+        if hit >= 0:
+            mu, meet, status = cand, hit, FOUND
+            break
+        if cand < mu:
+            mu, meet = cand, node
+    counters[SIZE_F], counters[SIZE_B] = size_f, size_b
+    counters[EXPANSIONS], counters[GENERATED] = expansions, generated
+    counters[STATUS], counters[MEET], counters[TURN] = status, meet, turn
+    mu_box[0] = mu
+    return status
+
+
+class BidirectionalJPSEngine:
+    """A resumable bidirectional Jump Point Search of one query (see the module notes)."""
+
+    def __init__(self, problem: GridProblem, *, stop: str) -> None:
+        reject_enter_cost(problem)
+        self.problem = problem
+        self._first_meeting = stop == "first-meeting"
+        s, t, wp = problem.start, problem.goal, problem.padded_width
+        h = float(heuristic(problem.moves.heuristic, s % wp, s // wp, t % wp, t // wp))
+        bias = problem.priority_bias
+        self.forward = acquire_side(problem.free.size, s, h + (float(bias[s]) if bias.size else 0))
+        self.backward = acquire_side(problem.free.size, t, h + (float(bias[t]) if bias.size else 0))
+        release_with(self, self.forward, self.backward)
+        self.counters = new_counters(1, 1)
+        self.mu = np.array([np.inf])
+        self._dirs = scratch_directions()
+        if s == t:
+            self.counters[STATUS], self.counters[MEET] = FOUND, s
+            self.mu[0] = 0.0
+
+    def advance(self, budget: int) -> int:
+        """Run up to ``budget`` expansions (both directions); returns the status."""
+        p, f, b = self.problem, self.forward, self.backward
+        return _bidirectional_jps_kernel(
+            p.free, p.padded_width, p.start, p.goal, p.moves.code, p.moves.heuristic,
+            p.priority_bias, self._first_meeting, f.state, f.came, f.nodes, f.keys, f.gs,
+            f.touched, f.n_touched, b.state, b.came, b.nodes, b.keys, b.gs, b.touched, b.n_touched,
+            self.counters, self.mu, budget, self._dirs[0], self._dirs[1],
+        )  # fmt: skip
+
+    def route(self) -> tuple[np.ndarray, np.ndarray, float]:
+        """The cell path, the jump points on it (both halves) and the cost."""
+        meet = int(self.counters[MEET])
+        tail = chain(self.backward.parent, meet)[::-1]
+        jumps = np.concatenate((chain(self.forward.parent, meet), tail[1:]))
+        return interpolate(jumps, self.problem.padded_width), jumps, float(self.mu[0])
+
+    def expanded(self) -> np.ndarray:
+        """Padded indices of the jump points either direction took off its open list."""
+        return closed_nodes(self.forward, self.backward)

@@ -1,0 +1,325 @@
+"""Jump Point Search (Harabor & Grastien 2011), with the pruning rules of each movement model.
+
+JPS is A* over *jump points*: from an expanded node it scans along each of its successor
+directions until it meets the target, a dead end, or a cell with a *forced neighbour* — a
+neighbour that no symmetric path avoiding the current cell reaches as cheaply. Only those cells
+enter the open list. Every jump is a straight or a diagonal segment, so its cost is the
+segment's length and the cell path is the jump points joined by straight lines.
+
+Canonical paths and rules (``(dx, dy)`` is the direction a node was reached in)
+----------------------------------------------------------------------------------
+``"8"`` (no corner cutting; diagonal-first canonical paths):
+  * diagonal: successors ``(dx, 0)``, ``(0, dy)``, ``(dx, dy)``; no forced neighbours (the
+    move itself needed both side cells free). A diagonal scan stops where a straight scan
+    along ``(dx, 0)`` or ``(0, dy)`` finds a jump point.
+  * straight ``(dx, 0)``: the cell ``(x, y±1)`` is forced when it is free and ``(x−dx, y±1)``
+    is blocked; it adds ``(0, ±1)`` and ``(dx, ±1)``. Vertical moves are the transpose.
+``"8-corner-cutting"`` (the original 2011 rules):
+  * straight ``(dx, 0)``: ``(x+dx, y±1)`` is forced when ``(x, y±1)`` is blocked and it is free.
+  * diagonal: ``(x−dx, y+dy)`` is forced when ``(x−dx, y)`` is blocked, and ``(x+dx, y−dy)``
+    when ``(x, y−dy)`` is blocked.
+``"4"`` (vertical-first canonical paths, the role diagonals play in the 8-connected models):
+  * vertical ``(0, dy)``: successors ``(0, dy)``, ``(±1, 0)``; a vertical scan stops where a
+    horizontal scan finds a jump point.
+  * horizontal ``(dx, 0)``: ``(x, y±1)`` is forced when it is free and ``(x−dx, y±1)`` is
+    blocked; it adds ``(0, ±1)``.
+
+The start expands every direction of the model. Scans stop at the target, so the goal is
+always a jump point. The heuristic and the tie-breaking are those of A*.
+
+Of the per-cell hooks only ``priority_bias`` applies. Jumps assume uniform cell costs, so a
+per-cell ``enter_cost`` is refused (supporting it would need jumps that stop wherever the cost
+changes).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from planners._heap import CLOSED, ONE, pop, push_or_decrease
+from planners._jit import jit
+from planners._moves import heuristic
+from planners._paths import chain, interpolate
+from planners._state import (
+    EXPANSIONS,
+    FOUND,
+    GENERATED,
+    NO_OTHER,
+    NO_PATH,
+    RUNNING,
+    SIZE_F,
+    STATUS,
+    acquire_side,
+    closed_nodes,
+    mark_reached,
+    new_counters,
+    release_with,
+    scratch_directions,
+)
+from planners.errors import PlannerConfigError
+from planners.movement import MODEL_4, MODEL_8, MODEL_8_CUT, SQRT2
+from planners.problem import GridProblem
+
+
+@jit
+def _offset(dx, dy, wp):
+    """The index offset of ``(dx, dy)`` as a ``uint64`` (two's complement)."""
+    return np.uint64(dy * wp + dx)
+
+
+@jit
+def _jump_straight(free, wp, model, c, ddx, ddy, target):
+    """Scan from ``c`` along a straight direction; the steps to the jump point, or 0."""
+    d = _offset(ddx, ddy, wp)
+    o = _offset(0, 1, wp) if ddy == 0 else ONE  # to the cells beside the scan line
+    k = 0
+    while True:
+        c += d
+        k += 1
+        if not free[c]:
+            return 0
+        if c == target:
+            return k
+        if model == MODEL_8_CUT:
+            if (not free[c + o] and free[c + o + d]) or (not free[c - o] and free[c - o + d]):
+                return k
+        elif (free[c + o] and not free[c + o - d]) or (free[c - o] and not free[c - o - d]):
+            return k
+
+
+@jit
+def _jump_diagonal(free, wp, model, c, ddx, ddy, target):
+    """Scan from ``c`` along a diagonal, trying the two straight scans at every cell."""
+    h = _offset(ddx, 0, wp)
+    v = _offset(0, ddy, wp)
+    k = 0
+    while True:
+        if model == MODEL_8 and not (free[c + h] and free[c + v]):
+            return 0
+        c += h + v
+        k += 1
+        if not free[c]:
+            return 0
+        if c == target:
+            return k
+        if model == MODEL_8_CUT and (
+            (free[c - h + v] and not free[c - h]) or (free[c + h - v] and not free[c - v])
+        ):
+            return k
+        if _jump_straight(free, wp, model, c, ddx, 0, target) or _jump_straight(
+            free, wp, model, c, 0, ddy, target
+        ):
+            return k
+
+
+@jit
+def _jump_vertical_4(free, wp, c, ddy, target):
+    """4-connected vertical scan, trying the two horizontal scans at every cell."""
+    v = _offset(0, ddy, wp)
+    k = 0
+    while True:
+        c += v
+        k += 1
+        if not free[c]:
+            return 0
+        if c == target:
+            return k
+        if _jump_straight(free, wp, MODEL_4, c, 1, 0, target) or _jump_straight(
+            free, wp, MODEL_4, c, -1, 0, target
+        ):
+            return k
+
+
+@jit
+def _jump(free, wp, model, c, ddx, ddy, target):
+    """Steps from ``c`` along ``(ddx, ddy)`` to the next jump point, or 0 if there is none."""
+    if ddx != 0 and ddy != 0:
+        return _jump_diagonal(free, wp, model, c, ddx, ddy, target)
+    if model == MODEL_4 and ddy != 0:
+        return _jump_vertical_4(free, wp, c, ddy, target)
+    return _jump_straight(free, wp, model, c, ddx, ddy, target)
+
+
+@jit
+def _directions(free, wp, model, u, pdx, pdy, out_dx, out_dy):
+    """Write the successor directions of ``u``, reached along ``(pdx, pdy)``; returns how many."""
+    n = 0
+    if pdx == 0 and pdy == 0:
+        for ddx, ddy in ((1, 0), (0, 1), (-1, 0), (0, -1)):
+            out_dx[n], out_dy[n] = ddx, ddy
+            n += 1
+        if model != MODEL_4:
+            for ddx, ddy in ((1, 1), (-1, 1), (-1, -1), (1, -1)):
+                out_dx[n], out_dy[n] = ddx, ddy
+                n += 1
+        return n
+    if pdx != 0 and pdy != 0:
+        out_dx[0], out_dy[0] = pdx, 0
+        out_dx[1], out_dy[1] = 0, pdy
+        out_dx[2], out_dy[2] = pdx, pdy
+        n = 3
+        if model == MODEL_8_CUT:
+            if not free[u + _offset(-pdx, 0, wp)] and free[u + _offset(-pdx, pdy, wp)]:
+                out_dx[n], out_dy[n] = -pdx, pdy
+                n += 1
+            if not free[u + _offset(0, -pdy, wp)] and free[u + _offset(pdx, -pdy, wp)]:
+                out_dx[n], out_dy[n] = pdx, -pdy
+                n += 1
+        return n
+    if model == MODEL_4 and pdy != 0:
+        out_dx[0], out_dy[0] = 0, pdy
+        out_dx[1], out_dy[1] = 1, 0
+        out_dx[2], out_dy[2] = -1, 0
+        return 3
+    out_dx[0], out_dy[0] = pdx, pdy
+    n = 1
+    for s in (-1, 1):
+        ox, oy = (0, s) if pdy == 0 else (s, 0)
+        if model == MODEL_8_CUT:
+            if not free[u + _offset(ox, oy, wp)] and free[u + _offset(ox + pdx, oy + pdy, wp)]:
+                out_dx[n], out_dy[n] = pdx + ox, pdy + oy
+                n += 1
+        elif free[u + _offset(ox, oy, wp)] and not free[u + _offset(ox - pdx, oy - pdy, wp)]:
+            out_dx[n], out_dy[n] = ox, oy
+            n += 1
+            if model == MODEL_8:
+                out_dx[n], out_dy[n] = pdx + ox, pdy + oy
+                n += 1
+    return n
+
+
+@jit
+def jps_expand(
+    free, wp, model, hmode, tx, ty, target, bias, st, came, nodes, keys, gs, touched, n_touched,
+    size, u, other, first_meeting, out_dx, out_dy,
+):  # fmt: skip
+    """Jump from ``u`` along each successor direction and relax the jump points found.
+
+    ``u`` and ``target`` (the cell the scans stop at: the goal, or the start for a backward
+    search) are ``uint64`` indices. With ``other`` (the other direction's node records)
+    non-empty, returns the cheapest meeting through a jump point whose ``g`` improved and, with
+    ``first_meeting``, the first jump point the other direction has already put on its open
+    list. Returns ``(size, generated, meet_cost, meet, first_hit)``.
+    """
+    has_bias = bias.size > 0
+    bidirectional = other.size > 0
+    gu = st[u].g
+    uy = np.int64(u // np.uint64(wp))
+    ux = np.int64(u) - uy * wp
+    pdx, pdy = came[u] % 3 - 1, came[u] // 3 - 1
+    generated = 0
+    meet_cost = np.inf
+    meet = -1
+    n_dirs = _directions(free, wp, model, u, pdx, pdy, out_dx, out_dy)
+    for i in range(n_dirs):
+        ddx, ddy = out_dx[i], out_dy[i]
+        k = _jump(free, wp, model, u, ddx, ddy, target)
+        if k == 0:
+            continue
+        j = u + _offset(k * ddx, k * ddy, wp)
+        jx, jy = ux + k * ddx, uy + k * ddy
+        ng = gu + (k * SQRT2 if ddx != 0 and ddy != 0 else float(k))
+        direction = ddx + 1 + 3 * (ddy + 1)
+        node = st[j]
+        if first_meeting and other[j].g < np.inf:
+            if ng < node.g:
+                if node.g == np.inf:
+                    mark_reached(touched, n_touched, j)
+                node.g = ng
+                node.parent = u
+                came[j] = direction
+            return size, generated, node.g + other[j].g, -1, np.int64(j)
+        if ng >= node.g or node.pos == CLOSED:
+            continue
+        if node.g == np.inf:
+            mark_reached(touched, n_touched, j)
+        node.g = ng
+        node.parent = u
+        came[j] = direction
+        key = ng + heuristic(hmode, jx, jy, tx, ty)
+        if has_bias:
+            key += bias[j]
+        size = push_or_decrease(nodes, keys, gs, st, size, j, key, ng)
+        generated += 1
+        if bidirectional and ng + other[j].g < meet_cost:
+            meet_cost = ng + other[j].g
+            meet = np.int64(j)
+    return size, generated, meet_cost, meet, -1
+
+
+@jit
+def _jps_kernel(
+    free, wp, goal, model, hmode, bias, st, came, nodes, keys, gs, touched, n_touched, counters,
+    budget, no_other, out_dx, out_dy,
+):  # fmt: skip
+    size = counters[SIZE_F]
+    expansions = counters[EXPANSIONS]
+    generated = counters[GENERATED]
+    status = counters[STATUS]
+    tx, ty = goal % wp, goal // wp
+    target = np.uint64(goal)
+    done = 0
+    while status == RUNNING:
+        if size == 0:
+            status = NO_PATH
+            break
+        if done >= budget:
+            break
+        u, size = pop(nodes, keys, gs, st, size)
+        expansions += 1
+        done += 1
+        if u == target:
+            status = FOUND
+            break
+        size, gen, _, _, _ = jps_expand(
+            free, wp, model, hmode, tx, ty, target, bias, st, came, nodes, keys, gs, touched,
+            n_touched, size, u, no_other, False, out_dx, out_dy,
+        )  # fmt: skip
+        generated += gen
+    counters[SIZE_F] = size
+    counters[EXPANSIONS] = expansions
+    counters[GENERATED] = generated
+    counters[STATUS] = status
+    return status
+
+
+def reject_enter_cost(problem: GridProblem) -> None:
+    """Jumps assume uniform cell costs: refuse a per-cell ``enter_cost`` rather than ignore it."""
+    if problem.enter_cost.size:
+        raise PlannerConfigError(
+            "the JPS planners assume uniform cell costs and do not support enter_cost"
+        )
+
+
+class JPSEngine:
+    """A resumable Jump Point Search of one query."""
+
+    def __init__(self, problem: GridProblem) -> None:
+        reject_enter_cost(problem)
+        self.problem = problem
+        s, t, wp = problem.start, problem.goal, problem.padded_width
+        bias = problem.priority_bias
+        key = float(heuristic(problem.moves.heuristic, s % wp, s // wp, t % wp, t // wp))
+        self.side = acquire_side(problem.free.size, s, key + (float(bias[s]) if bias.size else 0.0))
+        release_with(self, self.side)
+        self.counters = new_counters(1)
+        self._dirs = scratch_directions()
+
+    def advance(self, budget: int) -> int:
+        """Run up to ``budget`` expansions (jump points taken off the open list)."""
+        p, side = self.problem, self.side
+        return _jps_kernel(
+            p.free, p.padded_width, p.goal, p.moves.code, p.moves.heuristic, p.priority_bias,
+            side.state, side.came, side.nodes, side.keys, side.gs, side.touched, side.n_touched,
+            self.counters, budget, NO_OTHER, self._dirs[0], self._dirs[1],
+        )  # fmt: skip
+
+    def route(self) -> tuple[np.ndarray, np.ndarray, float]:
+        """The cell path, the jump points on it and the cost; valid once the goal is found."""
+        t = self.problem.goal
+        jumps = chain(self.side.parent, t)
+        return interpolate(jumps, self.problem.padded_width), jumps, float(self.side.g[t])
+
+    def expanded(self) -> np.ndarray:
+        """Padded indices of the jump points taken off the open list."""
+        return closed_nodes(self.side)

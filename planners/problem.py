@@ -1,0 +1,181 @@
+"""One query on one map, in the flat form the compiled kernels search.
+
+The occupancy grid gets a one-cell border of blocked cells, so the kernels never test bounds:
+cell ``(x, y)`` of the map is index ``(y + 1) * (W + 2) + (x + 1)`` of the padded, row-major
+``free`` array.
+"""
+
+from __future__ import annotations
+
+import weakref
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from maps.grid import GridMap
+from planners.errors import PlannerConfigError, QueryError
+from planners.movement import MOVEMENTS, MoveTable, move_table
+
+Cell = tuple[int, int]
+
+_EMPTY = np.zeros(0, dtype=np.float64)
+_EMPTY.setflags(write=False)
+
+# Padded grids of immutable maps, computed once per map object.
+_PADDED: weakref.WeakKeyDictionary[GridMap, np.ndarray] = weakref.WeakKeyDictionary()
+
+
+@dataclass(frozen=True, eq=False)
+class GridProblem:
+    """A start-goal query on a padded grid.
+
+    Attributes
+    ----------
+    free : numpy.ndarray of bool, shape ((H + 2) * (W + 2),)
+        ``True`` where a cell is free; the border is blocked.
+    height, width : int
+        Size of the map (without the border).
+    start, goal : int
+        Padded indices of the start and goal cells.
+    movement : str
+        The movement model, one of :data:`planners.movement.MOVEMENTS`.
+    moves : MoveTable
+        The model's moves on this padded grid.
+    enter_cost : numpy.ndarray of float
+        Extra cost of entering each padded cell, or empty for none. Planners that support it
+        charge it in ``g``; it must be non-negative so that the heuristic stays admissible.
+    priority_bias : numpy.ndarray of float
+        Extra key of each padded cell in the open lists (changes the order, not the cost), or
+        empty for none.
+    """
+
+    free: np.ndarray
+    height: int
+    width: int
+    start: int
+    goal: int
+    movement: str
+    moves: MoveTable
+    enter_cost: np.ndarray = field(default_factory=lambda: _EMPTY)
+    priority_bias: np.ndarray = field(default_factory=lambda: _EMPTY)
+
+    @property
+    def padded_width(self) -> int:
+        """Row length of the padded grid."""
+        return self.width + 2
+
+
+def occupancy_of(grid: GridMap | np.ndarray) -> np.ndarray:
+    """The ``(H, W)`` boolean occupancy (``True`` = blocked) of a map or a plain array."""
+    occ = grid.occupancy if isinstance(grid, GridMap) else np.asarray(grid)
+    if occ.ndim != 2:
+        raise PlannerConfigError(f"a grid must be 2-D (H, W), got an array of shape {occ.shape}")
+    if occ.dtype != np.bool_:
+        if not (np.issubdtype(occ.dtype, np.integer) or np.issubdtype(occ.dtype, np.bool_)):
+            raise PlannerConfigError(
+                f"a grid must hold booleans (True = blocked), got dtype {occ.dtype}"
+            )
+        occ = occ != 0
+    return occ
+
+
+def _padded_free(grid: GridMap | np.ndarray) -> np.ndarray:
+    if isinstance(grid, GridMap):
+        cached = _PADDED.get(grid)
+        if cached is not None:
+            return cached
+    occ = occupancy_of(grid)
+    free = np.zeros((occ.shape[0] + 2, occ.shape[1] + 2), dtype=np.bool_)
+    np.logical_not(occ, out=free[1:-1, 1:-1])
+    flat = free.reshape(-1)
+    flat.setflags(write=False)
+    if isinstance(grid, GridMap):
+        _PADDED[grid] = flat
+    return flat
+
+
+def _check_cell(what: str, cell: object, occ: np.ndarray, name: str) -> Cell:
+    try:
+        x, y = cell  # type: ignore[misc]
+    except (TypeError, ValueError):
+        raise QueryError(f"{what} must be a cell (x, y), got {cell!r}") from None
+    for v in (x, y):
+        if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, np.integer)):
+            raise QueryError(f"{what} {cell!r} must have whole-number coordinates")
+    x, y = int(x), int(y)
+    h, w = occ.shape
+    if not (0 <= x < w and 0 <= y < h):
+        raise QueryError(
+            f"{what} ({x}, {y}) is outside the {w}x{h} map{name} (x in 0..{w - 1}, y in 0..{h - 1})"
+        )
+    if occ[y, x]:
+        raise QueryError(f"{what} ({x}, {y}) is on a blocked cell of the map{name}")
+    return (x, y)
+
+
+def _per_cell(values: np.ndarray | None, what: str, shape: tuple[int, int]) -> np.ndarray:
+    """A per-cell ``(H, W)`` array padded with zeros and flattened, or the empty array."""
+    if values is None:
+        return _EMPTY
+    arr = np.asarray(values, dtype=np.float64)
+    if arr.shape != shape:
+        raise PlannerConfigError(f"{what} must have the map's shape {shape}, got {arr.shape}")
+    if not np.all(np.isfinite(arr)) or np.any(arr < 0):
+        raise PlannerConfigError(f"{what} must be finite and non-negative")
+    padded = np.zeros((shape[0] + 2, shape[1] + 2), dtype=np.float64)
+    padded[1:-1, 1:-1] = arr
+    flat = padded.reshape(-1)
+    flat.setflags(write=False)  # read-only like the defaults, so the kernels compile once
+    return flat
+
+
+def make_problem(
+    grid: GridMap | np.ndarray,
+    start: Cell,
+    goal: Cell,
+    movement: str,
+    *,
+    enter_cost: np.ndarray | None = None,
+    priority_bias: np.ndarray | None = None,
+) -> GridProblem:
+    """Check a query and put it in kernel form.
+
+    Parameters
+    ----------
+    grid : GridMap or array_like of bool, shape (H, W)
+        The map; ``True`` = blocked.
+    start, goal : tuple of int
+        Cells ``(x, y)``; each must be a free cell of the map.
+    movement : str
+        One of :data:`planners.movement.MOVEMENTS`.
+    enter_cost, priority_bias : array_like of float, shape (H, W), optional
+        See :class:`GridProblem`.
+
+    Raises
+    ------
+    QueryError
+        If ``start`` or ``goal`` is not a free cell of the map.
+    PlannerConfigError
+        If the grid, the movement model or a per-cell array is malformed.
+    """
+    if movement not in MOVEMENTS:
+        raise PlannerConfigError(
+            f"unknown movement model {movement!r}; valid: {', '.join(MOVEMENTS)}"
+        )
+    occ = occupancy_of(grid)
+    name = f" {grid.name!r}" if isinstance(grid, GridMap) and grid.name else ""
+    s = _check_cell("start", start, occ, name)
+    g = _check_cell("goal", goal, occ, name)
+    h, w = occ.shape
+    width_p = w + 2
+    return GridProblem(
+        free=_padded_free(grid),
+        height=h,
+        width=w,
+        start=(s[1] + 1) * width_p + s[0] + 1,
+        goal=(g[1] + 1) * width_p + g[0] + 1,
+        movement=movement,
+        moves=move_table(movement, width_p),
+        enter_cost=_per_cell(enter_cost, "enter_cost", occ.shape),
+        priority_bias=_per_cell(priority_bias, "priority_bias", occ.shape),
+    )

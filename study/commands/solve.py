@@ -1,0 +1,154 @@
+"""``study solve``: plan one path on a map with a registered planner."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import textwrap
+from pathlib import Path
+
+import numpy as np
+from PIL import Image
+
+import maps
+import planners
+from planners import PlannerConfigError, QueryError, SearchResult
+from study.commands.maps import add_map_options, parse_map_options
+from study.errors import UsageError
+from study.mapimage import map_image
+
+# Colours of the picture (the paper's figures: pink search nodes, a green path).
+EXPANDED_RGB = (255, 182, 213)
+PATH_RGB = (0, 160, 0)
+START_RGB = (0, 200, 0)
+GOAL_RGB = (220, 0, 0)
+
+
+def planner_help() -> str:
+    """Every planner with its parameters, from the registry."""
+    lines = ["planners and their parameters (--param KEY=VALUE):"]
+    for spec in planners.PLANNERS.values():
+        optimal = "optimal" if spec.optimal else "not optimal"
+        lines.append(f"  {spec.name}: {spec.summary}; {optimal}")
+        for p in spec.params:
+            choices = f" ({', '.join(map(str, p.choices))})" if p.choices else ""
+            text = f"{p.name}{choices}, default {p.default}: {p.doc}"
+            lines.append(textwrap.fill(text, 79, initial_indent=" " * 6, subsequent_indent=" " * 8))
+        for name, values in spec.not_optimal_when.items():
+            lines.append(f"      not optimal with {name}={', '.join(values)}")
+    return "\n".join(lines)
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add ``study solve``."""
+    names = ", ".join(planners.PLANNERS)
+    parser = subparsers.add_parser(
+        "solve",
+        help="plan one path with a grid planner",
+        description=(
+            "Plan a path from --start to --goal on MAP with a registered planner "
+            f"({names}). Cells are X,Y with X the column and Y the row (row 0 at the top). "
+            "An unreachable goal is not an error: the result says solved: false."
+        ),
+        epilog=planner_help(),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("map", metavar="MAP", help="a catalogue name or a map file")
+    parser.add_argument("--start", required=True, metavar="X,Y", help="start cell")
+    parser.add_argument("--goal", required=True, metavar="X,Y", help="goal cell")
+    parser.add_argument("--planner", required=True, metavar="NAME", help=f"one of: {names}")
+    parser.add_argument(
+        "--param",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="a planner parameter, e.g. --param movement=4 or --param stop=first-meeting",
+    )
+    parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    parser.add_argument("--png", type=Path, metavar="FILE", help="draw the map, search and path")
+    add_map_options(parser)
+    parser.set_defaults(func=run)
+
+
+def parse_cell(text: str, what: str) -> tuple[int, int]:
+    """``"3,4"`` → ``(3, 4)``; raises ``UsageError`` otherwise."""
+    parts = text.split(",")
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        return (int(parts[0]), int(parts[1]))
+    except ValueError:
+        raise UsageError(f"{what} must be X,Y with whole numbers, got {text!r}") from None
+
+
+def parse_params(pairs: list[str]) -> dict[str, str]:
+    """``["stop=first-meeting"]`` → ``{"stop": "first-meeting"}`` (the planner converts)."""
+    params: dict[str, str] = {}
+    for pair in pairs:
+        key, sep, value = pair.partition("=")
+        if not sep or not key.strip():
+            raise UsageError(f"--param {pair!r} must be KEY=VALUE")
+        params[key.strip()] = value.strip()
+    return params
+
+
+def draw(grid: maps.GridMap, result: SearchResult) -> Image.Image:
+    """The map with the expanded cells, the path and its ends (one pixel block per cell)."""
+    scale = max(1, 800 // max(grid.shape))
+    rgb = np.asarray(map_image(grid, scale)).copy()
+
+    def paint(cells, colour) -> None:
+        for x, y in cells:
+            rgb[y * scale : (y + 1) * scale, x * scale : (x + 1) * scale] = colour
+
+    if result.expanded is not None:
+        paint(result.expanded.tolist(), EXPANDED_RGB)
+    paint(result.path, PATH_RGB)
+    paint([result.start], START_RGB)
+    paint([result.goal], GOAL_RGB)
+    return Image.fromarray(rgb, mode="RGB")
+
+
+def _summary(grid: maps.GridMap, result: SearchResult) -> str:
+    head = f"{result.planner} on {grid.name or 'map'}: {result.status}"
+    if not result.solved:
+        return f"{head} ({result.expansions} expansions, {result.time_s * 1e3:.3f} ms)"
+    metres = result.length_cells * grid.resolution_m
+    return (
+        f"{head}, cost {result.cost:.4f}, length {result.length_cells:.4f} cells "
+        f"({metres:.3f} m), {len(result.path)} cells, {len(result.waypoints)} waypoints, "
+        f"{result.expansions} expansions, {result.generated} generated, "
+        f"{result.time_s * 1e3:.3f} ms"
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    """Solve the query; print a summary line or JSON; exit status 0 even without a path."""
+    start = parse_cell(args.start, "--start")
+    goal = parse_cell(args.goal, "--goal")
+    params = parse_params(args.param)
+    grid = maps.load(args.map, **parse_map_options(args.option))
+    result = planners.solve(
+        args.planner, grid, start, goal, return_expanded=args.png is not None, **params
+    )
+    if args.png is not None:
+        try:
+            draw(grid, result).save(args.png, format="PNG")
+        except OSError as exc:
+            raise UsageError(f"cannot write {args.png}: {exc.strerror or exc}") from None
+    if args.json:
+        out = result.to_dict()
+        out.pop("expanded", None)
+        out["map"] = grid.name
+        out["resolution_m"] = grid.resolution_m
+        out["length_m"] = (
+            result.length_cells * grid.resolution_m if math.isfinite(result.length_cells) else None
+        )
+        print(json.dumps(out))
+    else:
+        print(_summary(grid, result))
+    return 0
+
+
+USER_ERRORS = (PlannerConfigError, QueryError, UsageError)
