@@ -14,10 +14,12 @@ from planners import registry
 from planners._paths import cells_of, geometry
 from planners._state import EXPANSIONS, FOUND, GENERATED, NO_PATH, STATUS
 from planners.errors import PlannerConfigError
+from planners.hybrid import SafetyCosts
 from planners.movement import MOVEMENTS
-from planners.problem import Cell, make_problem
+from planners.problem import Cell, make_problem, occupancy_of
 from planners.result import BUDGET_EXHAUSTED, SOLVED, SearchResult
 from planners.result import NO_PATH as NO_PATH_STATUS
+from planners.smoothing import smooth_cells
 
 logger = logging.getLogger(__name__)
 
@@ -58,9 +60,22 @@ class Search:
     ) -> None:
         self.spec = registry.get(planner)
         self.params = self.spec.resolve(params)
-        problem = make_problem(grid, start, goal, self.params["movement"])
         self.start, self.goal = (int(start[0]), int(start[1])), (int(goal[0]), int(goal[1]))
+        self._grid = grid
+        costs = self.spec.costs(grid, self.params) if self.spec.costs else SafetyCosts()
+        self._arrays = {"enter_cost": costs.enter_cost, "priority_bias": costs.priority_bias}
+        # With safety_rule="reject" the first attempt avoids the cells inside the safety
+        # distance; the map itself is the fall-back (or the only attempt).
+        self._attempts: list[GridMap | np.ndarray] = [grid]
+        if costs.rejected is not None:
+            self._attempts.insert(0, _without(grid, costs.rejected, (self.start, self.goal)))
+        problem = make_problem(
+            self._attempts[0], start, goal, self.params["movement"], **self._arrays
+        )
         _ensure_compiled(self.spec.name)
+        self._earlier_counts = np.zeros(2, dtype=np.int64)  # expansions, generated
+        self._earlier_expanded: list[np.ndarray] = []
+        self.safety_fallback = False
         t0 = time.perf_counter()
         self._engine = self.spec.make_engine(problem, self.params)
         self._time_s = time.perf_counter() - t0
@@ -82,10 +97,31 @@ class Search:
             raise PlannerConfigError(f"max_expansions must be at least 1, got {max_expansions}")
         if not self.done:
             t0 = time.perf_counter()
-            self._status = int(self._engine.advance(int(max_expansions)))
+            budget = int(max_expansions)
+            while budget > 0:
+                before = int(self._engine.counters[EXPANSIONS])
+                self._status = int(self._engine.advance(budget))
+                budget -= int(self._engine.counters[EXPANSIONS]) - before
+                if self._status != NO_PATH or len(self._attempts) == 1:
+                    break
+                self._fall_back()  # the rest of the budget goes to the second attempt
             self._time_s += time.perf_counter() - t0
             self._result = None
         return self.done
+
+    def _fall_back(self) -> None:
+        """The safety-distance attempt found no path: search the map itself (same budget)."""
+        counters = self._engine.counters
+        self._earlier_counts += (int(counters[EXPANSIONS]), int(counters[GENERATED]))
+        problem = self._engine.problem
+        self._earlier_expanded.append(cells_of(self._engine.expanded(), problem.padded_width))
+        self._attempts.pop(0)
+        problem = make_problem(
+            self._attempts[0], self.start, self.goal, self.params["movement"], **self._arrays
+        )
+        self._engine = self.spec.make_engine(problem, self.params)
+        self._status = int(self._engine.counters[STATUS])
+        self.safety_fallback = True
 
     def result(self, *, return_expanded: bool = False) -> SearchResult:
         """The outcome so far: ``"budget-exhausted"`` while the search is not done.
@@ -108,16 +144,33 @@ class Search:
         t0 = time.perf_counter()
         if self._status == FOUND:
             cells_idx, jumps, cost = engine.route()
-            cells, corners, length = geometry(cells_idx, problem.padded_width)
+            simple, junctions = _without_loops(cells_idx)
+            cells, corners, length = geometry(simple, problem.padded_width)
             if jumps is not None:
-                corners = cells_of(jumps, problem.padded_width)
+                corners = cells_of(_on_path(simple, jumps, junctions), problem.padded_width)
+            if junctions.size:
+                # The loop the two halves made where they met is gone: so is its cost.
+                extra = problem.enter_cost[simple[1:]].sum() if problem.enter_cost.size else 0.0
+                cost = length + float(extra)
             path, waypoints = _as_tuples(cells), _as_tuples(corners)
         status = {FOUND: SOLVED, NO_PATH: NO_PATH_STATUS}.get(self._status, BUDGET_EXHAUSTED)
         time_s = self._time_s + time.perf_counter() - t0
         expanded = None
         if return_expanded:
-            expanded = cells_of(engine.expanded(), problem.padded_width)
+            here = cells_of(engine.expanded(), problem.padded_width)
+            expanded = np.concatenate([*self._earlier_expanded, here])
             expanded.setflags(write=False)
+        smoothed, repairs, smoothing_time_s = None, 0, 0.0
+        if self.params.get("smooth") and status == SOLVED:
+            t1 = time.perf_counter()
+            smoothing = smooth_cells(
+                occupancy_of(self._grid),
+                cells,
+                corner_cutting=self.params["movement"] == "8-corner-cutting",
+            )
+            smoothing_time_s = time.perf_counter() - t1
+            smoothed, repairs = smoothing.points, smoothing.repairs
+            smoothed.setflags(write=False)
         counters = engine.counters
         return SearchResult(
             planner=self.spec.name,
@@ -130,10 +183,14 @@ class Search:
             waypoints=waypoints,
             cost=cost,
             length_cells=length,
-            expansions=int(counters[EXPANSIONS]),
-            generated=int(counters[GENERATED]),
+            expansions=int(counters[EXPANSIONS] + self._earlier_counts[0]),
+            generated=int(counters[GENERATED] + self._earlier_counts[1]),
             time_s=time_s,
             expanded=expanded,
+            smoothed=smoothed,
+            smoothing_repairs=repairs,
+            smoothing_time_s=smoothing_time_s,
+            safety_fallback=self.safety_fallback,
         )
 
 
@@ -241,3 +298,42 @@ def _ensure_compiled(name: str) -> None:
 
 def _as_tuples(cells: np.ndarray) -> tuple[Cell, ...]:
     return tuple(zip(cells[:, 0].tolist(), cells[:, 1].tolist(), strict=True))
+
+
+def _without(grid: GridMap | np.ndarray, cells: np.ndarray, keep: tuple[Cell, ...]) -> np.ndarray:
+    """The occupancy of ``grid`` with ``cells`` blocked as well, except the cells in ``keep``."""
+    occ = occupancy_of(grid) | cells
+    for x, y in keep:
+        occ[y, x] = False
+    return occ
+
+
+def _without_loops(path: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``path`` with every loop cut out (from a cell's first visit straight on from its last),
+    and the cells where loops were cut.
+
+    A bidirectional search joins two tree paths at a meeting node; when the searches met
+    beyond the point where their paths first touch (as the paper's first-meeting rule allows),
+    the joined path runs into a dead end and back. Cutting the loop keeps every move legal
+    and only shortens the path.
+    """
+    if np.unique(path).size == path.size:
+        return path, path[:0]
+    last = {cell: i for i, cell in enumerate(path.tolist())}
+    keep, junctions, i = [], [], 0
+    while i < path.size:
+        cell = int(path[i])
+        keep.append(cell)
+        if last[cell] != i:
+            junctions.append(cell)
+        i = last[cell] + 1
+    return np.asarray(keep, dtype=path.dtype), np.asarray(junctions, dtype=path.dtype)
+
+
+def _on_path(path: np.ndarray, jumps: np.ndarray, junctions: np.ndarray) -> np.ndarray:
+    """The jump points (and loop junctions) that lie on ``path``, in path order, each once."""
+    if not junctions.size:
+        return jumps
+    marks = np.isin(path, np.concatenate((jumps, junctions)))
+    marks[0] = marks[-1] = True
+    return path[marks]

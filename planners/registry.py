@@ -2,11 +2,12 @@
 
 Examples
 --------
->>> sorted(PLANNERS)
-['astar', 'bidirectional-astar', 'bidirectional-jps', 'dijkstra', 'jps']
+>>> list(PLANNERS)  # doctest: +NORMALIZE_WHITESPACE
+['dijkstra', 'astar', 'bidirectional-astar', 'jps', 'bidirectional-jps', 'safe-astar',
+ 'improved-hybrid-astar']
 >>> spec = PLANNERS["bidirectional-jps"]
 >>> spec.resolve({"stop": "first-meeting"})
-{'movement': '8', 'stop': 'first-meeting'}
+{'movement': '8', 'stop': 'first-meeting', 'smooth': False}
 >>> spec.is_optimal(spec.resolve({"stop": "first-meeting"}))
 False
 """
@@ -14,16 +15,24 @@ False
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from planners.astar import AStarEngine
 from planners.bidirectional import BidirectionalAStarEngine
 from planners.bidirectional_jps import BidirectionalJPSEngine
 from planners.errors import PlannerConfigError
+from planners.hybrid import (
+    SafetyCosts,
+    hybrid_engine,
+    hybrid_is_optimal,
+    safe_astar_is_optimal,
+    safety_costs,
+)
 from planners.jps import JPSEngine
 from planners.movement import DEFAULT_MOVEMENT, MOVEMENTS
 from planners.problem import GridProblem
+from planners.security import PAPER_SAFETY_DISTANCE_CELLS, PAPER_SAFETY_FACTOR
 
 _TRUE = ("true", "yes", "on", "1")
 _FALSE = ("false", "no", "off", "0")
@@ -47,6 +56,9 @@ class ParamSpec:
         The allowed values, if they are a fixed set.
     bounds : tuple of (float or None), optional
         ``(low, high)`` inclusive range for numbers; ``None`` leaves a side open.
+    engine : bool
+        Whether the search engine takes it; the movement model, the safety costs and the
+        smoothing are applied around the engine instead.
     """
 
     name: str
@@ -55,6 +67,7 @@ class ParamSpec:
     doc: str
     choices: tuple[Any, ...] | None = None
     bounds: tuple[float | None, float | None] | None = None
+    engine: bool = True
 
     def coerce(self, value: Any) -> Any:
         """``value`` converted to the parameter's type and checked, or ``PlannerConfigError``."""
@@ -113,19 +126,25 @@ class PlannerSpec:
     params : tuple of ParamSpec
         Every parameter the planner accepts.
     engine : callable
-        ``engine(problem, **params_without_movement)`` → a resumable search engine.
-    optimal : bool
-        Whether it returns a least-cost path of its cost model with default parameters.
+        ``engine(problem, **engine_params)`` → a resumable search engine; it receives the
+        parameters whose :attr:`ParamSpec.engine` is true.
+    optimal : bool or callable
+        Whether it returns a least-cost path of its cost model with default parameters, or a
+        function of the resolved parameters that says so.
     not_optimal_when : mapping of str to tuple
-        Parameter values that void the optimality guarantee.
+        Parameter values that void the optimality guarantee (with a boolean ``optimal``).
+    costs : callable, optional
+        ``costs(grid, params)`` → :class:`planners.hybrid.SafetyCosts`: the per-cell penalty
+        arrays the search runs with (the safety-aware planners).
     """
 
     name: str
     summary: str
     params: tuple[ParamSpec, ...]
     engine: Callable[..., Any] = field(repr=False)
-    optimal: bool = True
+    optimal: bool | Callable[[Mapping[str, Any]], bool] = True
     not_optimal_when: Mapping[str, tuple[Any, ...]] = field(default_factory=dict)
+    costs: Callable[..., SafetyCosts] | None = field(default=None, repr=False)
 
     @property
     def param_names(self) -> tuple[str, ...]:
@@ -145,14 +164,17 @@ class PlannerSpec:
         }
 
     def is_optimal(self, params: Mapping[str, Any]) -> bool:
-        """Whether the planner is optimal with these (resolved) parameters."""
+        """Whether the planner is optimal with these parameters (defaults fill the rest)."""
+        params = {p.name: params.get(p.name, p.default) for p in self.params}
+        if callable(self.optimal):
+            return bool(self.optimal(params))
         return self.optimal and not any(
             params.get(name) in values for name, values in self.not_optimal_when.items()
         )
 
     def make_engine(self, problem: GridProblem, params: Mapping[str, Any]) -> Any:
         """A fresh search engine for ``problem`` (``params`` as returned by :meth:`resolve`)."""
-        return self.engine(problem, **{k: v for k, v in params.items() if k != "movement"})
+        return self.engine(problem, **{p.name: params[p.name] for p in self.params if p.engine})
 
 
 MOVEMENT = ParamSpec(
@@ -161,6 +183,14 @@ MOVEMENT = ParamSpec(
     DEFAULT_MOVEMENT,
     "movement model: 4-connected, 8-connected without corner cutting, or with it",
     choices=MOVEMENTS,
+    engine=False,
+)
+SMOOTH = ParamSpec(
+    "smooth",
+    bool,
+    False,
+    "smooth the path's turns with a collision-checked cubic spline (result.smoothed)",
+    engine=False,
 )
 STOP = ParamSpec(
     "stop",
@@ -180,6 +210,70 @@ POTENTIAL = ParamSpec(
 )
 _FIRST_MEETING = {"stop": ("first-meeting",)}
 
+# The safety matrix (§II.C) and the hybrid's components (§II.D); see planners.hybrid.
+SAFETY_PARAMS = (
+    ParamSpec(
+        "safety_distance",
+        int,
+        PAPER_SAFETY_DISTANCE_CELLS,
+        "safety distance s in cells; the security matrix is (2s+1) x (2s+1)",
+        bounds=(1, None),
+        engine=False,
+    ),
+    ParamSpec(
+        "safety_distance_m",
+        float,
+        0.0,
+        "if > 0: the safety distance in metres (a robot's radius plus margin), rounded up to "
+        "whole cells with the map's resolution; overrides safety_distance",
+        bounds=(0.0, None),
+        engine=False,
+    ),
+    ParamSpec(
+        "d",
+        float,
+        PAPER_SAFETY_FACTOR,
+        "safety factor d of eq. (5): the penalty of a node is m * d",
+        bounds=(0.0, None),
+        engine=False,
+    ),
+    ParamSpec(
+        "penalty",
+        str,
+        "paper",
+        "'paper': m*d added to f only (eq. 6 as written); 'cost': m*d charged in g when a "
+        "cell is entered (optimal for length + sum of m*d)",
+        choices=("paper", "cost"),
+        engine=False,
+    ),
+    ParamSpec(
+        "safety_rule",
+        str,
+        "penalty",
+        "'penalty': the safety condition is the penalty; 'reject': never enter a node inside "
+        "the safety distance unless no path avoids it (then fall back to the penalty)",
+        choices=("penalty", "reject"),
+        engine=False,
+    ),
+    ParamSpec(
+        "outside",
+        str,
+        "blocked",
+        "whether cells off the map count as obstacles in the security matrix",
+        choices=("blocked", "free"),
+        engine=False,
+    ),
+)
+HYBRID_SWITCHES = (
+    ParamSpec("bidirectional", bool, True, "search from both ends (OpenList1/OpenList2)"),
+    ParamSpec("jps", bool, True, "expand jump points only (Jump Point Search)"),
+    ParamSpec("safety", bool, True, "apply the security weight square matrix", engine=False),
+)
+# The paper's method stops as the paper says: when a jump point is in both open lists.
+STOP_PAPER = replace(STOP, default="first-meeting")
+# The paper's method stops as the paper says: when a jump point is in both open lists.
+STOP_PAPER = replace(STOP, default="first-meeting")
+
 
 PLANNERS: dict[str, PlannerSpec] = {
     spec.name: spec
@@ -187,34 +281,51 @@ PLANNERS: dict[str, PlannerSpec] = {
         PlannerSpec(
             "dijkstra",
             "Dijkstra's algorithm (A* with h = 0)",
-            (MOVEMENT,),
+            (MOVEMENT, SMOOTH),
             lambda problem: AStarEngine(problem, use_heuristic=False),
         ),
         PlannerSpec(
             "astar",
             "A*, f = g + h (the paper's traditional A*, eq. 1)",
-            (MOVEMENT,),
+            (MOVEMENT, SMOOTH),
             AStarEngine,
         ),
         PlannerSpec(
             "bidirectional-astar",
             "bidirectional A* (eq. 2), alternating one expansion per direction",
-            (MOVEMENT, STOP, POTENTIAL),
+            (MOVEMENT, STOP, POTENTIAL, SMOOTH),
             BidirectionalAStarEngine,
             not_optimal_when=_FIRST_MEETING,
         ),
         PlannerSpec(
             "jps",
             "Jump Point Search (Harabor & Grastien 2011)",
-            (MOVEMENT,),
+            (MOVEMENT, SMOOTH),
             JPSEngine,
         ),
         PlannerSpec(
             "bidirectional-jps",
             "bidirectional JPS, OpenList1/OpenList2 alternating one jump point (paper §II.B)",
-            (MOVEMENT, STOP),
+            (MOVEMENT, STOP, SMOOTH),
             BidirectionalJPSEngine,
             not_optimal_when=_FIRST_MEETING,
+        ),
+        PlannerSpec(
+            "safe-astar",
+            "A* with the paper's security weight square matrix (§II.C, eq. 6)",
+            (MOVEMENT, *SAFETY_PARAMS, SMOOTH),
+            AStarEngine,
+            optimal=safe_astar_is_optimal,
+            costs=safety_costs,
+        ),
+        PlannerSpec(
+            "improved-hybrid-astar",
+            "the paper's improved hybrid A* (§II.D): bidirectional JPS + safety matrix + "
+            "spline; a grid planner, not Dolgov's kinematic Hybrid A*",
+            (MOVEMENT, *HYBRID_SWITCHES, STOP_PAPER, *SAFETY_PARAMS, replace(SMOOTH, default=True)),
+            hybrid_engine,
+            optimal=hybrid_is_optimal,
+            costs=safety_costs,
         ),
     )
 }

@@ -49,6 +49,17 @@ class SearchResult:
         argument checks or compilation. Not compared: two runs of one query are equal results.
     expanded : numpy.ndarray of int, shape (n, 2), or None
         The cells ``(x, y)`` taken off an open list, in row-major order, when requested.
+    smoothed : numpy.ndarray of float, shape (N, 2), or None
+        With ``smooth=True``: the collision-free spline through the path's turns, as ``(x, y)``
+        points in cell units (cell ``(x, y)`` spans ``[x, x + 1) × [y, y + 1)``), from the start
+        cell's centre to the goal cell's centre; ``None`` when smoothing is off.
+    smoothing_repairs : int
+        Knots inserted and pieces straightened to keep ``smoothed`` collision-free.
+    smoothing_time_s : float
+        Wall time of the smoothing, not included in ``time_s``.
+    safety_fallback : bool
+        With ``safety_rule="reject"``: no path kept the safety distance, so the penalty search
+        ran instead (its expansions are added to the first attempt's).
     """
 
     planner: str
@@ -65,6 +76,10 @@ class SearchResult:
     generated: int
     time_s: float = field(compare=False)
     expanded: np.ndarray | None = field(default=None, compare=False, repr=False)
+    smoothed: np.ndarray | None = field(default=None, compare=False, repr=False)
+    smoothing_repairs: int = 0
+    smoothing_time_s: float = field(default=0.0, compare=False)
+    safety_fallback: bool = False
 
     @property
     def solved(self) -> bool:
@@ -92,6 +107,10 @@ class SearchResult:
             "expansions": self.expansions,
             "generated": self.generated,
             "time_s": self.time_s,
+            "smoothed": None if self.smoothed is None else self.smoothed.tolist(),
+            "smoothing_repairs": self.smoothing_repairs,
+            "smoothing_time_s": self.smoothing_time_s,
+            "safety_fallback": self.safety_fallback,
         }
         if self.expanded is not None:
             out["expanded"] = self.expanded.tolist()

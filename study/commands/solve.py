@@ -9,7 +9,7 @@ import textwrap
 from pathlib import Path
 
 import numpy as np
-from PIL import Image
+from PIL import Image, ImageDraw
 
 import maps
 import planners
@@ -23,13 +23,14 @@ EXPANDED_RGB = (255, 182, 213)
 PATH_RGB = (0, 160, 0)
 START_RGB = (0, 200, 0)
 GOAL_RGB = (220, 0, 0)
+SMOOTHED_RGB = (0, 70, 200)
 
 
 def planner_help() -> str:
     """Every planner with its parameters, from the registry."""
     lines = ["planners and their parameters (--param KEY=VALUE):"]
     for spec in planners.PLANNERS.values():
-        optimal = "optimal" if spec.optimal else "not optimal"
+        optimal = "optimal" if spec.is_optimal({}) else "not optimal by default"
         lines.append(f"  {spec.name}: {spec.summary}; {optimal}")
         for p in spec.params:
             choices = f" ({', '.join(map(str, p.choices))})" if p.choices else ""
@@ -107,7 +108,11 @@ def draw(grid: maps.GridMap, result: SearchResult) -> Image.Image:
     paint(result.path, PATH_RGB)
     paint([result.start], START_RGB)
     paint([result.goal], GOAL_RGB)
-    return Image.fromarray(rgb, mode="RGB")
+    image = Image.fromarray(rgb, mode="RGB")
+    if result.smoothed is not None and len(result.smoothed) > 1:
+        line = [(float(x) * scale, float(y) * scale) for x, y in result.smoothed]
+        ImageDraw.Draw(image).line(line, fill=SMOOTHED_RGB, width=max(1, scale // 4))
+    return image
 
 
 def _summary(grid: maps.GridMap, result: SearchResult) -> str:
@@ -120,6 +125,11 @@ def _summary(grid: maps.GridMap, result: SearchResult) -> str:
         f"({metres:.3f} m), {len(result.path)} cells, {len(result.waypoints)} waypoints, "
         f"{result.expansions} expansions, {result.generated} generated, "
         f"{result.time_s * 1e3:.3f} ms"
+        + (
+            ""
+            if result.smoothed is None
+            else f"; smoothed: {len(result.smoothed)} points, {result.smoothing_repairs} repairs"
+        )
     )
 
 

@@ -18,9 +18,13 @@ from planners import PLANNERS
 
 
 def configurations() -> list[tuple[str, dict[str, str]]]:
-    """Every planner with every combination of its parameters' values (movement aside)."""
+    """Every length-cost planner with every combination of its parameters' values (movement
+    aside). The safety-aware planners, whose cost model adds the paper's penalty, have their
+    own oracle tests (``test_safety_planners.py``)."""
     out = []
     for name, spec in PLANNERS.items():
+        if spec.costs is not None:
+            continue
         combos: list[dict[str, str]] = [{}]
         for p in spec.params:
             if p.name != "movement" and p.choices:

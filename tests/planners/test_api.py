@@ -38,10 +38,14 @@ def test_registry_names_are_the_public_api():
         "bidirectional-astar",
         "jps",
         "bidirectional-jps",
+        "safe-astar",
+        "improved-hybrid-astar",
     ]
     for spec in PLANNERS.values():
         assert spec.param_names[0] == "movement"
-        assert spec.is_optimal(spec.resolve({}))
+        # only the paper's two safety planners are not optimal as the paper defines them
+        paper_method = spec.name in ("safe-astar", "improved-hybrid-astar")
+        assert spec.is_optimal(spec.resolve({})) is not paper_method
 
 
 def test_guarantees_are_data():
@@ -173,9 +177,15 @@ def test_result_fields():
     result = solve("bidirectional-astar", open_grid(), (0, 5), (14, 5), return_expanded=True)
     assert isinstance(result, SearchResult)
     assert result.planner == "bidirectional-astar" and result.optimal
-    assert result.params == {"movement": "8", "stop": "optimal", "potential": "front-to-end"}
+    assert result.params == {
+        "movement": "8",
+        "stop": "optimal",
+        "potential": "front-to-end",
+        "smooth": False,
+    }
+    assert result.smoothed is None and result.smoothing_repairs == 0
     assert result.path[0] == (0, 5) and result.path[-1] == (14, 5)
-    assert result.cost == result.length_cells  # no per-cell costs yet
+    assert result.cost == result.length_cells  # no per-cell costs
     assert result.generated >= result.expansions - 1 > 0
     assert result.time_s > 0
     assert result.expanded.shape == (result.expansions, 2)

@@ -3,12 +3,12 @@
 # Robot", section III, simulate a 20×20 grid map. The paper publishes only pictures of its maps
 # (Fig. 7–9), not the grids, so this map is a faithful reconstruction of what the text describes:
 # a 20*20 grid "associated with a real hotel scene" with "several sparse obstacles", here two
-# guest rooms with beds above a corridor (one door each, a trolley in the corridor) and a lobby
+# guest rooms with beds above a corridor (a 3-cell door each, a trolley in the corridor) and a lobby
 # below it (one opening, a sofa, a table and a desk). Cell counts, obstacle positions, the query
 # and the 0.5 m cell size are this project's choices; results on it are comparable with the
 # paper's Table II in kind, not cell for cell.
 name: paper-20x20
-description: "reconstruction of the paper's 20*20 hotel grid map — two guest rooms with beds above a corridor (one door each, a trolley in the corridor) and a lobby below it (one opening, a sofa, a table and a desk)"
+description: "reconstruction of the paper's 20*20 hotel grid map — two guest rooms with beds above a corridor (a 3-cell door each, a trolley in the corridor) and a lobby below it (one opening, a sofa, a table and a desk)"
 resolution_m: 0.5
 licence: BSD-3-Clause (this project)
 note: "reconstruction of the paper's 20*20 map from its section III description; not the paper's data"
@@ -19,7 +19,7 @@ grid: |
   ..###.......#..###..
   ............#.......
   ............#.......
-  ########..######..##
+  #######...#####...##
   ....................
   ....................
   ..............##....
