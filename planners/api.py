@@ -167,6 +167,7 @@ class Search:
                 occupancy_of(self._grid),
                 cells,
                 corner_cutting=self.params["movement"] == "8-corner-cutting",
+                keep_clearance=self.params["keep_clearance"],
             )
             smoothing_time_s = time.perf_counter() - t1
             smoothed, repairs = smoothing.points, smoothing.repairs

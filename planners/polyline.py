@@ -23,7 +23,8 @@ def resample(points, step: float) -> np.ndarray:
         return pts.copy()
     pieces = [pts[:1]]
     for a, b in itertools.pairwise(pts):
-        count = max(1, math.ceil(float(np.hypot(*(b - a))) / step))
+        # the tolerance keeps a piece of exactly ``step`` (give or take rounding) in one part
+        count = max(1, math.ceil(float(np.hypot(*(b - a))) / step - 1e-9))
         t = np.linspace(0.0, 1.0, count + 1)[1:, None]
         pieces.append(a + t * (b - a))
     return np.concatenate(pieces)

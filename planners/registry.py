@@ -7,7 +7,7 @@ Examples
  'improved-hybrid-astar']
 >>> spec = PLANNERS["bidirectional-jps"]
 >>> spec.resolve({"stop": "first-meeting"})
-{'movement': '8', 'stop': 'first-meeting', 'smooth': False}
+{'movement': '8', 'stop': 'first-meeting', 'smooth': False, 'keep_clearance': True}
 >>> spec.is_optimal(spec.resolve({"stop": "first-meeting"}))
 False
 """
@@ -192,6 +192,14 @@ SMOOTH = ParamSpec(
     "smooth the path's turns with a collision-checked cubic spline (result.smoothed)",
     engine=False,
 )
+KEEP_CLEARANCE = ParamSpec(
+    "keep_clearance",
+    bool,
+    True,
+    "with smooth: also repair the spline where it comes closer to an obstacle than the cell "
+    "path does (false: repair collisions only)",
+    engine=False,
+)
 STOP = ParamSpec(
     "stop",
     str,
@@ -281,39 +289,39 @@ PLANNERS: dict[str, PlannerSpec] = {
         PlannerSpec(
             "dijkstra",
             "Dijkstra's algorithm (A* with h = 0)",
-            (MOVEMENT, SMOOTH),
+            (MOVEMENT, SMOOTH, KEEP_CLEARANCE),
             lambda problem: AStarEngine(problem, use_heuristic=False),
         ),
         PlannerSpec(
             "astar",
             "A*, f = g + h (the paper's traditional A*, eq. 1)",
-            (MOVEMENT, SMOOTH),
+            (MOVEMENT, SMOOTH, KEEP_CLEARANCE),
             AStarEngine,
         ),
         PlannerSpec(
             "bidirectional-astar",
             "bidirectional A* (eq. 2), alternating one expansion per direction",
-            (MOVEMENT, STOP, POTENTIAL, SMOOTH),
+            (MOVEMENT, STOP, POTENTIAL, SMOOTH, KEEP_CLEARANCE),
             BidirectionalAStarEngine,
             not_optimal_when=_FIRST_MEETING,
         ),
         PlannerSpec(
             "jps",
             "Jump Point Search (Harabor & Grastien 2011)",
-            (MOVEMENT, SMOOTH),
+            (MOVEMENT, SMOOTH, KEEP_CLEARANCE),
             JPSEngine,
         ),
         PlannerSpec(
             "bidirectional-jps",
             "bidirectional JPS, OpenList1/OpenList2 alternating one jump point (paper §II.B)",
-            (MOVEMENT, STOP, SMOOTH),
+            (MOVEMENT, STOP, SMOOTH, KEEP_CLEARANCE),
             BidirectionalJPSEngine,
             not_optimal_when=_FIRST_MEETING,
         ),
         PlannerSpec(
             "safe-astar",
             "A* with the paper's security weight square matrix (§II.C, eq. 6)",
-            (MOVEMENT, *SAFETY_PARAMS, SMOOTH),
+            (MOVEMENT, *SAFETY_PARAMS, SMOOTH, KEEP_CLEARANCE),
             AStarEngine,
             optimal=safe_astar_is_optimal,
             costs=safety_costs,
@@ -322,7 +330,14 @@ PLANNERS: dict[str, PlannerSpec] = {
             "improved-hybrid-astar",
             "the paper's improved hybrid A* (§II.D): bidirectional JPS + safety matrix + "
             "spline; a grid planner, not Dolgov's kinematic Hybrid A*",
-            (MOVEMENT, *HYBRID_SWITCHES, STOP_PAPER, *SAFETY_PARAMS, replace(SMOOTH, default=True)),
+            (
+                MOVEMENT,
+                *HYBRID_SWITCHES,
+                STOP_PAPER,
+                *SAFETY_PARAMS,
+                replace(SMOOTH, default=True),
+                KEEP_CLEARANCE,
+            ),
             hybrid_engine,
             optimal=hybrid_is_optimal,
             costs=safety_costs,

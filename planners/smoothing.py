@@ -13,6 +13,10 @@ is free:
 2. a colliding piece between two *adjacent* path cells — nothing left to insert — is replaced by
    the straight move between their centres, which is a legal grid move and therefore free.
 
+With ``keep_clearance``, a piece that comes closer to an obstacle than the cell path ever does
+(away from the start and goal cells) is repaired the same way: a spline cuts corners, and
+cutting the corner of a piece of furniture is exactly what the safety matrix was for.
+
 Each insertion or replacement counts as one repair. The curve is C² wherever step 2 was not
 needed; points are in cell units (cell ``(x, y)`` spans ``[x, x + 1) × [y, y + 1)``).
 """
@@ -25,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.interpolate import CubicSpline
 
+from planners.clearance import clearances, outside_end_cells
 from planners.polyline import resample
 from planners.traversal import colliding_segments
 
@@ -69,6 +74,7 @@ def smooth_cells(
     *,
     corner_cutting: bool = False,
     step: float = DEFAULT_STEP_CELLS,
+    keep_clearance: bool = False,
 ) -> SmoothedPath:
     """Smooth a valid cell path into a collision-free curve through its turning points.
 
@@ -82,6 +88,9 @@ def smooth_cells(
         The movement model's corner rule (``True`` only for ``"8-corner-cutting"``).
     step : float
         Largest distance between consecutive output points, in cells.
+    keep_clearance : bool
+        Also repair the pieces that come closer to an obstacle than the cell path ever does
+        (away from the start and goal cells), so that smoothing never makes the path less safe.
 
     Examples
     --------
@@ -97,6 +106,7 @@ def smooth_cells(
         raise ValueError("cannot smooth an empty path")
     centres = cells + 0.5
     occ = np.ascontiguousarray(occupancy, dtype=np.bool_)
+    floor = _path_clearance(occ, centres) if keep_clearance else 0.0
     knots = list(turning_indices(cells))
     straight: set[int] = set()  # knot-interval start indices (into cells) drawn as straight moves
     repairs = 0
@@ -105,7 +115,11 @@ def smooth_cells(
         bad = [
             i
             for i, piece in enumerate(pieces)
-            if knots[i] not in straight and colliding_segments(occ, piece, corner_cutting).any()
+            if knots[i] not in straight
+            and (
+                colliding_segments(occ, piece, corner_cutting).any()
+                or _closer_than(occ, piece, floor, cells[0], cells[-1])
+            )
         ]
         if not bad:
             break
@@ -123,6 +137,22 @@ def smooth_cells(
         knots=np.asarray(knots, dtype=np.int64),
         straight_pieces=len(straight),
     )
+
+
+def _path_clearance(occupancy: np.ndarray, centres: np.ndarray) -> float:
+    """The least clearance of the cell path (straight moves between centres), away from its ends."""
+    samples = resample(centres, DEFAULT_STEP_CELLS)
+    away = outside_end_cells(samples, centres[0] - 0.5, centres[-1] - 0.5)
+    return float(clearances(occupancy, samples[away]).min()) if away.any() else 0.0
+
+
+def _closer_than(occupancy, piece, floor, start_cell, goal_cell) -> bool:
+    """Whether a sampled piece comes nearer an obstacle than ``floor`` away from the path's ends."""
+    if floor <= 0.0:
+        return False
+    away = outside_end_cells(piece, start_cell, goal_cell)
+    # A hair of tolerance: the straight moves themselves must pass their own floor.
+    return bool(away.any() and clearances(occupancy, piece[away]).min() < floor - 1e-9)
 
 
 def _sample_pieces(

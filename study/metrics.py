@@ -24,13 +24,12 @@ OMPL planner's states. Definitions:
 
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
-from numba import njit
 
 from maps.grid import GridMap
+from planners.clearance import clearances, outside_end_cells
 from planners.polyline import resample
 from planners.security import PAPER_SAFETY_FACTOR, obstacle_influence
 
@@ -59,43 +58,6 @@ class PathMetrics:
     def as_dict(self) -> dict[str, float | int]:
         """The metrics as a plain dictionary (for result rows)."""
         return asdict(self)
-
-
-@njit(cache=True)
-def _square_distance(px, py, cx, cy):
-    dx = max(cx - px, 0.0, px - (cx + 1.0))
-    dy = max(cy - py, 0.0, py - (cy + 1.0))
-    return math.sqrt(dx * dx + dy * dy)
-
-
-@njit(cache=True)
-def clearances(occupancy, points):
-    """Exact distance from each point to the nearest blocked (or off-map) cell square.
-
-    Searches square rings of cells around each point's cell outward; a cell in ring ``r`` is at
-    least ``r - 1`` away, so the search stops once the best distance found is no more than that.
-    """
-    h, w = occupancy.shape
-    out = np.empty(points.shape[0], dtype=np.float64)
-    for i in range(points.shape[0]):
-        px, py = points[i, 0], points[i, 1]
-        qx, qy = math.floor(px), math.floor(py)
-        best = math.inf
-        r = 0
-        while r - 1 < best:
-            for cy in range(qy - r, qy + r + 1):
-                ring_row = cy == qy - r or cy == qy + r
-                cx = qx - r
-                while cx <= qx + r:
-                    if cx < 0 or cy < 0 or cx >= w or cy >= h or occupancy[cy, cx]:
-                        d = _square_distance(px, py, float(cx), float(cy))
-                        if d < best:
-                            best = d
-                    # inside the ring's interior rows only its two end cells belong to the ring
-                    cx = cx + 1 if ring_row or cx == qx + r else qx + r
-            r += 1
-        out[i] = best
-    return out
 
 
 def _turns(points: np.ndarray) -> np.ndarray:
@@ -163,8 +125,8 @@ def path_metrics(
         raise ValueError("a path needs at least one point")
     occ = np.ascontiguousarray(grid.occupancy)
     samples = resample(pts, SAMPLE_STEP_CELLS)
-    cells = np.floor(samples).astype(np.int64)
-    away = np.any(cells != cells[0], axis=1) & np.any(cells != cells[-1], axis=1)
+    ends = np.floor(samples[[0, -1]]).astype(np.int64)
+    away = outside_end_cells(samples, ends[0], ends[1])
     clear = clearances(occ, samples[away] if away.any() else samples)
     length = float(np.hypot(*np.diff(pts, axis=0).T).sum()) if len(pts) > 1 else 0.0
     turns = _turns(pts)

@@ -182,6 +182,7 @@ def test_result_fields():
         "stop": "optimal",
         "potential": "front-to-end",
         "smooth": False,
+        "keep_clearance": True,
     }
     assert result.smoothed is None and result.smoothing_repairs == 0
     assert result.path[0] == (0, 5) and result.path[-1] == (14, 5)

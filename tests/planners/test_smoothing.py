@@ -14,6 +14,7 @@ import maps
 from planners import solve
 from planners.smoothing import smooth_cells, turning_indices
 from planners.traversal import colliding_segments
+from study.metrics import path_metrics
 
 
 def check_smoothed(occ, cells, smoothed, corner_cutting, step=0.1):
@@ -104,6 +105,26 @@ def test_smoothing_random_paths_never_collides(seed, size, density, movement):
         return
     cc = movement == "8-corner-cutting"
     check_smoothed(occ, result.path, smooth_cells(occ, result.path, corner_cutting=cc), cc)
+
+
+# As above: 120 small random maps, each planned, smoothed and measured in milliseconds.
+@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 2**32 - 1), density=st.floats(0.05, 0.4))
+def test_keep_clearance_never_brings_the_curve_closer_than_the_cells(seed, density):
+    rng = np.random.default_rng(seed)
+    occ = rng.random(tuple(rng.integers(3, 30, size=2))) < density
+    free = np.argwhere(~occ)
+    if len(free) < 2:
+        return
+    (sy, sx), (gy, gx) = free[rng.choice(len(free), 2, replace=False)]
+    result = solve("astar", occ, (int(sx), int(sy)), (int(gx), int(gy)))
+    if not result.solved or len(result.path) < 3:
+        return
+    grid = maps.GridMap(occ)
+    cells = path_metrics(grid, np.asarray(result.path) + 0.5)
+    s = smooth_cells(occ, result.path, keep_clearance=True)
+    check_smoothed(occ, result.path, s, False)
+    assert path_metrics(grid, s.points).min_clearance_cells >= cells.min_clearance_cells - 1e-9
 
 
 @pytest.mark.parametrize("name", ["paper-10x10", "paper-20x20", "paper-50x50", "arena", "den312d"])

@@ -8,9 +8,10 @@ import numpy as np
 import pytest
 
 from maps import GridMap
+from planners.clearance import clearances
 from planners.polyline import resample
 from planners.security import obstacle_influence
-from study.metrics import clearances, path_metrics
+from study.metrics import path_metrics
 
 
 def brute_clearance(occ, p):
