@@ -19,6 +19,7 @@ $(STAMP): pyproject.toml
 
 reproduce: $(STAMP)
 	$(VENV)/bin/study maps list
+	$(PY) -m benchmarks.paper_maps
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .

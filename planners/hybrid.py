@@ -24,8 +24,11 @@ How the safety condition enters the search (``penalty``):
 JPS with a penalty is *not* what the paper suggests it is. Jump Point Search prunes every
 symmetric path on the assumption that all cells cost the same; the penalty breaks that, so with
 ``jps=True`` the penalty only re-orders the jump points (``penalty="paper"``) and the method
-guarantees neither the shortest nor the safest path — only a valid one. ``penalty="cost"``
-with ``jps=True`` is refused for that reason. The paper's "same jump point in both open lists"
+guarantees neither the shortest nor the safest path — only a valid one. It need not even keep
+away from obstacles: a jump runs straight past furniture whatever its cells' penalty, and on a
+corridor lined with furniture the default hybrid's path stays as close to it as plain A*'s
+(``tests/planners/test_safety_planners.py`` builds that map). ``penalty="cost"`` with
+``jps=True`` is refused for the same reason. The paper's "same jump point in both open lists"
 stopping rule (``stop="first-meeting"``, the default here as in the paper) is not optimal even
 without a penalty; ``stop="optimal"`` uses the bidirectional searches' correct rule.
 
@@ -35,7 +38,9 @@ only if that leaves no path does the search fall back to the penalty alone.
 
 Every component can be switched off (``bidirectional``, ``jps``, ``safety``, ``smooth``), so
 each ablation between plain A* and the full method is one configuration of
-``improved-hybrid-astar``.
+``improved-hybrid-astar``. The smoothing is the paper's spline made safe: collision-checked
+exactly and, with ``keep_clearance`` (the default), never closer to an obstacle than the cell
+path it smooths; ``keep_clearance=False`` repairs collisions only.
 """
 
 from __future__ import annotations
