@@ -90,22 +90,6 @@ def segment_is_free(occupancy, x0, y0, x1, y1, corner_cutting):
     return True
 
 
-@njit(cache=True)
-def polyline_is_free(occupancy, points, corner_cutting):
-    """Index of the first colliding segment of ``points`` (shape ``(N, 2)``, cell units), or -1."""
-    for i in range(points.shape[0] - 1):
-        if not segment_is_free(
-            occupancy,
-            points[i, 0],
-            points[i, 1],
-            points[i + 1, 0],
-            points[i + 1, 1],
-            corner_cutting,
-        ):
-            return i
-    return -1
-
-
 def colliding_segments(
     occupancy: np.ndarray, points: np.ndarray, corner_cutting: bool
 ) -> np.ndarray:

@@ -8,6 +8,7 @@ from pathlib import Path
 import yaml
 
 import maps
+from study.commands._args import key_values
 from study.errors import UsageError
 from study.mapimage import map_image
 
@@ -55,14 +56,11 @@ def add_map_options(parser: argparse.ArgumentParser) -> None:
 def parse_map_options(pairs: list[str]) -> dict[str, object]:
     """``["a=1", "b=x"]`` → ``{"a": 1, "b": "x"}``; raises ``UsageError`` on a malformed pair."""
     options: dict[str, object] = {}
-    for pair in pairs:
-        key, sep, value = pair.partition("=")
-        if not sep or not key.strip():
-            raise UsageError(f"option {pair!r} must be KEY=VALUE")
+    for key, value in key_values(pairs, "option").items():
         try:
-            options[key.strip()] = yaml.safe_load(value) if value.strip() else ""
+            options[key] = yaml.safe_load(value) if value else ""
         except yaml.YAMLError:
-            raise UsageError(f"option {pair!r}: VALUE is not a YAML scalar") from None
+            raise UsageError(f"option {key}={value!r}: VALUE is not a YAML scalar") from None
     return options
 
 

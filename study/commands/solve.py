@@ -14,6 +14,7 @@ from PIL import Image, ImageDraw
 import maps
 import planners
 from planners import PlannerConfigError, QueryError, SearchResult
+from study.commands._args import key_values
 from study.commands.maps import add_map_options, parse_map_options
 from study.errors import UsageError
 from study.mapimage import map_image
@@ -85,13 +86,7 @@ def parse_cell(text: str, what: str) -> tuple[int, int]:
 
 def parse_params(pairs: list[str]) -> dict[str, str]:
     """``["stop=first-meeting"]`` → ``{"stop": "first-meeting"}`` (the planner converts)."""
-    params: dict[str, str] = {}
-    for pair in pairs:
-        key, sep, value = pair.partition("=")
-        if not sep or not key.strip():
-            raise UsageError(f"--param {pair!r} must be KEY=VALUE")
-        params[key.strip()] = value.strip()
-    return params
+    return key_values(pairs, "--param")
 
 
 def draw(grid: maps.GridMap, result: SearchResult) -> Image.Image:
