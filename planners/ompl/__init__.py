@@ -1,0 +1,72 @@
+"""The OMPL layer: every grid planner as an ``ob.Planner``, beside OMPL's own planners.
+
+>>> import numpy as np
+>>> from planners.ompl import make_setup, make_ompl_planner
+>>> grid = np.zeros((10, 10), dtype=bool)
+>>> ss = make_setup(grid, (0, 0), (9, 9))
+>>> ss.setPlanner(make_ompl_planner("jps", ss.getSpaceInformation(), grid))
+>>> bool(ss.solve(1.0))
+True
+>>> round(ss.getSolutionPath().length(), 3)
+12.728
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from ompl import base as ob
+from ompl import util as ou
+
+from maps.grid import GridMap
+from planners import registry
+from planners.errors import PlannerConfigError
+from planners.ompl.adapter import GridPlanner
+from planners.ompl.baselines import BASELINES
+from planners.ompl.setup import GridMotionValidator, GridValidityChecker, make_setup
+
+# The wheel logs at debug level to stdout by default; a library keeps quiet unless asked
+# (``ou.setLogLevel(ou.LOG_INFO)`` brings OMPL's messages back).
+ou.setLogLevel(ou.LOG_WARN)
+
+
+def planner_names() -> list[str]:
+    """Every name :func:`make_ompl_planner` accepts: the grid planners, then OMPL's."""
+    return [*registry.PLANNERS, *BASELINES]
+
+
+def make_ompl_planner(
+    name: str, si: ob.SpaceInformation, grid: GridMap | np.ndarray, **params: Any
+) -> ob.Planner:
+    """An OMPL planner for any registry name: a grid planner or an OMPL baseline.
+
+    Parameters
+    ----------
+    name : str
+        A grid planner (``planners.PLANNERS``) or a baseline (``ompl-rrtstar``, ``ompl-prm``, …).
+    si : ob.SpaceInformation
+        From :func:`make_setup`.
+    grid : GridMap or ndarray of bool
+        The map (the grid planners search it; the baselines use ``si``'s checkers).
+    **params
+        The planner's parameters.
+    """
+    if name in registry.PLANNERS:
+        return GridPlanner(si, grid, name, **params)
+    if name in BASELINES:
+        return BASELINES[name].make(si, params)
+    raise PlannerConfigError(
+        f"unknown planner {name!r}; valid planners: {', '.join(planner_names())}"
+    )
+
+
+__all__ = [
+    "BASELINES",
+    "GridMotionValidator",
+    "GridPlanner",
+    "GridValidityChecker",
+    "make_ompl_planner",
+    "make_setup",
+    "planner_names",
+]

@@ -1,0 +1,139 @@
+"""Every registered grid planner as an OMPL planner (``ob.Planner``).
+
+One class serves the whole registry: it maps OMPL's start and goal states to cells, runs the
+compiled search in slices of ``slice_expansions`` expansions and polls OMPL's termination
+condition between slices (OMPL does not pre-empt a Python planner), and returns the cell path
+— or, with ``smooth``, the smoothed curve — as an ``og.PathGeometric``.
+
+What the OMPL 2.0.1 binding requires, and why the code looks as it does (see OMPL-NOTES):
+
+* no ``getPlannerData`` method: C++ calling a Python override aborts the process;
+* an exception must not leave ``solve``: inside a Benchmark it would abort every planner's
+  runs, so it becomes a ``CRASH`` status and the message is kept in :attr:`GridPlanner.error`;
+* ``solve`` returns an ``ob.PlannerStatus``, never a bool;
+* start and goal come from ``getPlannerInputStates()``.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from typing import Any
+
+import numpy as np
+from ompl import base as ob
+from ompl import geometric as og
+
+from maps.grid import GridMap
+from planners import registry
+from planners.api import Search
+from planners.result import SearchResult
+
+logger = logging.getLogger(__name__)
+
+# About a millisecond of search between two looks at the time limit on a 512 x 512 map.
+DEFAULT_SLICE_EXPANSIONS = 4096
+
+
+class GridPlanner(ob.Planner):
+    """A registered grid planner inside OMPL.
+
+    Parameters
+    ----------
+    si : ob.SpaceInformation
+        From :func:`planners.ompl.make_setup` (states in cell units).
+    grid : GridMap or ndarray of bool
+        The map the states refer to.
+    planner : str
+        A registry name (``planners.PLANNERS``).
+    name : str, optional
+        The name OMPL records (default: ``planner``); give each configuration its own.
+    slice_expansions : int
+        Expansions between two polls of the termination condition.
+    **params
+        The planner's parameters, checked now.
+
+    Attributes
+    ----------
+    last_result : SearchResult or None
+        The last run's result (also after a time-out: its status says "budget-exhausted").
+    error : str or None
+        The message of the exception that made the last run a ``CRASH``.
+    """
+
+    def __init__(
+        self,
+        si: ob.SpaceInformation,
+        grid: GridMap | np.ndarray,
+        planner: str,
+        *,
+        name: str | None = None,
+        slice_expansions: int = DEFAULT_SLICE_EXPANSIONS,
+        **params: Any,
+    ) -> None:
+        spec = registry.get(planner)
+        self.params = spec.resolve(params)
+        super().__init__(si, name or planner)
+        self.planner = spec.name
+        self._grid = grid
+        self._slice = int(slice_expansions)
+        self.last_result: SearchResult | None = None
+        self.error: str | None = None
+
+    def setup(self) -> None:
+        super().setup()
+
+    def clear(self) -> None:
+        # The Benchmark calls this before every run; it must stay idempotent.
+        super().clear()
+        self.last_result = None
+        self.error = None
+
+    def solve(self, ptc) -> ob.PlannerStatus:
+        try:
+            return self._solve(ptc)
+        except Exception as exc:  # any failure must become OMPL's CRASH status, never escape
+            self.error = f"{type(exc).__name__}: {exc}"
+            logger.error("%s crashed: %s", self.getName(), self.error)
+            return ob.PlannerStatus(ob.PlannerStatus.CRASH)
+
+    def _solve(self, ptc) -> ob.PlannerStatus:
+        inputs = self.getPlannerInputStates()
+        start_state, goal_state = inputs.nextStart(), inputs.nextGoal()
+        if start_state is None:
+            return ob.PlannerStatus(ob.PlannerStatus.INVALID_START)
+        if goal_state is None:
+            return ob.PlannerStatus(ob.PlannerStatus.INVALID_GOAL)
+        start = (math.floor(start_state[0]), math.floor(start_state[1]))
+        goal = (math.floor(goal_state[0]), math.floor(goal_state[1]))
+        search = Search(self.planner, self._grid, start, goal, **self.params)
+        while not search.step(self._slice):
+            if ptc():
+                self.last_result = search.result()
+                return ob.PlannerStatus(ob.PlannerStatus.TIMEOUT)
+        result = self.last_result = search.result()
+        if not result.solved:
+            return ob.PlannerStatus(ob.PlannerStatus.INFEASIBLE)
+        points = result.smoothed if result.smoothed is not None else np.add(result.path, 0.5)
+        path = self._path(start_state, points, goal_state)
+        self.getProblemDefinition().addSolutionPath(path, False, 0.0, self.getName())
+        return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION)
+
+    def _path(self, start_state, points: np.ndarray, goal_state) -> og.PathGeometric:
+        """The OMPL path through ``points``, from the exact start state to the exact goal state.
+
+        The planner's points begin and end at the start and goal cells' centres; a start or goal
+        state elsewhere in its cell is joined to the centre by a move inside that (free) cell.
+        """
+        si = self.getSpaceInformation()
+        path = og.PathGeometric(si)
+        state = si.allocState()  # path.append copies it; never freed by hand (OMPL-NOTES B)
+        first, last = points[0], points[-1]
+        if (start_state[0], start_state[1]) != (first[0], first[1]):
+            path.append(start_state)
+        for x, y in points.tolist():
+            state[0], state[1] = x, y
+            path.append(state)
+        if (goal_state[0], goal_state[1]) != (last[0], last[1]):
+            path.append(goal_state)
+        return path

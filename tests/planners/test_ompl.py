@@ -1,0 +1,124 @@
+"""The OMPL layer: grid planners as ob.Planner, OMPL's baselines, exact validity, time limits."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import textwrap
+import time
+
+import numpy as np
+import pytest
+from ompl import base as ob
+
+import maps
+from planners import PLANNERS, PlannerConfigError, solve
+from planners.ompl import BASELINES, GridPlanner, make_ompl_planner, make_setup, planner_names
+from planners.traversal import colliding_segments
+
+PAPER_MAPS = ["paper-10x10", "paper-20x20", "paper-50x50"]
+
+
+def states(path) -> np.ndarray:
+    return np.array([[s[0], s[1]] for s in path.getStates()])
+
+
+def exactly_free(occupancy, points) -> bool:
+    return not colliding_segments(occupancy, points, False).any()
+
+
+@pytest.mark.parametrize("map_name", PAPER_MAPS)
+@pytest.mark.parametrize("planner", list(PLANNERS))
+def test_grid_planners_in_simple_setup(map_name, planner):
+    grid = maps.load(map_name)
+    (q,) = maps.entry(map_name).queries()
+    ss = make_setup(grid, q.start, q.goal)
+    pl = make_ompl_planner(planner, ss.getSpaceInformation(), grid)
+    ss.setPlanner(pl)
+    status = ss.solve(5.0)
+    assert status == ob.PlannerStatus.EXACT_SOLUTION
+    path = ss.getSolutionPath()
+    points = states(path)
+    assert points[0].tolist() == [q.start[0] + 0.5, q.start[1] + 0.5]
+    assert points[-1].tolist() == [q.goal[0] + 0.5, q.goal[1] + 0.5]
+    assert exactly_free(grid.occupancy, points) and path.check()
+    core = solve(planner, grid, q.start, q.goal)
+    assert pl.last_result == core  # same search, field for field (times aside)
+    if core.smoothed is None:
+        assert path.length() == pytest.approx(core.length_cells)
+
+
+@pytest.mark.parametrize("baseline", list(BASELINES))
+def test_baselines_return_only_exactly_free_paths(baseline):
+    grid = maps.load("paper-20x20")
+    (q,) = maps.entry("paper-20x20").queries()
+    ss = make_setup(grid, q.start, q.goal)
+    ss.setPlanner(make_ompl_planner(baseline, ss.getSpaceInformation(), grid))
+    status = ss.solve(0.5)
+    if status == ob.PlannerStatus.EXACT_SOLUTION:
+        assert exactly_free(grid.occupancy, states(ss.getSolutionPath()))
+        ss.simplifySolution()
+        assert exactly_free(grid.occupancy, states(ss.getSolutionPath()))
+
+
+def test_time_limit_returns_timeout_promptly():
+    occ = np.zeros((1500, 1500), dtype=bool)
+    occ[100:, 750] = True  # a long wall: A* must flood most of the map
+    ss = make_setup(occ, (10, 1400), (1490, 1400))
+    pl = GridPlanner(ss.getSpaceInformation(), occ, "dijkstra")
+    ss.setPlanner(pl)
+    solve("dijkstra", np.zeros((3, 3), bool), (0, 0), (2, 2))  # compile outside the clock
+    t0 = time.perf_counter()
+    status = ss.solve(0.02)
+    elapsed = time.perf_counter() - t0
+    assert status == ob.PlannerStatus.TIMEOUT
+    assert pl.last_result.status == "budget-exhausted"
+    # OMPL polls the limit from a helper thread every 0.1 s at the latest
+    assert elapsed < 0.5
+
+
+def test_an_exception_in_solve_is_a_crash_status():
+    grid = np.zeros((4, 4), dtype=bool)
+    ss = make_setup(grid, (0, 0), (3, 3))
+    tiny = np.zeros((1, 1), dtype=bool)  # the goal state lies off this map: QueryError inside
+    pl = GridPlanner(ss.getSpaceInformation(), tiny, "astar")
+    ss.setPlanner(pl)
+    assert ss.solve(1.0) == ob.PlannerStatus.CRASH
+    assert pl.error.startswith("QueryError: goal (3, 3) is outside")
+
+
+def test_unknown_names_and_parameters():
+    ss = make_setup(np.zeros((2, 2), bool), (0, 0), (1, 1))
+    si = ss.getSpaceInformation()
+    with pytest.raises(PlannerConfigError, match="valid planners: dijkstra, astar"):
+        make_ompl_planner("rrt", si, None)
+    with pytest.raises(PlannerConfigError, match="valid parameters: range"):
+        make_ompl_planner("ompl-rrtstar", si, None, rnage=3)
+    with pytest.raises(PlannerConfigError, match="no parameter 'rnage'"):
+        make_ompl_planner("astar", si, np.zeros((2, 2), bool), rnage=3)
+    assert planner_names()[: len(PLANNERS)] == list(PLANNERS)
+
+
+def test_a_run_leaves_nothing_on_stderr():
+    script = textwrap.dedent(
+        """
+        import maps
+        from planners.ompl import make_ompl_planner, make_setup
+
+        def main():
+            grid = maps.load("paper-50x50")
+            for name in ("improved-hybrid-astar", "ompl-rrtconnect", "ompl-prm"):
+                ss = make_setup(grid, (2, 47), (45, 3))
+                ss.setPlanner(make_ompl_planner(name, ss.getSpaceInformation(), grid))
+                print(name, ss.solve(0.2))
+
+        if __name__ == "__main__":
+            main()
+        """
+    )
+    proc = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, check=False, timeout=120
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr == ""
+    assert "improved-hybrid-astar Exact solution" in proc.stdout
