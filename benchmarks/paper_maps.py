@@ -39,6 +39,7 @@ CONFIGS: dict[str, tuple[str, dict]] = {
     "improved-hybrid-astar (paper)": ("improved-hybrid-astar", {}),
     "hybrid, correct stop": ("improved-hybrid-astar", {"stop": "optimal"}),
     "hybrid, reject rule": ("improved-hybrid-astar", {"safety_rule": "reject"}),
+    "hybrid, spline without clearance repair": ("improved-hybrid-astar", {"keep_clearance": False}),
 }
 
 
