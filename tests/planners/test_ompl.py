@@ -53,12 +53,13 @@ def test_baselines_return_only_exactly_free_paths(baseline):
     grid = maps.load("paper-20x20")
     (q,) = maps.entry("paper-20x20").queries()
     ss = make_setup(grid, q.start, q.goal)
-    ss.setPlanner(make_ompl_planner(baseline, ss.getSpaceInformation(), grid))
-    status = ss.solve(0.5)
-    if status == ob.PlannerStatus.EXACT_SOLUTION:
-        assert exactly_free(grid.occupancy, states(ss.getSolutionPath()))
-        ss.simplifySolution()
-        assert exactly_free(grid.occupancy, states(ss.getSolutionPath()))
+    # a 3-cell range lets plain RRT through the 3-cell doors within the time limit
+    params = {"range": 3.0} if "range" in [p.name for p in BASELINES[baseline].params] else {}
+    ss.setPlanner(make_ompl_planner(baseline, ss.getSpaceInformation(), grid, **params))
+    assert ss.solve(1.0) == ob.PlannerStatus.EXACT_SOLUTION
+    assert exactly_free(grid.occupancy, states(ss.getSolutionPath()))
+    ss.simplifySolution()
+    assert exactly_free(grid.occupancy, states(ss.getSolutionPath()))
 
 
 def test_time_limit_returns_timeout_promptly():
