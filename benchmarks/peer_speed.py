@@ -212,6 +212,17 @@ def report(rows: Sequence[Row], peers: Sequence[str], compile_s: float) -> str:
     return "\n".join(lines)
 
 
+def positive_int(text: str) -> int:
+    """An argparse type: a whole number of at least 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{value} must be at least 1")
+    return value
+
+
 def build_parser(parser: argparse.ArgumentParser | None = None) -> argparse.ArgumentParser:
     """The benchmark's options (shared with ``study bench``)."""
     parser = parser or argparse.ArgumentParser(prog="python -m benchmarks.peer_speed")
@@ -221,17 +232,35 @@ def build_parser(parser: argparse.ArgumentParser | None = None) -> argparse.Argu
     parser.add_argument(
         "--peers", nargs="*", default=list(PEERS), choices=list(PEERS), help="peer libraries"
     )
-    parser.add_argument("--queries", type=int, default=40, help="scenarios per map")
+    parser.add_argument("--queries", type=positive_int, default=40, help="scenarios per map")
     parser.add_argument(
-        "--slow-queries", type=int, default=5, help="of those, how many pathfinding answers"
+        "--slow-queries",
+        type=positive_int,
+        default=5,
+        help="of those, how many pathfinding answers",
     )
-    parser.add_argument("--repeat", type=int, default=5, help="timed calls per query (best)")
+    parser.add_argument(
+        "--repeat", type=positive_int, default=5, help="timed calls per query (best)"
+    )
     parser.add_argument("--out", help="also write the report (markdown) to this file")
     return parser
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the benchmark with parsed options; prints the report."""
+    """Run the benchmark with parsed options; prints the report.
+
+    Raises
+    ------
+    ValueError
+        If a map is not in the catalogue or has no Moving AI scenario file.
+    """
+    for name in args.maps:
+        if name not in maps.catalog_names() or maps.entry(name).scenario_path is None:
+            with_scenarios = [e.name for e in maps.catalog() if e.family == "movingai"]
+            raise ValueError(
+                f"--maps {name!r}: the benchmark needs a Moving AI map with scenarios; "
+                f"choose from {', '.join(with_scenarios)}"
+            )
     compile_s = planners.warm_up(OURS)
     rows: list[Row] = []
     for name in args.maps:

@@ -6,9 +6,11 @@ without it numba emits no atomic reference-count updates for each array passed t
 which made every heap operation three to four times slower.
 
 Numba checks a cached function only against its own source file, yet a kernel has its helpers
-from other modules compiled into it: after an edit of ``_heap.py`` the cached A* kernel would
-still run the old heap. So the cached code of all kernel modules is dropped whenever any of
-their sources changes (a digest of them is kept beside the cache).
+and the constants it reads (``movement.py``'s model codes, say) from other modules compiled into
+it: after an edit of ``_heap.py`` the cached A* kernel would still run the old heap. So the
+package's whole compiled cache is dropped whenever any of its modules changes (a digest of them
+is kept beside the cache). With ``NUMBA_CACHE_DIR`` set, numba caches elsewhere and this safety
+net does not reach it.
 """
 
 from __future__ import annotations
@@ -21,24 +23,14 @@ import numba as nb
 
 logger = logging.getLogger(__name__)
 
-# Every module with compiled code, in this package.
-KERNEL_MODULES = (
-    "_heap",
-    "_moves",
-    "_paths",
-    "_state",
-    "astar",
-    "bidirectional",
-    "jps",
-    "bidirectional_jps",
-)
-
 
 def _drop_stale_caches() -> None:
     here = Path(__file__).parent
     digest = hashlib.sha256()
-    for name in KERNEL_MODULES:
-        digest.update((here / f"{name}.py").read_bytes())
+    # Every module of the package: any of them may define what a kernel compiles in.
+    for source in sorted(here.glob("*.py")):
+        digest.update(source.name.encode())
+        digest.update(source.read_bytes())
     cache = here / "__pycache__"
     stamp = cache / "kernels.sha256"
     try:
@@ -47,10 +39,9 @@ def _drop_stale_caches() -> None:
     except OSError:
         pass
     try:
-        for name in KERNEL_MODULES:
-            for pattern in (f"{name}.*.nbi", f"{name}.*.nbc"):
-                for path in cache.glob(pattern):
-                    path.unlink(missing_ok=True)
+        for pattern in ("*.nbi", "*.nbc"):
+            for path in cache.glob(pattern):
+                path.unlink(missing_ok=True)
         cache.mkdir(exist_ok=True)
         stamp.write_text(digest.hexdigest())
         logger.info("kernel sources changed: dropped their compiled cache")

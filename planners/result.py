@@ -45,8 +45,9 @@ class SearchResult:
     generated : int
         Nodes put on an open list or given a lower key there.
     time_s : float
-        Wall time of the search alone: allocation, expansions and path reconstruction, without
-        argument checks or compilation. Not compared: two runs of one query are equal results.
+        Wall time of the search alone: expansions and path reconstruction, without argument
+        checks, compilation or the allocation of the map-sized arrays (done once per map size
+        and pooled). Not compared: two runs of one query are equal results.
     expanded : numpy.ndarray of int, shape (n, 2), or None
         The cells ``(x, y)`` taken off an open list, in row-major order, when requested.
     smoothed : numpy.ndarray of float, shape (N, 2), or None

@@ -12,5 +12,7 @@ def key_values(pairs: list[str], flag: str) -> dict[str, str]:
         key, sep, value = pair.partition("=")
         if not sep or not key.strip():
             raise UsageError(f"{flag} {pair!r} must be KEY=VALUE")
+        if key.strip() in out:
+            raise UsageError(f"{flag} {key.strip()!r} is given twice")
         out[key.strip()] = value.strip()
     return out

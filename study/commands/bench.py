@@ -50,6 +50,8 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"the benchmark needs a source checkout: no benchmarks/ in {_ROOT}")
     try:
         return benchmark.run(args)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
     except ImportError as exc:
         raise UsageError(
             f"a peer library is missing ({exc.name}); install the 'bench' extra"

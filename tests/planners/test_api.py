@@ -189,7 +189,8 @@ def test_result_fields():
     assert result.cost == result.length_cells  # no per-cell costs
     assert result.generated >= result.expansions - 1 > 0
     assert result.time_s > 0
-    assert result.expanded.shape == (result.expansions, 2)
+    # both directions may close the same cell, so there are at most as many cells as expansions
+    assert len(np.unique(result.expanded, axis=0)) == len(result.expanded) <= result.expansions
     assert not result.expanded.flags.writeable
     rows = result.expanded[:, 1] * 100 + result.expanded[:, 0]
     assert np.all(np.diff(rows) > 0)  # row-major, each cell once

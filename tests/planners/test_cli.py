@@ -10,13 +10,6 @@ from PIL import Image
 from study import cli
 
 
-@pytest.fixture(autouse=True)
-def commands(monkeypatch):
-    # The commands under test, whether or not the CLI lists them yet.
-    wanted = tuple(dict.fromkeys((*cli.COMMAND_MODULES, "solve", "bench")))
-    monkeypatch.setattr(cli, "COMMAND_MODULES", wanted)
-
-
 def run(capsys, *argv):
     status = cli.main(list(argv))
     out, err = capsys.readouterr()
@@ -129,6 +122,8 @@ def test_png(capsys, tmp_path):
 
 
 def test_bench_smoke(capsys, tmp_path):
+    for peer in ("pyastar2d", "tcod", "pathfinding"):
+        pytest.importorskip(peer)  # the optional 'bench' extra
     report = tmp_path / "bench.md"
     status, out, _ = run(
         capsys,
