@@ -9,8 +9,9 @@ cells (empty when there is none) and the number of expansions where the library 
   searches an easier graph and its paths are generally neither legal nor optimal under ours.
 * ``tcod`` (libtcod, C): ``CustomGraph`` with one edge rule per direction; a diagonal's
   ``condition`` mask requires both side cells free, which is our strict graph. libtcod costs
-  are integers, so straight moves cost 100000 and diagonals 141421 (the largest scale whose
-  path costs fit libtcod's int32 distances on a 512 × 512 map).
+  are integers, so straight moves cost 100000 and diagonals 141421: libtcod's int32 distances
+  then hold paths of up to 21,474 cells, far beyond the longest shipped scenario (4,787), and
+  lengths stay exact to the sixth significant digit.
 * ``pathfinding`` (pure Python): ``AStarFinder`` with ``DiagonalMovement.only_when_no_obstacle``
   (our strict graph, √2 diagonals, octile heuristic).
 """
