@@ -45,6 +45,7 @@ path it smooths; ``keep_clearance=False`` repairs collisions only.
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -99,12 +100,33 @@ def safety_costs(grid: GridMap | np.ndarray, params: Mapping[str, Any]) -> Safet
         if metres > 0
         else safety_distance_cells(grid, cells=params["safety_distance"])
     )
-    m = obstacle_influence(grid, 2 * s + 1, outside_blocked=params["outside"] == "blocked")
-    penalty = m * float(params["d"])
-    rejected = m > 0 if params["safety_rule"] == "reject" else None
+    penalty, inside = _penalty(grid, 2 * s + 1, params["outside"] == "blocked", float(params["d"]))
+    rejected = inside if params["safety_rule"] == "reject" else None
     if params["penalty"] == "cost":
         return SafetyCosts(enter_cost=penalty, rejected=rejected)
     return SafetyCosts(priority_bias=penalty, rejected=rejected)
+
+
+# The penalty m·d and the mask m > 0 of each (map, k, edge policy, d): made once per map, read-only,
+# so that a query pays neither the multiplication nor (see planners.problem) the padding again.
+_PENALTIES: weakref.WeakKeyDictionary[GridMap, dict[tuple, tuple[np.ndarray, np.ndarray]]] = (
+    weakref.WeakKeyDictionary()
+)
+
+
+def _penalty(
+    grid: GridMap | np.ndarray, k: int, outside_blocked: bool, d: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """``(m · d, m > 0)`` for every cell, cached per :class:`GridMap`."""
+    per_map = _PENALTIES.setdefault(grid, {}) if isinstance(grid, GridMap) else {}
+    key = (k, outside_blocked, d)
+    if key not in per_map:
+        m = obstacle_influence(grid, k, outside_blocked=outside_blocked)
+        penalty, inside = m * d, m > 0
+        penalty.setflags(write=False)
+        inside.setflags(write=False)
+        per_map[key] = (penalty, inside)
+    return per_map[key]
 
 
 def hybrid_engine(problem: GridProblem, *, bidirectional: bool, jps: bool, stop: str) -> Any:

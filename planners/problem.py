@@ -113,10 +113,27 @@ def _check_cell(what: str, cell: object, occ: np.ndarray, name: str) -> Cell:
     return (x, y)
 
 
+# Padded forms of read-only per-cell arrays (such as a map's cached safety penalty), by the
+# identity of the array they were made from, kept as long as that array lives.
+_PADDED_PER_CELL: dict[int, tuple[weakref.ref, np.ndarray]] = {}
+
+
 def _per_cell(values: np.ndarray | None, what: str, shape: tuple[int, int]) -> np.ndarray:
-    """A per-cell ``(H, W)`` array padded with zeros and flattened, or the empty array."""
+    """A per-cell ``(H, W)`` array padded with zeros and flattened, or the empty array.
+
+    A read-only array cannot change afterwards, so its padded form is made once and reused.
+    """
     if values is None:
         return _EMPTY
+    cacheable = isinstance(values, np.ndarray) and not values.flags.writeable
+    if cacheable:
+        hit = _PADDED_PER_CELL.get(id(values))
+        if (
+            hit is not None
+            and hit[0]() is values
+            and hit[1].size == (shape[0] + 2) * (shape[1] + 2)
+        ):
+            return hit[1]
     arr = np.asarray(values, dtype=np.float64)
     if arr.shape != shape:
         raise PlannerConfigError(f"{what} must have the map's shape {shape}, got {arr.shape}")
@@ -126,6 +143,12 @@ def _per_cell(values: np.ndarray | None, what: str, shape: tuple[int, int]) -> n
     padded[1:-1, 1:-1] = arr
     flat = padded.reshape(-1)
     flat.setflags(write=False)  # read-only like the defaults, so the kernels compile once
+    if cacheable:
+        key = id(values)
+        _PADDED_PER_CELL[key] = (
+            weakref.ref(values, lambda _, k=key: _PADDED_PER_CELL.pop(k, None)),
+            flat,
+        )
     return flat
 
 

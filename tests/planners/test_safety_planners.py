@@ -230,3 +230,19 @@ def test_hybrid_never_raises_and_returns_valid_paths(seed, flags, stop, rule, mo
     if result.solved:
         validate_path(occ, result.path, movement=movement, start=start, goal=goal)
         assert len(set(result.path)) == len(result.path)  # no loops where the halves meet
+
+
+def test_the_penalty_is_made_once_per_map():
+    from planners.hybrid import safety_costs
+    from planners.problem import make_problem
+
+    grid = maps.load("paper-50x50")
+    params = PLANNERS["safe-astar"].resolve({})
+    first, again = safety_costs(grid, params), safety_costs(grid, params)
+    assert first.priority_bias is again.priority_bias
+    assert not first.priority_bias.flags.writeable
+    a = make_problem(grid, (2, 47), (45, 3), "8", priority_bias=first.priority_bias)
+    b = make_problem(grid, (2, 47), (45, 3), "8", priority_bias=again.priority_bias)
+    assert a.priority_bias is b.priority_bias
+    other = safety_costs(grid, PLANNERS["safe-astar"].resolve({"d": 2.0}))
+    assert other.priority_bias is not first.priority_bias
