@@ -279,8 +279,6 @@ HYBRID_SWITCHES = (
 )
 # The paper's method stops as the paper says: when a jump point is in both open lists.
 STOP_PAPER = replace(STOP, default="first-meeting")
-# The paper's method stops as the paper says: when a jump point is in both open lists.
-STOP_PAPER = replace(STOP, default="first-meeting")
 
 
 PLANNERS: dict[str, PlannerSpec] = {

@@ -37,7 +37,13 @@ def planner_names() -> list[str]:
 
 
 def make_ompl_planner(
-    name: str, si: ob.SpaceInformation, grid: GridMap | np.ndarray, **params: Any
+    name: str,
+    si: ob.SpaceInformation,
+    grid: GridMap | np.ndarray,
+    /,
+    *,
+    config_name: str | None = None,
+    **params: Any,
 ) -> ob.Planner:
     """An OMPL planner for any registry name: a grid planner or an OMPL baseline.
 
@@ -49,13 +55,19 @@ def make_ompl_planner(
         From :func:`make_setup`.
     grid : GridMap or ndarray of bool
         The map (the grid planners search it; the baselines use ``si``'s checkers).
+    config_name : str, optional
+        The name OMPL records the planner's runs under (default: the grid planner's registry
+        name, or OMPL's own class name for a baseline).
     **params
         The planner's parameters.
     """
     if name in registry.PLANNERS:
-        return GridPlanner(si, grid, name, **params)
+        return GridPlanner(si, grid, name, name=config_name, **params)
     if name in BASELINES:
-        return BASELINES[name].make(si, params)
+        planner = BASELINES[name].make(si, params)
+        if config_name:
+            planner.setName(config_name)
+        return planner
     raise PlannerConfigError(
         f"unknown planner {name!r}; valid planners: {', '.join(planner_names())}"
     )

@@ -38,8 +38,9 @@ class Baseline:
     params: tuple[ParamSpec, ...] = ()
     optimising: bool = False
 
-    def make(self, si: ob.SpaceInformation, params: Mapping[str, Any]) -> ob.Planner:
-        """A new planner with ``params`` (unknown names or bad values: ``PlannerConfigError``)."""
+    def resolve(self, params: Mapping[str, Any]) -> dict[str, Any]:
+        """Every parameter's value, defaults filled in (unknown names or bad values:
+        ``PlannerConfigError``)."""
         known = {p.name: p for p in self.params}
         unknown = sorted(set(params) - set(known))
         if unknown:
@@ -48,8 +49,12 @@ class Baseline:
                 f"planner {self.name!r} has no parameter {', '.join(map(repr, unknown))}; "
                 f"valid parameters: {valid}"
             )
+        return {name: spec.coerce(params.get(name, spec.default)) for name, spec in known.items()}
+
+    def make(self, si: ob.SpaceInformation, params: Mapping[str, Any]) -> ob.Planner:
+        """A new planner with ``params`` (see :meth:`resolve`)."""
+        values = self.resolve(params)
         planner = self.factory(si)
-        values = {name: spec.coerce(params.get(name, spec.default)) for name, spec in known.items()}
         if values.get("range"):
             planner.setRange(values["range"])
         return planner
