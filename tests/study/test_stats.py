@@ -1,0 +1,336 @@
+"""The study's statistics against hand computations, scipy called directly, and planted data."""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import warnings
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy import stats
+
+from study.stats import (
+    DEFAULT_METRICS,
+    compare,
+    holm,
+    per_query,
+    reduction,
+    success_rate,
+    summarize,
+)
+
+METRIC = "expanded_nodes"
+
+
+def runs(values: dict[str, np.ndarray], *, map: str = "m", repeats: int = 1) -> pd.DataFrame:
+    """One row per run: planner ``p``'s value on query ``i`` is ``values[p][i]``; NaN = unsolved."""
+    frames = []
+    for planner, column in values.items():
+        column = np.asarray(column, dtype=float)
+        for run in range(repeats):
+            frames.append(
+                pd.DataFrame(
+                    {
+                        "map": map,
+                        "query_id": [f"q{i}" for i in range(column.size)],
+                        "planner_config": planner,
+                        "run": run,
+                        "solved": ~np.isnan(column),
+                        METRIC: column,
+                    }
+                )
+            )
+    return pd.concat(frames, ignore_index=True)
+
+
+def planted(ratios: dict[str, float], *, n: int = 30, noise: float = 0.05, seed: int = 0):
+    """Planner ``p``'s value is a shared per-query base times ``ratios[p]`` times noise."""
+    rng = np.random.default_rng(seed)
+    base = rng.uniform(100, 1000, n)
+    return {p: base * r * rng.normal(1, noise, n) for p, r in ratios.items()}
+
+
+@contextlib.contextmanager
+def no_warnings():
+    """A context in which any warning is an error."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        yield
+
+
+def test_per_query_takes_the_median_of_solved_runs():
+    df = pd.DataFrame(
+        {
+            "map": "m",
+            "query_id": ["q0"] * 4 + ["q1"] * 2,
+            "planner_config": "astar",
+            "run": [0, 1, 2, 3, 0, 1],
+            # Metric values of unsolved runs are NaN by contract; the 99 checks `solved` is used.
+            "solved": [True, True, True, False, False, False],
+            METRIC: [4.0, 1.0, 2.0, 99.0, np.nan, np.nan],
+        }
+    )
+    median = per_query(df, METRIC)
+    assert median[["query_id", METRIC]].values.tolist() == [["q0", 2.0]]
+    assert per_query(df, METRIC, how="min")[METRIC].tolist() == [1.0]
+    with pytest.raises(ValueError, match="how"):
+        per_query(df, METRIC, how="max")
+
+
+def test_summarize_by_hand():
+    # Five queries, each repeated three times with timing noise around the query's value.
+    values = np.array([3.0, 1.0, 4.0, 1.0, 5.0])
+    df = runs({"astar": values}, repeats=3)
+    df[METRIC] += (df["run"] - 1) * 0.5
+    row = summarize(df, [METRIC]).iloc[0]
+    # Sorted: 1 1 3 4 5. Linear quartiles sit at positions (n - 1) · 0.25 = 1 and 3 exactly.
+    assert (row["map"], row["planner_config"], row["metric"], row["n"]) == ("m", "astar", METRIC, 5)
+    assert (row["median"], row["q1"], row["q3"]) == (3.0, 1.0, 4.0)
+    # per_query sorts by query id, which here is the order of `values`.
+    expected = stats.bootstrap(
+        (values,), np.median, method="percentile", rng=np.random.default_rng(0)
+    ).confidence_interval
+    assert (row["ci_low"], row["ci_high"]) == (expected.low, expected.high)
+    assert 1.0 <= row["ci_low"] <= 3.0 <= row["ci_high"] <= 5.0
+
+
+def test_summarize_groups_and_degenerate_cases_without_warnings():
+    df = pd.concat(
+        [
+            runs({"one-query": [7.0]}),
+            runs({"all-equal": [2.0, 2.0, 2.0]}),
+            runs({"never-solved": [np.nan, np.nan]}),
+            runs({"astar": [1.0, 2.0]}, map="other"),
+        ],
+        ignore_index=True,
+    )
+    with no_warnings():
+        table = summarize(df, [METRIC])
+    table = table.set_index(["map", "planner_config"])
+    assert table.loc[("m", "one-query"), ["n", "median", "q1", "q3"]].tolist() == [1, 7, 7, 7]
+    assert table.loc[("m", "one-query"), ["ci_low", "ci_high"]].isna().all()
+    assert table.loc[("m", "all-equal"), ["median", "ci_low", "ci_high"]].tolist() == [2, 2, 2]
+    never = table.loc[("m", "never-solved")]
+    assert never["n"] == 0
+    assert never[["median", "q1", "q3", "ci_low", "ci_high"]].isna().all()
+    assert len(table) == 4
+    pooled = summarize(df, [METRIC], by=("planner_config",))
+    assert pooled["planner_config"].tolist() == sorted(df["planner_config"].unique())
+
+
+def test_summarize_is_deterministic_and_checks_its_arguments():
+    df = runs(planted({"astar": 1.0, "jps": 0.5}, n=12))
+    first = summarize(df, [METRIC], n_resamples=500, seed=3)
+    pd.testing.assert_frame_equal(first, summarize(df, [METRIC], n_resamples=500, seed=3))
+    with pytest.raises(ValueError, match="lacks the column"):
+        summarize(df)  # the default metrics are not in this table
+    with pytest.raises(ValueError, match="subset"):
+        summarize(df, [METRIC], by=("run",))
+    assert METRIC in DEFAULT_METRICS
+
+
+def test_wilson_interval_for_7_of_10_matches_the_formula():
+    df = pd.DataFrame({"map": "m", "planner_config": "prm", "solved": [True] * 7 + [False] * 3})
+    row = success_rate(df).iloc[0]
+    assert (row["successes"], row["trials"], row["rate"]) == (7, 10, 0.7)
+    # Wilson (1927): (p + z²/2n ± z √(p(1-p)/n + z²/4n²)) / (1 + z²/n).
+    n, p, z = 10, 0.7, stats.norm.ppf(0.975)
+    centre = (p + z**2 / (2 * n)) / (1 + z**2 / n)
+    half = z / (1 + z**2 / n) * math.sqrt(p * (1 - p) / n + z**2 / (4 * n**2))
+    assert row["ci_low"] == pytest.approx(centre - half, abs=1e-12)
+    assert row["ci_high"] == pytest.approx(centre + half, abs=1e-12)
+    assert row["ci_low"] == pytest.approx(0.3968, abs=1e-4)
+
+
+def test_success_rate_counts_runs():
+    df = runs({"rrt": [1.0, np.nan, 3.0], "astar": [1.0, 2.0, 3.0]}, repeats=4)
+    table = success_rate(df).set_index("planner_config")
+    assert table.loc["rrt", ["successes", "trials"]].tolist() == [8, 12]
+    assert table.loc["astar", ["successes", "trials", "ci_high"]].tolist() == [12, 12, 1.0]
+
+
+def test_friedman_and_wilcoxon_agree_with_scipy():
+    values = planted({"astar": 1.0, "jps": 0.9, "hybrid": 1.02}, noise=0.1, seed=5)
+    result = compare(runs(values), METRIC, planners=["astar", "jps", "hybrid"])
+    expected = stats.friedmanchisquare(values["astar"], values["jps"], values["hybrid"])
+    assert result.friedman_skipped is None
+    assert result.friedman_statistic == expected.statistic
+    assert result.friedman_p == expected.pvalue
+    pairs = result.pairs.set_index(["planner_a", "planner_b"])
+    assert list(pairs.index) == [("astar", "jps"), ("astar", "hybrid"), ("jps", "hybrid")]
+    for a, b in pairs.index:
+        assert pairs.loc[(a, b), "p_raw"] == stats.wilcoxon(values[a], values[b]).pvalue
+        assert pairs.loc[(a, b), "median_a"] == np.median(values[a])
+
+
+def test_planted_difference_is_found():
+    values = planted({"astar": 1.0, "hybrid": 0.8}, n=30)
+    result = compare(runs(values), METRIC, planners=["astar", "hybrid"])
+    pair = result.pairs.iloc[0]
+    assert list(result.pairs.columns) == [
+        "planner_a",
+        "planner_b",
+        "n",
+        "median_a",
+        "median_b",
+        "ratio",
+        "ratio_low",
+        "ratio_high",
+        "p_raw",
+        "p_holm",
+        "effect_size",
+        "verdict",
+    ]
+    assert pair["verdict"] == "better"
+    assert pair["n"] == 30
+    assert pair["p_holm"] < 0.01
+    assert pair["ratio_low"] < 0.8 < pair["ratio_high"] < 0.9
+    assert pair["effect_size"] == -1.0  # hybrid is lower on every query
+    assert result.friedman_skipped == "fewer than 3 planners"
+    assert math.isnan(result.friedman_p)
+    swapped = compare(runs(values), METRIC, planners=["hybrid", "astar"]).pairs.iloc[0]
+    assert swapped["verdict"] == "worse"
+    assert swapped["p_raw"] == pair["p_raw"]
+    higher = compare(runs(values), METRIC, planners=["astar", "hybrid"], lower_is_better=False)
+    assert higher.pairs.iloc[0]["verdict"] == "worse"
+
+
+def test_identical_planners_show_no_difference_without_warnings():
+    base = planted({"astar": 1.0}, n=12)["astar"]
+    df = runs({"astar": base, "dijkstra": base, "jps": base})
+    with no_warnings():
+        result = compare(df, METRIC)
+    assert result.pairs["verdict"].tolist() == ["no difference"] * 3
+    assert result.pairs["p_raw"].tolist() == [1.0] * 3
+    assert result.pairs["p_holm"].tolist() == [1.0] * 3
+    assert result.pairs["ratio"].tolist() == [1.0] * 3
+    assert result.pairs["effect_size"].tolist() == [0.0] * 3
+    assert (result.friedman_statistic, result.friedman_p) == (0.0, 1.0)
+
+
+def test_small_significant_difference_is_below_the_threshold():
+    values = planted({"astar": 1.0, "jps": 1.01}, n=30, noise=0.001)
+    pair = compare(runs(values), METRIC).pairs.iloc[0]
+    assert pair["p_holm"] < 1e-6
+    assert pair["ratio"] == pytest.approx(1.01, abs=0.002)
+    assert pair["verdict"] == "no difference"
+    loose = compare(runs(values), METRIC, threshold=0.005).pairs.iloc[0]
+    assert loose["verdict"] == "worse"
+
+
+def test_repeats_are_collapsed():
+    values = planted({"astar": 1.0, "jps": 0.95, "hybrid": 0.9}, noise=0.05, seed=2)
+    once = compare(runs(values), METRIC)
+    five = compare(runs(values, repeats=5), METRIC)
+    pd.testing.assert_frame_equal(once.pairs, five.pairs)
+    assert five.friedman_statistic == once.friedman_statistic
+    assert five.n_queries == 30
+
+
+def test_holm_matches_hand_computation():
+    # Sorted 0.005 · 4, 0.01 · 3, 0.03 · 2, 0.04 · 1 = 0.02, 0.03, 0.06, 0.04; made non-decreasing.
+    np.testing.assert_allclose(holm([0.01, 0.04, 0.03, 0.005]), [0.03, 0.06, 0.06, 0.02])
+    # Tied p-values get one value, NaN does not count in m, products above 1 are capped.
+    np.testing.assert_allclose(holm([0.3, np.nan, 0.3, 0.6]), [0.9, np.nan, 0.9, 0.9])
+    np.testing.assert_allclose(holm([0.6, 0.7]), [1.0, 1.0])
+    assert holm([]).size == 0
+    values = planted({"a": 1.0, "b": 0.97, "c": 0.9, "d": 1.1}, n=20, noise=0.08, seed=9)
+    pairs = compare(runs(values), METRIC).pairs
+    assert len(pairs) == 6
+    np.testing.assert_array_equal(pairs["p_holm"], holm(pairs["p_raw"]))
+    assert pairs["p_holm"].min() == pytest.approx(6 * pairs["p_raw"].min(), rel=1e-12)
+
+
+def test_unsolved_runs_are_excluded_from_pairing():
+    values = planted({"astar": 1.0, "rrt": 0.8}, n=30, seed=4)
+    failed = [3, 10, 17]
+    values["rrt"][failed] = np.nan
+    df = runs(values)
+    # A stochastic planner that fails in some repeats keeps the median of its solved ones.
+    retry = df[df["planner_config"] == "rrt"].assign(run=1, solved=False)
+    retry[METRIC] = np.nan
+    result = compare(pd.concat([df, retry], ignore_index=True), METRIC)
+    assert (result.n_queries, result.n_excluded) == (27, 3)
+    dropped = df[~df["query_id"].isin([f"q{i}" for i in failed])]
+    pd.testing.assert_frame_equal(result.pairs, compare(dropped, METRIC).pairs)
+    kept = {p: np.delete(v, failed) for p, v in values.items()}
+    assert result.pairs.iloc[0]["p_raw"] == stats.wilcoxon(kept["astar"], kept["rrt"]).pvalue
+
+
+def test_comparison_of_one_map_and_of_pooled_maps():
+    first = planted({"astar": 1.0, "jps": 0.8}, n=15, seed=1)
+    second = planted({"astar": 1.0, "jps": 0.8}, n=15, seed=2)
+    df = pd.concat([runs(first, map="m1"), runs(second, map="m2")], ignore_index=True)
+    pooled = compare(df, METRIC)
+    assert pooled.n_queries == 30  # query ids repeat across maps but are paired per map
+    one = compare(df, METRIC, map="m2")
+    assert (one.map, one.n_queries) == ("m2", 15)
+    assert one.pairs.iloc[0]["p_raw"] == stats.wilcoxon(second["astar"], second["jps"]).pvalue
+
+
+def test_zero_values_give_defined_ratios_without_warnings():
+    a = np.array([0.0, 0.0, 2.0, 4.0, 5.0])
+    b = np.array([0.0, 3.0, 1.0, 4.0, 10.0])
+    with no_warnings():
+        pair = compare(runs({"a": a, "b": b}), METRIC).pairs.iloc[0]
+    # Ratios 1 (0/0), inf (3/0), 0.5, 1, 2: median 1.
+    assert pair["ratio"] == 1.0
+    assert pair["ratio_low"] <= 1.0 <= pair["ratio_high"]
+    assert pair["effect_size"] == pytest.approx((2 - 1) / 5)
+    with no_warnings():
+        result = compare(runs({"a": [0.0, 0.0, 0.0, 1.0], "b": [1.0, 2.0, 3.0, 1.0]}), METRIC)
+    assert result.pairs.iloc[0][["ratio", "ratio_high"]].tolist() == [np.inf, np.inf]
+
+
+def test_reduction_by_hand():
+    df = runs({"astar": [100.0, 200.0, 400.0, 50.0], "hybrid": [60.0, 150.0, 200.0, np.nan]})
+    result = reduction(df, METRIC, "astar", "hybrid")
+    # Per query 40 %, 25 %, 50 %; the fourth query is unsolved by the hybrid.
+    assert (result.n, result.baseline, result.candidate) == (3, "astar", "hybrid")
+    assert result.percent == pytest.approx(40.0)
+    assert 25.0 - 1e-9 <= result.low <= result.percent <= result.high <= 50.0 + 1e-9
+    values = planted({"astar": 1.0, "hybrid": 0.65}, n=30, seed=8)
+    planted_result = reduction(runs(values), METRIC, "astar", "hybrid")
+    ratio = compare(runs(values), METRIC).pairs.iloc[0]
+    assert planted_result.percent == pytest.approx(100 * (1 - ratio["ratio"]))
+    assert planted_result.low == pytest.approx(100 * (1 - ratio["ratio_high"]))
+    assert planted_result.low < 35 < planted_result.high
+
+
+def test_invalid_comparisons_are_refused():
+    df = runs(planted({"astar": 1.0, "jps": 0.9}, n=5))
+    with pytest.raises(ValueError, match="at least two"):
+        compare(df, METRIC, planners=["astar"])
+    with pytest.raises(ValueError, match="no runs of planner"):
+        compare(df, METRIC, planners=["astar", "rrt"])
+    with pytest.raises(ValueError, match="no runs on map"):
+        compare(df, METRIC, map="elsewhere")
+    with pytest.raises(ValueError, match="negative"):
+        compare(df.assign(**{METRIC: -df[METRIC]}), METRIC)
+
+
+def test_friedman_is_skipped_with_few_queries():
+    values = planted({"astar": 1.0, "jps": 0.5, "hybrid": 0.4}, n=6)
+    result = compare(runs(values), METRIC)
+    assert result.friedman_skipped == "6 paired queries, fewer than 10"
+    assert math.isnan(result.friedman_statistic)
+    # Six queries cannot reach p < 0.01 in an exact two-sided Wilcoxon test (minimum 2/64).
+    assert result.pairs["verdict"].tolist() == ["no difference"] * 3
+
+
+def test_no_paired_queries_give_nan_not_errors():
+    df = runs({"astar": [1.0, np.nan], "jps": [np.nan, 2.0]})
+    with no_warnings():
+        result = compare(df, METRIC)
+    assert (result.n_queries, result.n_excluded) == (0, 2)
+    pair = result.pairs.iloc[0]
+    assert pair[["ratio", "p_raw", "p_holm", "effect_size"]].isna().all()
+    assert pair["verdict"] == "no difference"
+
+
+def test_bootstrap_is_deterministic_for_a_seed():
+    df = runs(planted({"astar": 1.0, "jps": 0.8}, n=20, noise=0.2))
+    first = compare(df, METRIC, seed=11).pairs
+    pd.testing.assert_frame_equal(first, compare(df, METRIC, seed=11).pairs)
