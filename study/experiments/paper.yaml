@@ -1,0 +1,55 @@
+# The paper's study: its three maps (reconstructed), its method against traditional A*, every
+# component of the method switched off in turn, both readings of its ambiguous rules, and OMPL's
+# planners beside them.
+name: paper
+description: >-
+  Cao, Xu, Yao and Zhi's improved hybrid A* (a grid planner, not Dolgov's kinematic Hybrid A*)
+  on the reconstructed 10x10, 20x20 and 50x50 hotel maps: the paper's query and 20 random ones
+  per map; traditional A*, the full method, its ablations and OMPL's sampling planners.
+seed: 2024
+movement: "8"
+# Five runs per query: the grid planners are deterministic (the runs are timing samples); the
+# sampling planners get five independent samplings of each query.
+runs: 5
+# The maps are at most 50 x 50 cells: RRT-Connect and the grid planners answer in milliseconds,
+# and RRT*, PRM, PRM*, BIT* and Informed RRT* have converged close to the optimum well within
+# this. Those five use their whole limit on every run (about 0.33 s with OMPL's overhead), so
+# the limit sets the study's cost: a unit (22 configurations x 5 runs) takes about 11 s, the
+# experiment 63 units x 11 s / 2 cores = about 6 minutes (a limit of 1 s: about 16).
+time_limit_s: 0.25
+memory_limit_mb: 4096
+simplify: false
+# The paper's security weight square matrix: safety distance 1 cell (a 3 x 3 matrix), d = 5.
+safety: {distance_cells: 1, d: 5, penalty: paper}
+maps: [paper-10x10, paper-20x20, paper-50x50]
+queries:
+  map: true
+  # A third of the side (3.3, 6.6 and 16.5 cells), so that no random query is a short hop.
+  random: {count: 20, seed: 1, min_distance_fraction: 0.33}
+planners:
+  astar: {planner: astar}
+  improved-hybrid-astar: {planner: improved-hybrid-astar}
+  # Ablations: the paper's method with one component switched off.
+  hybrid-no-safety: {planner: improved-hybrid-astar, safety: false}
+  hybrid-no-jps: {planner: improved-hybrid-astar, jps: false}
+  hybrid-no-bidirectional: {planner: improved-hybrid-astar, bidirectional: false}
+  hybrid-no-smoothing: {planner: improved-hybrid-astar, smooth: false}
+  # Single components, with the paper's first-meeting stop where there is a meeting.
+  bidirectional-jps-first-meeting: {planner: bidirectional-jps, stop: first-meeting}
+  bidirectional-astar-first-meeting: {planner: bidirectional-astar, stop: first-meeting}
+  jps: {planner: jps}
+  # The other readings of the paper's ambiguous rules.
+  hybrid-optimal-stop: {planner: improved-hybrid-astar, stop: optimal}
+  hybrid-safety-reject: {planner: improved-hybrid-astar, safety_rule: reject}
+  safe-astar-paper: {planner: safe-astar, penalty: paper}
+  safe-astar-cost: {planner: safe-astar, penalty: cost}
+  # OMPL's planners, on the same exact grid validity checker and motion validator.
+  ompl-rrtconnect: {planner: ompl-rrtconnect}
+  ompl-rrtstar: {planner: ompl-rrtstar}
+  ompl-prm: {planner: ompl-prm}
+  ompl-bitstar: {planner: ompl-bitstar}
+  ompl-fmt: {planner: ompl-fmt}
+  ompl-informed-rrtstar: {planner: ompl-informed-rrtstar}
+  ompl-prmstar: {planner: ompl-prmstar}
+  ompl-rrt: {planner: ompl-rrt}
+  ompl-kpiece1: {planner: ompl-kpiece1}
