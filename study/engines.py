@@ -20,11 +20,14 @@ import pickle
 import signal
 import sys
 import tempfile
+import time
 from collections import deque
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from multiprocessing.connection import wait
 from pathlib import Path
+from typing import Any
+from uuid import uuid4
 
 from study.benchmark import UnitOutcome, run_unit
 from study.units import Unit
@@ -73,6 +76,21 @@ def _exit_reason(code: int | None) -> str:
     return f"the worker process exited with status {code} without a result"
 
 
+def unit_deadline_s(unit: Unit) -> float:
+    """How long a unit may take before its worker is stopped: three times its time budget
+    (every run at the time limit, plus a second of overhead), plus two minutes to start."""
+    budget = len(unit.planners) * unit.runs * (unit.time_limit_s + 1.0)
+    return 120.0 + 3.0 * budget
+
+
+@dataclass
+class _Running:
+    process: multiprocessing.process.BaseProcess
+    unit: Unit
+    result: Path
+    deadline: float
+
+
 class LocalEngine:
     """Units in spawned worker processes on this machine, ``workers`` at a time.
 
@@ -80,15 +98,24 @@ class LocalEngine:
     ----------
     workers : int
         How many units run at once (default: the number of CPUs).
+    deadline : callable
+        Seconds a unit may take (default :func:`unit_deadline_s`); a worker past it is
+        stopped and its unit reported as a failure — a hung planner must not stall a study.
     """
 
-    def __init__(self, workers: int | None = None) -> None:
+    def __init__(
+        self, workers: int | None = None, *, deadline: Callable[[Unit], float] = unit_deadline_s
+    ) -> None:
         self.workers = max(1, int(workers or os.cpu_count() or 1))
+        self._deadline = deadline
         self._context = multiprocessing.get_context("spawn")
 
     def describe(self) -> str:
         """What the manifest records about the engine."""
         return f"local, {self.workers} worker process(es), spawn, one unit per process"
+
+    def close(self) -> None:
+        """Nothing to release: every worker process ends with its unit."""
 
     def run(self, units: Iterable[Unit]) -> Iterator[tuple[Unit, UnitOutcome | UnitFailure]]:
         """Run ``units``; yield ``(unit, outcome or failure)`` as each one finishes.
@@ -96,27 +123,45 @@ class LocalEngine:
         Closing the iterator early (or an interrupt in the driver) terminates the workers.
         """
         pending = deque(units)
-        running: dict[int, tuple[multiprocessing.process.BaseProcess, Unit, Path]] = {}
+        running: dict[int, _Running] = {}
         with tempfile.TemporaryDirectory(prefix="study-units-") as scratch:
             try:
                 while pending or running:
                     while pending and len(running) < self.workers:
-                        unit = pending.popleft()
-                        result = Path(scratch) / f"{unit.key()}.pickle"
-                        process = self._context.Process(
-                            target=_child, args=(unit, str(result)), name=f"unit-{unit.key()}"
-                        )
-                        process.start()
-                        running[process.sentinel] = (process, unit, result)
-                    for sentinel in wait(list(running)):
-                        process, unit, result = running.pop(sentinel)
-                        process.join()
-                        yield unit, self._collect(unit, process.exitcode, result)
+                        job = self._start(pending.popleft(), Path(scratch))
+                        running[job.process.sentinel] = job
+                    first_deadline = min(job.deadline for job in running.values())
+                    ready = wait(list(running), timeout=max(0.0, first_deadline - time.monotonic()))
+                    for sentinel in ready:
+                        job = running.pop(sentinel)
+                        job.process.join()
+                        yield job.unit, self._collect(job.unit, job.process.exitcode, job.result)
+                    for sentinel, job in list(running.items()):
+                        if time.monotonic() > job.deadline:
+                            del running[sentinel]
+                            job.process.kill()
+                            job.process.join()
+                            limit = self._deadline(job.unit)
+                            yield (
+                                job.unit,
+                                UnitFailure(
+                                    job.unit.key(),
+                                    f"no result within {limit:.0f} s; worker stopped",
+                                ),
+                            )
             finally:
-                for process, _, _ in running.values():
-                    process.terminate()
-                for process, _, _ in running.values():
-                    process.join()
+                for job in running.values():
+                    job.process.terminate()
+                for job in running.values():
+                    job.process.join()
+
+    def _start(self, unit: Unit, scratch: Path) -> _Running:
+        result = scratch / f"{unit.key()}.pickle"
+        process = self._context.Process(
+            target=_child, args=(unit, str(result)), name=f"unit-{unit.key()}"
+        )
+        process.start()
+        return _Running(process, unit, result, time.monotonic() + self._deadline(unit))
 
     @staticmethod
     def _collect(unit: Unit, exitcode: int | None, result: Path) -> UnitOutcome | UnitFailure:
@@ -128,3 +173,64 @@ class LocalEngine:
         failure = UnitFailure(unit.key(), _exit_reason(exitcode))
         logger.warning("unit %s: %s", unit.benchmark_name, failure.error)
         return failure
+
+
+class EngineError(RuntimeError):
+    """An engine that cannot start, such as an unreachable Dask scheduler."""
+
+
+class DaskEngine:
+    """Units on a Dask distributed cluster (``dask scheduler`` + ``dask worker`` processes).
+
+    The driver sends each unit (plain data) and receives its outcome; workers need only this
+    project installed. Start workers with one thread each (``--nthreads 1``): OMPL's Benchmark
+    holds the GIL, so threads in one worker would only slow each other's timed runs. A worker
+    runs many units, each setting its seed first; OMPL then reseeds every new generator, so
+    stochastic runs follow from the recorded seed as in a fresh process (OMPL-NOTES §3).
+
+    Parameters
+    ----------
+    address : str
+        The scheduler, e.g. ``tcp://10.0.0.5:8786`` — or a ``distributed.Client``-compatible
+        cluster object (tests pass a ``LocalCluster``).
+    connect_timeout_s : float
+        How long to try to reach the scheduler.
+    """
+
+    def __init__(self, address: Any, *, connect_timeout_s: float = 20.0) -> None:
+        from distributed import Client
+
+        try:
+            self._client = Client(address, timeout=f"{connect_timeout_s}s")
+        except (OSError, TimeoutError) as exc:
+            raise EngineError(f"cannot reach the Dask scheduler at {address}: {exc}") from exc
+        self._address = getattr(address, "scheduler_address", address)
+
+    def describe(self) -> str:
+        """What the manifest records about the engine."""
+        workers = len(self._client.scheduler_info().get("workers", {}))
+        return f"dask, scheduler {self._address}, {workers} worker(s)"
+
+    def run(self, units: Iterable[Unit]) -> Iterator[tuple[Unit, UnitOutcome | UnitFailure]]:
+        """Run ``units`` on the cluster; yield ``(unit, outcome or failure)`` as each finishes."""
+        from distributed import as_completed
+
+        futures = {
+            self._client.submit(
+                execute, unit, pure=False, key=f"unit-{unit.key()}-{uuid4().hex}"
+            ): unit
+            for unit in units
+        }
+        try:
+            for future in as_completed(futures):
+                unit = futures[future]
+                try:
+                    yield unit, future.result()
+                except Exception as exc:  # a worker's exception, or KilledWorker
+                    yield unit, UnitFailure(unit.key(), f"{type(exc).__name__}: {exc}")
+        finally:
+            self._client.cancel(list(futures))
+
+    def close(self) -> None:
+        """Disconnect from the scheduler."""
+        self._client.close()

@@ -37,6 +37,8 @@ class Baseline:
     factory: Callable[[ob.SpaceInformation], ob.Planner]
     params: tuple[ParamSpec, ...] = ()
     optimising: bool = False
+    # Whether the planner goes on improving until the time limit (a run costs the whole limit).
+    anytime: bool = False
 
     def resolve(self, params: Mapping[str, Any]) -> dict[str, Any]:
         """Every parameter's value, defaults filled in (unknown names or bad values:
@@ -65,11 +67,13 @@ BASELINES: dict[str, Baseline] = {
     for b in (
         Baseline("ompl-rrt", "OMPL RRT", og.RRT, (RANGE,)),
         Baseline("ompl-rrtconnect", "OMPL RRT-Connect", og.RRTConnect, (RANGE,)),
-        Baseline("ompl-rrtstar", "OMPL RRT* (path length)", og.RRTstar, (RANGE,), True),
-        Baseline("ompl-informed-rrtstar", "OMPL Informed RRT*", og.InformedRRTstar, (RANGE,), True),
-        Baseline("ompl-bitstar", "OMPL BIT*", og.BITstar, (), True),
-        Baseline("ompl-prm", "OMPL PRM", og.PRM, (), True),
-        Baseline("ompl-prmstar", "OMPL PRM*", og.PRMstar, (), True),
+        Baseline("ompl-rrtstar", "OMPL RRT* (path length)", og.RRTstar, (RANGE,), True, True),
+        Baseline(
+            "ompl-informed-rrtstar", "OMPL Informed RRT*", og.InformedRRTstar, (RANGE,), True, True
+        ),
+        Baseline("ompl-bitstar", "OMPL BIT*", og.BITstar, (), True, True),
+        Baseline("ompl-prm", "OMPL PRM", og.PRM, (), True, True),
+        Baseline("ompl-prmstar", "OMPL PRM*", og.PRMstar, (), True, True),
         Baseline("ompl-fmt", "OMPL FMT*", og.FMT, (), True),
         Baseline("ompl-kpiece1", "OMPL KPIECE1", og.KPIECE1, (RANGE,)),
     )

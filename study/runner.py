@@ -1,0 +1,292 @@
+"""Run an experiment: plan its units, run them on an engine, commit each one as it finishes.
+
+The results folder (:class:`study.storage.ResultStore`) holds every committed unit and a
+``manifest.json`` describing the run: the experiment file and its hash, the narrowing options,
+the engine, the code and machine (:func:`study.provenance.provenance`), start and end times,
+counts and failures. A unit counts as done only when it is committed, so an interrupted run
+loses at most the units in flight, and ``resume=True`` runs exactly the units not yet
+committed. A unit that fails is retried once; if it fails again it is recorded in the manifest
+and the run goes on.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import os
+import sys
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass, field
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any, Protocol
+
+import planners
+from maps.grid import GridMap
+from planners import registry
+from planners.ompl import BASELINES
+from study.benchmark import load_unit_map
+from study.engines import UnitFailure
+from study.errors import UsageError
+from study.experiment import Experiment
+from study.progress import Progress
+from study.provenance import provenance
+from study.storage import ResultStore
+from study.units import Unit
+
+logger = logging.getLogger(__name__)
+
+MANIFEST = "manifest.json"
+# Attempts per unit: the first run and one retry.
+ATTEMPTS = 2
+# Seconds a process needs to start, import the project and load the compiled kernels.
+UNIT_START_S = 2.0
+
+
+class Engine(Protocol):
+    """What :func:`run_study` needs of an engine (:mod:`study.engines`)."""
+
+    def describe(self) -> str: ...
+
+    def run(self, units: Sequence[Unit]): ...
+
+    def close(self) -> None: ...
+
+
+@dataclass(frozen=True)
+class Narrowing:
+    """Command-line narrowing of an experiment, recorded in the manifest.
+
+    Attributes
+    ----------
+    planners : tuple of str or None
+        Only these planner configurations.
+    max_queries : int or None
+        The first N queries of each map.
+    runs : int or None
+        Runs per (query, planner) instead of the experiment's.
+    """
+
+    planners: tuple[str, ...] | None = None
+    max_queries: int | None = None
+    runs: int | None = None
+
+
+@dataclass
+class Summary:
+    """What a run did."""
+
+    out: Path
+    units_planned: int
+    units_already_done: int
+    units_committed: int = 0
+    runs: int = 0
+    failures: list[dict[str, Any]] = field(default_factory=list)
+    wall_s: float = 0.0
+
+    @property
+    def units_failed(self) -> int:
+        """Units that failed on every attempt."""
+        return len(self.failures)
+
+
+def plan(experiment: Experiment, narrowing: Narrowing = Narrowing()) -> list[Unit]:
+    """The experiment's units, narrowed, each once (in the experiment's order)."""
+    units = experiment.units(
+        planners=narrowing.planners, max_queries=narrowing.max_queries, runs=narrowing.runs
+    )
+    seen: set[str] = set()
+    unique = []
+    for unit in units:
+        if unit.key() not in seen:
+            seen.add(unit.key())
+            unique.append(unit)
+    return unique
+
+
+def _run_estimate_s(planner: str, time_limit_s: float, grid: GridMap) -> float:
+    if planner in BASELINES:
+        # Anytime planners use the whole limit (plus OMPL's overhead); the others usually stop
+        # at their first solution, here guessed at a tenth of the limit.
+        return time_limit_s * (1.3 if BASELINES[planner].anytime else 0.1)
+    # Grid planners: compiled search over at most every cell, about 0.2 µs a cell, plus
+    # OMPL's per-run overhead and the path metrics.
+    return min(time_limit_s, 0.005 + 2e-7 * grid.height * grid.width)
+
+
+def estimate_s(units: Sequence[Unit], workers: int) -> float:
+    """A rough wall time for ``units`` on ``workers`` parallel workers, in seconds."""
+    grids: dict[tuple, GridMap] = {}
+    total = 0.0
+    for unit in units:
+        ref = (unit.map, unit.map_options, unit.resolution_m)
+        if ref not in grids:
+            grids[ref] = load_unit_map(unit)
+        total += UNIT_START_S + unit.runs * sum(
+            _run_estimate_s(c.planner, unit.time_limit_s, grids[ref]) for c in unit.planners
+        )
+    return total / max(1, workers)
+
+
+def _atomic_json(path: Path, data: dict[str, Any]) -> None:
+    partial = path.with_name(f".{path.name}.{os.getpid()}.partial")
+    partial.write_text(json.dumps(data, indent=2, default=str) + "\n")
+    os.replace(partial, path)
+
+
+def _identity(experiment: Experiment, narrowing: Narrowing) -> dict[str, Any]:
+    """What must match between a run and its resumption."""
+    return {
+        "experiment": {
+            "name": experiment.name,
+            "file": str(experiment.path),
+            "sha256": experiment.text_sha256,
+        },
+        "narrowing": asdict(narrowing),
+    }
+
+
+def _check_out_dir(store: ResultStore, identity: dict[str, Any], resume: bool) -> None:
+    manifest = store.root / MANIFEST
+    if not resume:
+        if store.root.exists() and any(store.root.iterdir()):
+            raise UsageError(
+                f"{store.root} is not empty: pass --resume to continue the run there, or "
+                "choose another --out"
+            )
+        return
+    if not manifest.exists():
+        if store.root.exists() and any(store.root.iterdir()):
+            raise UsageError(f"{store.root} has no {MANIFEST}: it is not a study's results")
+        return
+    before = json.loads(manifest.read_text())
+    for key in ("experiment", "narrowing"):
+        if before.get(key) != identity[key]:
+            raise UsageError(
+                f"{store.root} holds a run of a different {key} ({before.get(key)}; now "
+                f"{identity[key]}): resume it with the same file and options, or choose "
+                "another --out"
+            )
+
+
+def run_study(
+    experiment: Experiment,
+    out: str | os.PathLike,
+    engine: Engine,
+    *,
+    narrowing: Narrowing = Narrowing(),
+    resume: bool = False,
+    progress: Callable[[int, int], Progress] | None = None,
+    units: Sequence[Unit] | None = None,
+) -> Summary:
+    """Run ``experiment`` on ``engine`` into the results folder ``out``.
+
+    Parameters
+    ----------
+    experiment : Experiment
+        From :func:`study.experiment.load_experiment`.
+    out : path
+        The results folder; must be empty or absent unless ``resume``.
+    engine : Engine
+        A :class:`study.engines.LocalEngine` or :class:`study.engines.DaskEngine`.
+    narrowing : Narrowing
+        Command-line narrowing, recorded in the manifest.
+    resume : bool
+        Continue a run in ``out``: only units not committed there run (the experiment file
+        and the narrowing must be the same as before).
+    progress : callable, optional
+        Makes the progress display from the units and runs still to do, e.g.
+        :class:`study.progress.Progress`.
+    units : sequence of Unit, optional
+        The planned units, if the caller already has them (:func:`plan`).
+
+    Returns
+    -------
+    Summary
+
+    Raises
+    ------
+    UsageError
+        A non-empty ``out`` without ``resume``, or one holding a different run.
+    """
+    t0 = time.perf_counter()
+    store = ResultStore(out)
+    identity = _identity(experiment, narrowing)
+    _check_out_dir(store, identity, resume)
+    units = list(units) if units is not None else plan(experiment, narrowing)
+    store.root.mkdir(parents=True, exist_ok=True)
+    removed = store.discard_uncommitted()
+    if removed:
+        logger.info("removed %d file(s) of units that never reached the database", len(removed))
+    done = store.committed_keys()
+    todo = [unit for unit in units if unit.key() not in done]
+    summary = Summary(Path(out), len(units), len(units) - len(todo))
+    manifest = {
+        **identity,
+        "command": sys.argv,
+        "engine": engine.describe(),
+        "provenance": provenance(),
+        "started_at": datetime.now(UTC).isoformat(timespec="seconds"),
+        "finished_at": None,
+        "complete": False,
+        "counts": {"units_planned": len(units), "runs_planned": sum(_runs(u) for u in units)},
+    }
+    _atomic_json(store.root / MANIFEST, manifest)
+    grid_planners = sorted({c.planner for u in todo for c in u.planners} & set(registry.PLANNERS))
+    if grid_planners:
+        # Compile once here, so that parallel workers load the kernels from the cache.
+        planners.warm_up(grid_planners)
+    display = progress(len(todo), sum(_runs(u) for u in todo)) if progress else None
+    failures: dict[str, str] = {}
+    attempt_units = todo
+    for attempt in range(1, ATTEMPTS + 1):
+        retry = []
+        for unit, outcome in engine.run(attempt_units):
+            if isinstance(outcome, UnitFailure):
+                failures[unit.key()] = outcome.error
+                if attempt < ATTEMPTS:
+                    logger.warning("%s failed (%s); retrying", unit.benchmark_name, outcome.error)
+                    retry.append(unit)
+                    continue
+            else:
+                store.commit(outcome)
+                failures.pop(unit.key(), None)
+                summary.units_committed += 1
+                summary.runs += len(outcome.rows)
+            if display is not None:
+                display.update(
+                    0 if isinstance(outcome, UnitFailure) else len(outcome.rows),
+                    failed=isinstance(outcome, UnitFailure),
+                )
+        attempt_units = retry
+        if not retry:
+            break
+    if display is not None:
+        display.close()
+    by_key = {unit.key(): unit for unit in units}
+    summary.failures = [
+        {"unit_key": key, "benchmark": by_key[key].benchmark_name, "error": error}
+        for key, error in failures.items()
+    ]
+    store.consolidate()
+    summary.wall_s = time.perf_counter() - t0
+    manifest.update(
+        finished_at=datetime.now(UTC).isoformat(timespec="seconds"),
+        complete=not summary.failures,
+        failures=summary.failures,
+        wall_s=round(summary.wall_s, 3),
+    )
+    manifest["counts"].update(
+        units_already_done=summary.units_already_done,
+        units_committed=summary.units_committed,
+        units_failed=summary.units_failed,
+        units_in_results=len(store.committed_keys()),
+        runs_committed=summary.runs,
+    )
+    _atomic_json(store.root / MANIFEST, manifest)
+    return summary
+
+
+def _runs(unit: Unit) -> int:
+    return unit.runs * len(unit.planners)
