@@ -108,6 +108,11 @@ class UnitOutcome:
         The OMPL log (custom columns included).
     rows : list of dict
         One row per run, typed (see :func:`rows_from_experiment`).
+    paths : list of dict
+        The first run's path of every planner configuration, for figures: ``unit_key``,
+        ``map``, ``query_id``, ``planner_config``, ``planner``, ``status``, ``points_x`` and
+        ``points_y`` (the OMPL path's states, cell units; empty without an exact solution), and
+        for grid planners ``expanded_x``/``expanded_y`` (the cells taken off an open list).
     warm_up_s : float
         Compiling or loading the grid planners' kernels, before any timed run.
     wall_s : float
@@ -117,6 +122,7 @@ class UnitOutcome:
     key: str
     log_text: str
     rows: list[dict[str, Any]]
+    paths: list[dict[str, Any]]
     warm_up_s: float
     wall_s: float
 
@@ -187,7 +193,8 @@ def _log_value(value: Any) -> str:
 
 
 class _RunCollector:
-    """The post-run event: measures each run's path and remembers the values per planner."""
+    """The pre- and post-run events: measures each run's path, remembers the values per
+    planner, and keeps the first run's path (and a grid planner's expanded cells)."""
 
     def __init__(self, unit: Unit, grid: GridMap, ss: og.SimpleSetup) -> None:
         self._unit = unit
@@ -197,6 +204,12 @@ class _RunCollector:
         self._corner_cutting = unit.movement == "8-corner-cutting"
         self._metrics = set(unit.metrics) or set(PathMetrics.__annotations__)
         self.values: dict[str, list[dict[str, str]]] = {}
+        self.paths: list[dict[str, Any]] = []
+
+    def before(self, planner: ob.Planner) -> None:
+        if isinstance(planner, GridPlanner):
+            # Only the first run lists its expanded cells: the others time the search alone.
+            planner.record_expanded = planner.getName() not in self.values
 
     def __call__(self, planner: ob.Planner, run: Any) -> None:
         values: dict[str, Any] = {}
@@ -206,6 +219,8 @@ class _RunCollector:
             typed["graph states"] = "INTEGER"  # OMPL recorded 0: it cannot ask a Python planner
         pdef = planner.getProblemDefinition()
         path = self._ss.getSolutionPath() if pdef.hasExactSolution() else None
+        if planner.getName() not in self.values:
+            self.paths.append(self._first_path(planner, path))
         values.update(self._path_values(path))
         if self._unit.simplify:
             typed.update(SIMPLIFIED_COLUMNS)
@@ -231,6 +246,21 @@ class _RunCollector:
                 }
             )
         return out
+
+    def _first_path(self, planner: ob.Planner, path: og.PathGeometric | None) -> dict[str, Any]:
+        points = self._points(path) if path is not None else np.zeros((0, 2))
+        record: dict[str, Any] = {
+            "planner_config": planner.getName(),
+            "points_x": points[:, 0].tolist(),
+            "points_y": points[:, 1].tolist(),
+            "expanded_x": None,
+            "expanded_y": None,
+        }
+        result = planner.last_result if isinstance(planner, GridPlanner) else None
+        if result is not None and result.expanded is not None:
+            record["expanded_x"] = result.expanded[:, 0].tolist()
+            record["expanded_y"] = result.expanded[:, 1].tolist()
+        return record
 
     def _points(self, path: og.PathGeometric) -> np.ndarray:
         return np.array([(s[0], s[1]) for s in path.getStates()], dtype=np.float64)
@@ -371,6 +401,24 @@ def rows_from_experiment(benchmark: ot.Benchmark, unit: Unit) -> list[dict[str, 
     return rows
 
 
+def _paths_with_identity(
+    paths: list[dict[str, Any]], unit: Unit, rows: list[dict[str, Any]]
+) -> list[dict[str, Any]]:
+    """The first runs' paths with the unit's identity and each run's status."""
+    first = {row["planner_config"]: row for row in rows if row["run"] == 0}
+    return [
+        {
+            "unit_key": unit.key(),
+            "map": unit.map,
+            "query_id": unit.query_id,
+            "planner": first[p["planner_config"]]["planner"],
+            "status": first[p["planner_config"]]["status"],
+            **p,
+        }
+        for p in paths
+    ]
+
+
 def _log_text(benchmark: ot.Benchmark) -> str:
     """The Benchmark's log, through a private temporary file (OMPL writes only to files)."""
     with tempfile.TemporaryDirectory(prefix="study-log-") as folder:
@@ -429,6 +477,7 @@ def run_unit(
                 planner_factory(config.planner, si, grid, config_name=config.name, **params)
             )
         collector = _RunCollector(unit, grid, ss)
+        benchmark.setPreRunEvent(collector.before)
         benchmark.setPostRunEvent(collector)
         request = ot.Request(
             maxTime=float(unit.time_limit_s),
@@ -443,8 +492,11 @@ def run_unit(
         _write_back(benchmark, collector.values)
         log_text = _log_text(benchmark)
         rows = rows_from_experiment(benchmark, unit)
+        paths = _paths_with_identity(collector.paths, unit, rows)
     finally:
+        # Callbacks holding OMPL objects would be reported as leaks at exit (OMPL-NOTES §3).
+        benchmark.setPreRunEvent(lambda planner: None)
         benchmark.setPostRunEvent(lambda planner, run: None)
     wall_s = time.perf_counter() - t0
     logger.info("%s: %d runs in %.2f s", unit.benchmark_name, len(rows), wall_s)
-    return UnitOutcome(unit.key(), log_text, rows, warm_up_s, wall_s)
+    return UnitOutcome(unit.key(), log_text, rows, paths, warm_up_s, wall_s)

@@ -2,12 +2,13 @@
 
 Layout of ``results/<experiment>/``::
 
-    logs/<unit key>.log     one OMPL Benchmark log per unit, with our columns
+    logs/<unit key>.log       one OMPL Benchmark log per unit, with our columns
     units/<unit key>.parquet  the same runs as typed rows, one file per unit
-    results.db              every log, converted by OMPL's own converter (Planner Arena's format)
-    runs.parquet            the whole table in one file (rebuilt by :meth:`ResultStore.consolidate`)
+    paths/<unit key>.parquet  each planner's first-run path (and expanded cells), for figures
+    results.db                every log, converted by OMPL's own converter (Planner Arena's)
+    runs.parquet, paths.parquet  the whole tables in one file each (:meth:`ResultStore.consolidate`)
 
-A unit is *committed* once its row in the database exists: its log and its Parquet part are
+A unit is *committed* once its row in the database exists: its log and its Parquet parts are
 written first (each under a temporary name, then renamed), then the log is appended to the
 database by ``ompl.tools.readBenchmarkLog``, which inserts a whole log in one transaction. A
 process killed at any moment leaves either a committed unit or debris that
@@ -20,7 +21,7 @@ import contextlib
 import io
 import os
 import sqlite3
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -31,8 +32,10 @@ from study.benchmark import UnitOutcome
 
 LOGS_DIR = "logs"
 UNITS_DIR = "units"
+PATHS_DIR = "paths"
 DATABASE = "results.db"
 TABLE = "runs.parquet"
+PATHS_TABLE = "paths.parquet"
 
 
 def runs_frame(rows: Sequence[dict[str, Any]]) -> pd.DataFrame:
@@ -103,13 +106,24 @@ class ResultStore:
         """Where the Parquet rows of unit ``key`` go."""
         return self.root / UNITS_DIR / f"{key}.parquet"
 
+    def paths_part(self, key: str) -> Path:
+        """Where the first-run paths of unit ``key`` go."""
+        return self.root / PATHS_DIR / f"{key}.parquet"
+
+    @property
+    def paths_table(self) -> Path:
+        """The consolidated paths table."""
+        return self.root / PATHS_TABLE
+
     def commit(self, outcome: UnitOutcome) -> None:
         """Make a finished unit part of the results: its log, its rows, then the database."""
         log, part = self.log_path(outcome.key), self.part_path(outcome.key)
-        for folder in (log.parent, part.parent):
+        paths = self.paths_part(outcome.key)
+        for folder in (log.parent, part.parent, paths.parent):
             folder.mkdir(parents=True, exist_ok=True)
         _atomic_write(log, outcome.log_text)
         _atomic_parquet(runs_frame(outcome.rows), part)
+        _atomic_parquet(pd.DataFrame(outcome.paths), paths)
         logs_to_database(self.database, [log])
 
     def committed_keys(self) -> set[str]:
@@ -127,7 +141,7 @@ class ResultStore:
         that never reached the database. Returns the removed paths."""
         committed = self.committed_keys()
         removed = []
-        for folder in (self.root / LOGS_DIR, self.root / UNITS_DIR):
+        for folder in (self.root / LOGS_DIR, self.root / UNITS_DIR, self.root / PATHS_DIR):
             if not folder.is_dir():
                 continue
             for path in sorted(folder.iterdir()):
@@ -138,20 +152,24 @@ class ResultStore:
 
     def read_runs(self) -> pd.DataFrame:
         """Every committed run, one row each, units in key order."""
-        committed = self.committed_keys()
-        parts = [
-            pd.read_parquet(self.part_path(key))
-            for key in sorted(committed)
-            if self.part_path(key).exists()
-        ]
-        if len(parts) != len(committed):
-            missing = len(committed) - len(parts)
+        return self._read_parts(self.part_path)
+
+    def read_paths(self) -> pd.DataFrame:
+        """Every committed unit's first-run paths, units in key order."""
+        return self._read_parts(self.paths_part)
+
+    def _read_parts(self, part: Callable[[str], Path]) -> pd.DataFrame:
+        committed = sorted(self.committed_keys())
+        missing = [key for key in committed if not part(key).exists()]
+        if missing:
+            folder = part("*").parent.name
             raise FileNotFoundError(
-                f"{self.root}: {missing} committed unit(s) have no Parquet part"
+                f"{self.root}: committed unit(s) {', '.join(missing)} have no {folder}/ part"
             )
+        parts = [pd.read_parquet(part(key)) for key in committed]
         return pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()
 
-    def consolidate(self) -> Path:
-        """Write every committed run into :attr:`table` (atomically) and return its path."""
+    def consolidate(self) -> None:
+        """Write every committed run and path into :attr:`table` and :attr:`paths_table`."""
         _atomic_parquet(self.read_runs(), self.table)
-        return self.table
+        _atomic_parquet(self.read_paths(), self.paths_table)

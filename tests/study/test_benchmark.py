@@ -259,3 +259,29 @@ def test_a_benchmark_run_leaves_nothing_on_stderr(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert proc.stderr == ""
     assert proc.stdout.strip() == "4"
+
+
+def test_first_run_paths_and_expanded_cells_are_kept(paper_store):
+    store, units = paper_store
+    paths, runs = store.read_paths(), store.read_runs()
+    assert len(paths) == 3 * (len(PLANNERS) + 1)
+    first = runs[runs["run"] == 0].set_index(["unit_key", "planner_config"])
+    for record in paths.itertuples():
+        unit = next(u for u in units if u.key() == record.unit_key)
+        assert (record.points_x[0], record.points_y[0]) == (
+            unit.start[0] + 0.5,
+            unit.start[1] + 0.5,
+        )
+        assert (record.points_x[-1], record.points_y[-1]) == (
+            unit.goal[0] + 0.5,
+            unit.goal[1] + 0.5,
+        )
+        row = first.loc[(record.unit_key, record.planner_config)]
+        assert record.status == row["status"] == "exact solution"
+        if record.planner in PLANNERS:
+            cells = len(record.expanded_x)
+            assert cells == len(record.expanded_y) and 0 < cells <= row["expanded_nodes"]
+            if "bidirectional" not in record.planner and record.planner != "improved-hybrid-astar":
+                assert cells == row["expanded_nodes"]  # both directions may expand one cell
+        else:
+            assert record.expanded_x is None
