@@ -17,9 +17,9 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install --quiet -e '.[test,bench]'
 	touch $(STAMP)
 
+# The paper experiment (8 min on 2 cores): results/paper/ with Table II, figures and report.
 reproduce: $(STAMP)
-	$(VENV)/bin/study maps list
-	$(PY) -m benchmarks.paper_maps
+	$(VENV)/bin/study reproduce
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .

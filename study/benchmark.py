@@ -129,9 +129,19 @@ class UnitOutcome:
 
 def load_unit_map(unit: Unit) -> GridMap:
     """The unit's map, resampled to its resolution if it has one."""
-    grid = maps.load(unit.map, **dict(unit.map_options))
-    if unit.resolution_m is not None and not math.isclose(unit.resolution_m, grid.resolution_m):
-        grid = grid.at_resolution(unit.resolution_m)
+    return load_run_map(unit.map, dict(unit.map_options), unit.resolution_m)
+
+
+def load_run_map(
+    name: str, options: Mapping[str, Any], resolution_m: float | None = None
+) -> GridMap:
+    """A map as a unit planned on it: loaded with ``options``, resampled to ``resolution_m``
+    (``None`` or NaN: as loaded) — the grid of a result row's ``map``, ``map_options`` and
+    ``resolution_m`` columns."""
+    grid = maps.load(name, **dict(options))
+    if resolution_m is not None and not math.isnan(resolution_m):
+        if not math.isclose(resolution_m, grid.resolution_m):
+            grid = grid.at_resolution(resolution_m)
     return grid
 
 
@@ -359,6 +369,9 @@ def rows_from_experiment(benchmark: ot.Benchmark, unit: Unit) -> list[dict[str, 
         "unit_key": unit.key(),
         "map": unit.map,
         "map_family": map_family(unit.map),
+        # What rebuilds the unit's grid for figures (load_unit_map): loader options, resampling.
+        "map_options": json.dumps(dict(unit.map_options), sort_keys=True),
+        "resolution_m": float("nan") if unit.resolution_m is None else unit.resolution_m,
         "query_id": unit.query_id,
         "start_x": unit.start[0],
         "start_y": unit.start[1],

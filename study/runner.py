@@ -135,19 +135,33 @@ def _atomic_json(path: Path, data: dict[str, Any]) -> None:
     os.replace(partial, path)
 
 
-def _identity(experiment: Experiment, narrowing: Narrowing) -> dict[str, Any]:
-    """What must match between a run and its resumption."""
+IDENTITY_KEYS = ("experiment", "narrowing", "commit")
+
+
+def identity(experiment: Experiment, narrowing: Narrowing) -> dict[str, Any]:
+    """What must match between a run and its resumption: the experiment file, the narrowing
+    and the code's commit (units of two versions of the planners must not be mixed)."""
     return {
         "experiment": {
             "name": experiment.name,
             "file": str(experiment.path),
             "sha256": experiment.text_sha256,
         },
-        "narrowing": asdict(narrowing),
+        "narrowing": json.loads(json.dumps(asdict(narrowing))),
+        "commit": provenance()["commit"],
     }
 
 
-def _check_out_dir(store: ResultStore, identity: dict[str, Any], resume: bool) -> None:
+def stored_identity(folder: str | os.PathLike) -> dict[str, Any] | None:
+    """The identity recorded in a results folder's manifest (``None`` without one)."""
+    manifest = Path(folder) / MANIFEST
+    if not manifest.exists():
+        return None
+    data = json.loads(manifest.read_text())
+    return {key: data.get(key) for key in IDENTITY_KEYS}
+
+
+def _check_out_dir(store: ResultStore, wanted: dict[str, Any], resume: bool) -> None:
     manifest = store.root / MANIFEST
     if not resume:
         if store.root.exists() and any(store.root.iterdir()):
@@ -160,12 +174,12 @@ def _check_out_dir(store: ResultStore, identity: dict[str, Any], resume: bool) -
         if store.root.exists() and any(store.root.iterdir()):
             raise UsageError(f"{store.root} has no {MANIFEST}: it is not a study's results")
         return
-    before = json.loads(manifest.read_text())
-    for key in ("experiment", "narrowing"):
-        if before.get(key) != identity[key]:
+    before = stored_identity(store.root)
+    for key in IDENTITY_KEYS:
+        if before.get(key) != wanted[key]:
             raise UsageError(
                 f"{store.root} holds a run of a different {key} ({before.get(key)}; now "
-                f"{identity[key]}): resume it with the same file and options, or choose "
+                f"{wanted[key]}): resume it with the same file, options and code, or choose "
                 "another --out"
             )
 
@@ -212,8 +226,8 @@ def run_study(
     """
     t0 = time.perf_counter()
     store = ResultStore(out)
-    identity = _identity(experiment, narrowing)
-    _check_out_dir(store, identity, resume)
+    wanted = identity(experiment, narrowing)
+    _check_out_dir(store, wanted, resume)
     units = list(units) if units is not None else plan(experiment, narrowing)
     store.root.mkdir(parents=True, exist_ok=True)
     removed = store.discard_uncommitted()
@@ -223,7 +237,7 @@ def run_study(
     todo = [unit for unit in units if unit.key() not in done]
     summary = Summary(Path(out), len(units), len(units) - len(todo))
     manifest = {
-        **identity,
+        **wanted,
         "command": sys.argv,
         "engine": engine.describe(),
         "provenance": provenance(),

@@ -327,6 +327,7 @@ def compare(
     confidence: float = 0.95,
     n_resamples: int = N_RESAMPLES,
     seed: int = 0,
+    against: str | None = None,
 ) -> Comparison:
     """Compare planner configurations on one metric over the queries all of them solved.
 
@@ -365,6 +366,10 @@ def compare(
         Bootstrap resamples.
     seed : int
         Seed of the bootstrap (each pair starts from it afresh).
+    against : str, optional
+        Test only the pairs of this planner with each other one (many-to-one comparisons,
+        Holm-adjusted over those ``k - 1`` pairs, ``planner_a`` = ``against``) instead of all
+        ``k (k - 1) / 2`` pairs.
 
     Returns
     -------
@@ -389,11 +394,15 @@ def compare(
     names, paired, n_excluded = _paired(df, metric, planners, map)
     k, n = len(names), len(paired)
     statistic, p, skipped = _friedman(paired.to_numpy(), k, n)
+    if against is not None and against not in names:
+        raise ValueError(f"{against!r} is not among the compared planners {list(names)}")
+    combinations = (
+        [(against, other) for other in names if other != against]
+        if against is not None
+        else itertools.combinations(names, 2)
+    )
     pairs = pd.DataFrame(
-        [
-            _pair(a, b, paired, confidence, n_resamples, seed)
-            for a, b in itertools.combinations(names, 2)
-        ]
+        [_pair(a, b, paired, confidence, n_resamples, seed) for a, b in combinations]
     )
     pairs["p_holm"] = holm(pairs["p_raw"])
     pairs["verdict"] = [

@@ -6,6 +6,7 @@ import io
 import json
 import os
 import re
+import shutil
 import signal
 import sqlite3
 import subprocess
@@ -268,3 +269,14 @@ def test_plan_narrowing_errors(experiment_file):
     assert len(plan(experiment, Narrowing(max_queries=1))) == 2
     with pytest.raises(ValueError, match="nope"):
         plan(experiment, Narrowing(planners=("nope",)))
+
+
+def test_resume_refuses_results_of_other_code(reference, tmp_path, capsys):
+    experiment, store = reference
+    copy = tmp_path / "copy"
+    shutil.copytree(store.root, copy)
+    manifest = json.loads((copy / "manifest.json").read_text())
+    manifest["commit"] = "0" * 40
+    (copy / "manifest.json").write_text(json.dumps(manifest))
+    assert main(["run", str(experiment.path), "--out", str(copy), "--resume"]) == 2
+    assert "different commit" in capsys.readouterr().err

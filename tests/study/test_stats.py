@@ -334,3 +334,18 @@ def test_bootstrap_is_deterministic_for_a_seed():
     df = runs(planted({"astar": 1.0, "jps": 0.8}, n=20, noise=0.2))
     first = compare(df, METRIC, seed=11).pairs
     pd.testing.assert_frame_equal(first, compare(df, METRIC, seed=11).pairs)
+
+
+def test_many_to_one_comparisons_test_only_the_reference_pairs():
+    values = planted({"astar": 1.0, "hybrid": 0.8, "jps": 0.95, "rrt": 1.3}, n=30)
+    everything = compare(runs(values), METRIC, planners=list(values))
+    against = compare(runs(values), METRIC, planners=list(values), against="hybrid")
+    assert list(against.pairs["planner_a"]) == ["hybrid"] * 3
+    assert list(against.pairs["planner_b"]) == ["astar", "jps", "rrt"]
+    # the same raw p-values as in the all-pairs table, Holm-adjusted over three pairs only
+    raw = everything.pairs.set_index(["planner_a", "planner_b"])["p_raw"]
+    assert against.pairs["p_raw"].iloc[0] == raw["astar", "hybrid"]
+    np.testing.assert_allclose(against.pairs["p_holm"], holm(against.pairs["p_raw"]))
+    assert against.friedman_p == everything.friedman_p
+    with pytest.raises(ValueError, match="'nope' is not among"):
+        compare(runs(values), METRIC, against="nope")

@@ -1,0 +1,85 @@
+"""``study reproduce``: the paper's study, from planners to Table II, figures and report."""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+from study.engines import LocalEngine
+from study.errors import UsageError
+from study.experiment import load_experiment
+from study.progress import Progress
+from study.report import ResultsError, write_report
+from study.runner import Narrowing, identity, run_study, stored_identity
+
+# --quick: the paper query and two random queries per map, one run each (about a minute).
+QUICK = Narrowing(max_queries=3, runs=1)
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add ``study reproduce``."""
+    parser = subparsers.add_parser(
+        "reproduce",
+        help="run the paper experiment and regenerate its Table II, figures and report",
+        description=(
+            "Run the `paper` experiment (every configuration on the paper's three maps) and "
+            "write into DIR: the results (OMPL logs, results.db, runs.parquet), table2.csv, "
+            "table2.md, figures/fig1..fig9 and more (PNG and PDF), report.md and report.html. "
+            "Units already in DIR from the same experiment are kept, so an interrupted "
+            "reproduction continues where it stopped."
+        ),
+    )
+    parser.add_argument(
+        "--quick",
+        action="store_true",
+        help="three queries per map and one run each (default DIR: results/paper-quick)",
+    )
+    parser.add_argument(
+        "--reuse", action="store_true", help="run nothing: report from the results in DIR"
+    )
+    parser.add_argument(
+        "--out", type=Path, metavar="DIR", help="default: results/paper (or results/paper-quick)"
+    )
+    parser.add_argument("--workers", type=int, metavar="N", help="local worker processes")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run (unless --reuse) and report; prints a summary and the files written."""
+    experiment = load_experiment("paper")
+    narrowing = QUICK if args.quick else Narrowing()
+    out = args.out or Path("results") / ("paper-quick" if args.quick else "paper")
+    stored = stored_identity(out)
+    if args.reuse:
+        if stored is None:
+            raise ResultsError(f"{out}: no results to reuse; run `study reproduce` first")
+        if stored["narrowing"] != identity(experiment, narrowing)["narrowing"]:
+            raise UsageError(f"{out} holds a run with other settings ({stored['narrowing']})")
+    else:
+        if stored is not None and stored != identity(experiment, narrowing):
+            # Results of other code or settings are kept aside, never mixed in or deleted.
+            aside = out.with_name(f"{out.name}.previous-{time.strftime('%Y%m%d-%H%M%S')}")
+            out.rename(aside)
+            print(f"{out} held a run of other code or settings; moved it to {aside}")
+        if args.workers is not None and args.workers < 1:
+            raise UsageError(f"--workers must be at least 1, got {args.workers}")
+        engine = LocalEngine(args.workers)
+        summary = run_study(
+            experiment,
+            out,
+            engine,
+            narrowing=narrowing,
+            resume=True,
+            progress=lambda units, runs: Progress(units, runs),
+        )
+        print(
+            f"paper: {summary.units_committed} units run, {summary.units_already_done} kept "
+            f"from before, {summary.units_failed} failed -> {out}"
+        )
+    for path in write_report(out):
+        print(path)
+    return 0
+
+
+USER_ERRORS = (ResultsError, UsageError)
