@@ -40,6 +40,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pandas as pd
 from ompl import base as ob
 from ompl import geometric as og
 from ompl import tools as ot
@@ -53,7 +54,7 @@ from planners.ompl import GridPlanner, make_ompl_planner, make_setup
 from planners.traversal import colliding_segments
 from study.metrics import PathMetrics, path_metrics
 from study.provenance import provenance
-from study.units import Unit
+from study.units import Unit, derive_seed
 
 logger = logging.getLogger(__name__)
 
@@ -217,26 +218,36 @@ class _RunCollector:
         self.paths: list[dict[str, Any]] = []
 
     def before(self, planner: ob.Planner) -> None:
-        if isinstance(planner, GridPlanner):
-            # Only the first run lists its expanded cells: the others time the search alone.
-            planner.record_expanded = planner.getName() not in self.values
+        # Each run's samplers are created in it, from OMPL's global generator: reseeding it
+        # here makes a run depend on its own seed only, not on the planners run before it.
+        run = len(self.values.get(planner.getName(), []))
+        _seed(run_seed(self._unit.seed, planner.getName(), run))
 
     def __call__(self, planner: ob.Planner, run: Any) -> None:
-        values: dict[str, Any] = {}
-        typed = {**GRID_COLUMNS, **METRIC_COLUMNS, **PATH_COLUMNS}
-        if isinstance(planner, GridPlanner):
-            values.update(self._grid_values(planner))
-            typed["graph states"] = "INTEGER"  # OMPL recorded 0: it cannot ask a Python planner
-        pdef = planner.getProblemDefinition()
-        path = self._ss.getSolutionPath() if pdef.hasExactSolution() else None
-        if planner.getName() not in self.values:
-            self.paths.append(self._first_path(planner, path))
-        values.update(self._path_values(path))
+        name = planner.getName()
+        values: dict[str, Any] = {
+            "run seed": run_seed(self._unit.seed, name, len(self.values.get(name, [])))
+        }
+        typed = {**GRID_COLUMNS, **METRIC_COLUMNS, **PATH_COLUMNS, "run seed": "INTEGER"}
         if self._unit.simplify:
             typed.update(SIMPLIFIED_COLUMNS)
-            values.update(self._simplified_values(path))
-        self.values.setdefault(planner.getName(), []).append(
-            {f"{name} {kind}": _log_value(values.get(name)) for name, kind in typed.items()}
+        if isinstance(planner, GridPlanner):
+            typed["graph states"] = "INTEGER"  # OMPL recorded 0: it cannot ask a Python planner
+        try:
+            if isinstance(planner, GridPlanner):
+                values.update(self._grid_values(planner))
+            pdef = planner.getProblemDefinition()
+            path = self._ss.getSolutionPath() if pdef.hasExactSolution() else None
+            if name not in self.values:
+                self.paths.append(self._first_path(planner, path))
+            values.update(self._path_values(path))
+            if self._unit.simplify:
+                values.update(self._simplified_values(path))
+        except Exception as exc:  # an exception here would abort every planner's runs
+            values["error"] = f"measuring the run failed: {type(exc).__name__}: {exc}"
+            logger.error("%s: %s", name, values["error"])
+        self.values.setdefault(name, []).append(
+            {f"{key} {kind}": _log_value(values.get(key)) for key, kind in typed.items()}
         )
 
     @staticmethod
@@ -266,8 +277,16 @@ class _RunCollector:
             "expanded_x": None,
             "expanded_y": None,
         }
-        result = planner.last_result if isinstance(planner, GridPlanner) else None
-        if result is not None and result.expanded is not None:
+        if isinstance(planner, GridPlanner) and planner.last_result is not None:
+            # The same deterministic search again, outside OMPL's clock, to list its cells.
+            result = planners.solve(
+                planner.planner,
+                self._grid,
+                self._unit.start,
+                self._unit.goal,
+                return_expanded=True,
+                **planner.params,
+            )
             record["expanded_x"] = result.expanded[:, 0].tolist()
             record["expanded_y"] = result.expanded[:, 1].tolist()
         return record
@@ -344,7 +363,8 @@ REAL_KINDS = ("REAL", "DOUBLE")
 
 def _typed(kind: str, text: str) -> Any:
     if text in ("", "nan", "inf", "-inf"):
-        return float("nan") if kind in REAL_KINDS else None
+        # pd.NA keeps a missing integer or boolean from turning its column into floats.
+        return float("nan") if kind in REAL_KINDS else (None if kind == "STRING" else pd.NA)
     if kind in REAL_KINDS:
         return float(text)
     if kind in ("INTEGER", "ENUM"):
@@ -440,6 +460,11 @@ def _log_text(benchmark: ot.Benchmark) -> str:
         return path.read_text()
 
 
+def run_seed(unit_seed: int, config: str, run: int) -> int:
+    """The seed OMPL's generator gets before run ``run`` of configuration ``config``."""
+    return derive_seed(unit_seed, config, run)
+
+
 def _seed(seed: int) -> None:
     # Only the first setSeed of a process makes OMPL's log line right (the unit's seed is an
     # experiment parameter as well); later ones still reseed every new generator, so the
@@ -486,6 +511,9 @@ def run_unit(
             benchmark.addExperimentParameter(name, kind, value)
         for config in unit.planners:
             params = _planner_params(unit, config.planner, config.param_dict)
+            # A planner's own generator is made with it: seeded per configuration, so that
+            # it does not depend on which configurations were made before.
+            _seed(derive_seed(unit.seed, config.name))
             benchmark.addPlanner(
                 planner_factory(config.planner, si, grid, config_name=config.name, **params)
             )
@@ -511,5 +539,7 @@ def run_unit(
         benchmark.setPreRunEvent(lambda planner: None)
         benchmark.setPostRunEvent(lambda planner, run: None)
     wall_s = time.perf_counter() - t0
+    for row in rows:
+        row.update(unit_warm_up_s=warm_up_s, unit_wall_s=wall_s)
     logger.info("%s: %d runs in %.2f s", unit.benchmark_name, len(rows), wall_s)
     return UnitOutcome(unit.key(), log_text, rows, paths, warm_up_s, wall_s)

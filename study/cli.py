@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import logging
+import signal
 import sys
 
 from maps.errors import MapFormatError
@@ -47,6 +48,7 @@ def main(argv: list[str] | None = None) -> int:
         level=logging.INFO if args.verbose else logging.WARNING,
         format="%(levelname)s %(name)s: %(message)s",
     )
+    signal.signal(signal.SIGTERM, _on_sigterm)
     try:
         return int(args.func(args) or 0)
     except user_errors as exc:
@@ -55,6 +57,18 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:
         # `study maps list | head` closes the pipe early; that is not an error.
         return 0
+    except KeyboardInterrupt:
+        print(
+            f"study {args.command}: interrupted (finished units are kept; "
+            "`study run --resume` continues a run)",
+            file=sys.stderr,
+        )
+        return 130
+
+
+def _on_sigterm(signum, frame) -> None:
+    # Unwind as for Ctrl-C, so that the engines' clean-up stops their worker processes.
+    raise KeyboardInterrupt
 
 
 if __name__ == "__main__":

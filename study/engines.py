@@ -50,6 +50,8 @@ def execute(unit: Unit) -> UnitOutcome:
 
 def _child(unit: Unit, result_path: str) -> None:
     """A worker process's whole life: run the unit, leave the outcome (or the error) in a file."""
+    # Ctrl-C reaches the whole process group; the driver stops the workers itself.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
         payload: UnitOutcome | UnitFailure = execute(unit)
     except Exception as exc:  # reported to the driver as this unit's failure
@@ -202,7 +204,7 @@ class DaskEngine:
 
         try:
             self._client = Client(address, timeout=f"{connect_timeout_s}s")
-        except (OSError, TimeoutError) as exc:
+        except (OSError, TimeoutError, ValueError) as exc:
             raise EngineError(f"cannot reach the Dask scheduler at {address}: {exc}") from exc
         self._address = getattr(address, "scheduler_address", address)
 

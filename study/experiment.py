@@ -88,6 +88,7 @@ from planners.movement import DEFAULT_MOVEMENT, MOVEMENTS
 from planners.ompl import BASELINES, planner_names
 from planners.registry import PLANNERS
 from planners.security import safety_distance_cells
+from study.benchmark import load_run_map
 from study.metrics import PathMetrics
 from study.units import (
     DEFAULT_SAFETY_DISTANCE_CELLS,
@@ -379,7 +380,9 @@ class Experiment:
                         start=start,
                         goal=goal,
                         planners=planner_configs,
-                        seed=derive_seed(self.seed, ref.map, query_id),
+                        # The label and options, not the file's absolute path: the same
+                        # experiment gives the same seeds on every machine and checkout.
+                        seed=derive_seed(self.seed, ref.label, ref.options, query_id),
                         map_options=ref.options,
                         resolution_m=self.resolution_m,
                         runs=self.runs if runs is None else runs,
@@ -420,9 +423,8 @@ class Experiment:
     def _load(self, ref: MapRef) -> tuple[GridMap, GridMap]:
         """The map as loaded, and as the units use it (resampled if the experiment says so)."""
         base = maps.load(ref.map, **dict(ref.options))
-        if self.resolution_m is None:
-            return base, base
-        return base, base.at_resolution(self.resolution_m)
+        # The units' grid exactly as the benchmark will build it (study.benchmark).
+        return base, load_run_map(ref.map, dict(ref.options), self.resolution_m)
 
     def _configure(self, config: PlannerConfig, cells: int) -> PlannerConfig:
         params = _with_experiment_values(

@@ -8,6 +8,7 @@ in the process that runs the planners — on a Dask cluster that is the worker, 
 from __future__ import annotations
 
 import functools
+import hashlib
 import os
 import platform
 import socket
@@ -52,14 +53,18 @@ def provenance() -> dict[str, str | bool | int]:
     -------
     dict
         ``commit`` (``"unknown"`` outside a git checkout), ``dirty`` (uncommitted changes to
-        tracked files), ``<package>_version`` for each of :data:`PACKAGES`, ``python_version``,
+        tracked files), ``diff_sha256`` (the hash of those changes, empty when clean),
+        ``<package>_version`` for each of :data:`PACKAGES`, ``python_version``,
         ``host``, ``cpu``, ``cpu_count`` and ``platform``.
     """
     commit = _git("rev-parse", "HEAD")
     status = _git("status", "--porcelain", "--untracked-files=no") if commit else None
+    diff = _git("diff", "HEAD") if status else None
     facts: dict[str, str | bool | int] = {
         "commit": commit or "unknown",
         "dirty": bool(status),
+        # Tells two different sets of uncommitted changes on one commit apart.
+        "diff_sha256": hashlib.sha256(diff.encode()).hexdigest() if diff else "",
     }
     for package in PACKAGES:
         try:

@@ -11,6 +11,7 @@ and the run goes on.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import logging
 import os
@@ -135,12 +136,14 @@ def _atomic_json(path: Path, data: dict[str, Any]) -> None:
     os.replace(partial, path)
 
 
-IDENTITY_KEYS = ("experiment", "narrowing", "commit")
+IDENTITY_KEYS = ("experiment", "narrowing", "code")
 
 
 def identity(experiment: Experiment, narrowing: Narrowing) -> dict[str, Any]:
     """What must match between a run and its resumption: the experiment file, the narrowing
-    and the code's commit (units of two versions of the planners must not be mixed)."""
+    and the code — its commit and uncommitted changes (units of two versions of the planners
+    must not be mixed)."""
+    facts = provenance()
     return {
         "experiment": {
             "name": experiment.name,
@@ -148,7 +151,7 @@ def identity(experiment: Experiment, narrowing: Narrowing) -> dict[str, Any]:
             "sha256": experiment.text_sha256,
         },
         "narrowing": json.loads(json.dumps(asdict(narrowing))),
-        "commit": provenance()["commit"],
+        "code": {"commit": facts["commit"], "diff_sha256": facts["diff_sha256"]},
     }
 
 
@@ -163,6 +166,8 @@ def stored_identity(folder: str | os.PathLike) -> dict[str, Any] | None:
 
 def _check_out_dir(store: ResultStore, wanted: dict[str, Any], resume: bool) -> None:
     manifest = store.root / MANIFEST
+    if store.root.exists() and not store.root.is_dir():
+        raise UsageError(f"{store.root} is a file, not a results folder")
     if not resume:
         if store.root.exists() and any(store.root.iterdir()):
             raise UsageError(
@@ -256,23 +261,26 @@ def run_study(
     attempt_units = todo
     for attempt in range(1, ATTEMPTS + 1):
         retry = []
-        for unit, outcome in engine.run(attempt_units):
-            if isinstance(outcome, UnitFailure):
-                failures[unit.key()] = outcome.error
-                if attempt < ATTEMPTS:
-                    logger.warning("%s failed (%s); retrying", unit.benchmark_name, outcome.error)
-                    retry.append(unit)
-                    continue
-            else:
-                store.commit(outcome)
-                failures.pop(unit.key(), None)
-                summary.units_committed += 1
-                summary.runs += len(outcome.rows)
-            if display is not None:
-                display.update(
-                    0 if isinstance(outcome, UnitFailure) else len(outcome.rows),
-                    failed=isinstance(outcome, UnitFailure),
-                )
+        with contextlib.closing(engine.run(attempt_units)) as outcomes:
+            for unit, outcome in outcomes:
+                if isinstance(outcome, UnitFailure):
+                    failures[unit.key()] = outcome.error
+                    if attempt < ATTEMPTS:
+                        logger.warning(
+                            "%s failed (%s); retrying", unit.benchmark_name, outcome.error
+                        )
+                        retry.append(unit)
+                        continue
+                else:
+                    store.commit(outcome)
+                    failures.pop(unit.key(), None)
+                    summary.units_committed += 1
+                    summary.runs += len(outcome.rows)
+                if display is not None:
+                    display.update(
+                        0 if isinstance(outcome, UnitFailure) else len(outcome.rows),
+                        failed=isinstance(outcome, UnitFailure),
+                    )
         attempt_units = retry
         if not retry:
             break

@@ -59,9 +59,6 @@ class GridPlanner(ob.Planner):
         The last run's result (also after a time-out: its status says "budget-exhausted").
     error : str or None
         The message of the exception that made the last run a ``CRASH``.
-    record_expanded : bool
-        Whether the next runs' results list the expanded cells (for figures; off by default,
-        since listing them takes time inside OMPL's clock, though not the search's own).
     """
 
     def __init__(
@@ -82,7 +79,6 @@ class GridPlanner(ob.Planner):
         self._slice = int(slice_expansions)
         self.last_result: SearchResult | None = None
         self.error: str | None = None
-        self.record_expanded = False
 
     def setup(self) -> None:
         super().setup()
@@ -115,7 +111,7 @@ class GridPlanner(ob.Planner):
             if ptc():
                 self.last_result = search.result()
                 return ob.PlannerStatus(ob.PlannerStatus.TIMEOUT)
-        result = self.last_result = search.result(return_expanded=self.record_expanded)
+        result = self.last_result = search.result()
         if not result.solved:
             return ob.PlannerStatus(ob.PlannerStatus.INFEASIBLE)
         points = result.smoothed if result.smoothed is not None else np.add(result.path, 0.5)

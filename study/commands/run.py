@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import signal
 import sys
 from pathlib import Path
 
@@ -99,11 +98,6 @@ def _print_plan(units, workers: int) -> None:
     print(f"estimated time on {workers} worker(s): about {estimate}")
 
 
-def _on_sigterm(signum, frame) -> None:
-    # Let the engine's clean-up run (it stops the workers) instead of dying on the spot.
-    raise SystemExit(128 + signum)
-
-
 def run(args: argparse.Namespace) -> int:
     """Run (or plan) the experiment; prints a summary."""
     experiment = load_experiment(args.experiment)
@@ -117,7 +111,6 @@ def run(args: argparse.Namespace) -> int:
         _print_plan(units, args.workers or LocalEngine().workers)
         return 0
     engine = DaskEngine(args.scheduler) if args.scheduler else LocalEngine(args.workers)
-    signal.signal(signal.SIGTERM, _on_sigterm)
     try:
         summary = run_study(
             experiment,

@@ -23,7 +23,15 @@ from study.units import PlannerConfig, Unit
 PAPER_MAPS = ["paper-10x10", "paper-20x20", "paper-50x50"]
 GRID_CONFIGS = tuple(PlannerConfig(name, name) for name in PLANNERS)
 # Timing columns differ between two runs of the same search; everything else must not.
-TIMING = {"ompl_time_s", "search_time_s", "smoothing_time_s", "memory_mb", "started_at"}
+TIMING = {
+    "ompl_time_s",
+    "search_time_s",
+    "smoothing_time_s",
+    "memory_mb",
+    "started_at",
+    "unit_warm_up_s",
+    "unit_wall_s",
+}
 
 
 def paper_unit(map_name: str, planners=GRID_CONFIGS, **kwargs) -> Unit:
@@ -81,7 +89,7 @@ def test_deterministic_rows_repeat_exactly(paper_store):
     store, _ = paper_store
     runs = store.read_runs()
     grid_rows = runs[runs["planner"].isin(list(PLANNERS))]
-    same = grid_rows.drop(columns=[*TIMING, "run"]).groupby(["map", "planner_config"])
+    same = grid_rows.drop(columns=[*TIMING, "run", "run_seed"]).groupby(["map", "planner_config"])
     assert (same.nunique(dropna=False) <= 1).all().all()
 
 

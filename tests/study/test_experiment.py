@@ -135,7 +135,7 @@ def test_shipped_experiment_expands(name, shipped_units):
             grids[unit.map] = grid_of(unit)
         grid = grids[unit.map]
         assert grid.is_free(*unit.start) and grid.is_free(*unit.goal), unit.benchmark_name
-        assert unit.seed == derive_seed(experiment.seed, unit.map, unit.query_id)
+        assert unit.seed == derive_seed(experiment.seed, unit.map, unit.map_options, unit.query_id)
     assert len({u.benchmark_name for u in units}) == len(units)
 
 
@@ -469,5 +469,20 @@ def test_settings_reach_the_units(tmp_path):
     assert experiment.text_sha256 == hashlib.sha256(path.read_bytes()).hexdigest()
     assert unit.metrics == ("length_cells", "safety_cost")
     assert unit.simplify and unit.runs == 2 and unit.time_limit_s == 0.5
-    assert unit.experiment == "demo" and unit.seed == derive_seed(7, "paper-10x10", "paper")
+    assert unit.experiment == "demo" and unit.seed == derive_seed(7, "paper-10x10", (), "paper")
     assert (unit.safety_distance_cells, unit.safety_factor) == (1, 5.0)
+
+
+def test_seeds_do_not_depend_on_where_the_files_are(tmp_path):
+    for folder in ("a", "b"):
+        (tmp_path / folder).mkdir()
+        (tmp_path / folder / "m.map").write_text(
+            "type octile\nheight 3\nwidth 4\nmap\n....\n....\n....\n"
+        )
+        (tmp_path / folder / "e.yaml").write_text(
+            "name: e\nseed: 1\nmaps: [m.map]\n"
+            "queries: {pairs: [{id: q, start: [0, 0], goal: [3, 2]}]}\n"
+            "planners: {astar: {planner: astar}}\n"
+        )
+    (a,), (b,) = (load_experiment(tmp_path / f / "e.yaml").units() for f in ("a", "b"))
+    assert a.map != b.map and a.seed == b.seed

@@ -46,6 +46,8 @@ TIMING = {
     "memory_mb",
     "started_at",
     "simplification_time_s",
+    "unit_warm_up_s",
+    "unit_wall_s",
 }
 
 
@@ -276,7 +278,7 @@ def test_resume_refuses_results_of_other_code(reference, tmp_path, capsys):
     copy = tmp_path / "copy"
     shutil.copytree(store.root, copy)
     manifest = json.loads((copy / "manifest.json").read_text())
-    manifest["commit"] = "0" * 40
+    manifest["code"]["diff_sha256"] = "f" * 64  # other uncommitted changes on the same commit
     (copy / "manifest.json").write_text(json.dumps(manifest))
     assert main(["run", str(experiment.path), "--out", str(copy), "--resume"]) == 2
-    assert "different commit" in capsys.readouterr().err
+    assert "different code" in capsys.readouterr().err
