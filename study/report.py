@@ -46,6 +46,10 @@ ABLATIONS = {
     "hybrid-no-safety": "without the security matrix",
     "hybrid-no-smoothing": "without the spline",
 }
+# Metrics of which more is better (all others: less is better).
+HIGHER_IS_BETTER = frozenset(
+    {"min_clearance_cells", "mean_clearance_cells", "min_clearance_m", "mean_clearance_m"}
+)
 # The metrics each report summarises, with the words used for them.
 REPORT_METRICS = {
     "search_time_s": "search time (s, the planner's own timer)",
@@ -54,6 +58,8 @@ REPORT_METRICS = {
     "length_cells": "path length (cells)",
     "min_clearance_cells": "minimum clearance (cells)",
     "unsafe_fraction": "share of the path inside the safety distance",
+    "unsafe_samples": "path samples (0.1 cell apart) inside the safety distance",
+    "safety_cost": "safety cost (the paper's m·d summed over entered cells)",
     "total_turning_rad": "total turning (rad)",
     "max_curvature": "maximum curvature (1/cell)",
 }
@@ -70,13 +76,16 @@ def load_results(folder: str | Path) -> tuple[pd.DataFrame, pd.DataFrame, dict]:
     distance (``unsafe_samples / samples``), comparable between paths of different lengths.
     """
     store = ResultStore(folder)
-    for required in (store.table, store.paths_table, store.root / "manifest.json"):
-        if not required.exists():
-            raise ResultsError(f"{required}: not found; is {folder} a `study run` folder?")
-    manifest = json.loads((store.root / "manifest.json").read_text())
-    runs = pd.read_parquet(store.table)
+    manifest_path = store.root / "manifest.json"
+    if not manifest_path.exists():
+        raise ResultsError(f"{manifest_path}: not found; is {folder} a `study run` folder?")
+    manifest = json.loads(manifest_path.read_text())
+    # The committed units themselves, not runs.parquet: that is rewritten only at a run's end.
+    runs, paths = store.read_runs(), store.read_paths()
+    if runs.empty:
+        raise ResultsError(f"{folder}: no committed runs to report on")
     runs["unsafe_fraction"] = runs["unsafe_samples"].astype(float) / runs["samples"].astype(float)
-    return runs, pd.read_parquet(store.paths_table), manifest
+    return runs, paths, manifest
 
 
 def _median(runs: pd.DataFrame, map_name: str, config: str, metric: str) -> float:
@@ -108,7 +117,13 @@ def table2(runs: pd.DataFrame) -> pd.DataFrame:
         ours = {
             (config, metric): _median(runs, m, config, metric)
             for config in (TRADITIONAL, IMPROVED)
-            for metric in ("search_time_s", "expanded_nodes", "length_cells", "min_clearance_cells")
+            for metric in (
+                "search_time_s",
+                "smoothing_time_s",
+                "expanded_nodes",
+                "length_cells",
+                "min_clearance_cells",
+            )
         }
         everywhere = stats.reduction(runs, "expanded_nodes", TRADITIONAL, IMPROVED, map=m)
         rows.append(
@@ -118,6 +133,9 @@ def table2(runs: pd.DataFrame) -> pd.DataFrame:
                 "paper A* time ms": 1e3 * paper.time_s[0],
                 "hybrid time ms": 1e3 * ours[IMPROVED, "search_time_s"],
                 "paper hybrid time ms": 1e3 * paper.time_s[1],
+                # The paper's times are its method's whole; ours with the spline as well.
+                "hybrid search + smoothing ms": 1e3
+                * (ours[IMPROVED, "search_time_s"] + ours[IMPROVED, "smoothing_time_s"]),
                 "time reduction %": _reduction_pct(
                     ours[TRADITIONAL, "search_time_s"], ours[IMPROVED, "search_time_s"]
                 ),
@@ -145,41 +163,29 @@ def table2(runs: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+# The readable Table II: heading, our column, the paper's column, digits.
+_TABLE2_PAIRS = (
+    ("search time ms, A* (paper)", "A* time ms", "paper A* time ms", 3),
+    ("search time ms, hybrid (paper)", "hybrid time ms", "paper hybrid time ms", 3),
+    ("time reduction % (paper)", "time reduction %", "paper time reduction %", 0),
+    ("nodes, A* (paper)", "A* nodes", "paper A* nodes", 0),
+    ("nodes, hybrid (paper)", "hybrid nodes", "paper hybrid nodes", 0),
+    ("node reduction % (paper)", "node reduction %", "paper node reduction %", 0),
+    ("length, A* (paper)", "A* length", "paper A* length", 2),
+    ("length, hybrid (paper)", "hybrid length", "paper hybrid length", 2),
+)
+
+
 def table2_markdown(table: pd.DataFrame) -> pd.DataFrame:
     """Table II for reading: ours and the paper's side by side in one cell each."""
-
-    def pair(ours: float, paper: float, digits: int) -> str:
-        return f"{ours:.{digits}f} ({paper:.{digits}f})" if not math.isnan(ours) else "—"
-
     out = pd.DataFrame({"map": table["map"]})
-    out["search time ms, A* (paper)"] = [
-        pair(a, b, 3) for a, b in zip(table["A* time ms"], table["paper A* time ms"], strict=True)
-    ]
-    out["search time ms, hybrid (paper)"] = [
-        pair(a, b, 3)
-        for a, b in zip(table["hybrid time ms"], table["paper hybrid time ms"], strict=True)
-    ]
-    out["time reduction % (paper)"] = [
-        pair(a, b, 0)
-        for a, b in zip(table["time reduction %"], table["paper time reduction %"], strict=True)
-    ]
-    out["nodes, A* (paper)"] = [
-        pair(a, b, 0) for a, b in zip(table["A* nodes"], table["paper A* nodes"], strict=True)
-    ]
-    out["nodes, hybrid (paper)"] = [
-        pair(a, b, 0)
-        for a, b in zip(table["hybrid nodes"], table["paper hybrid nodes"], strict=True)
-    ]
-    out["node reduction % (paper)"] = [
-        pair(a, b, 0)
-        for a, b in zip(table["node reduction %"], table["paper node reduction %"], strict=True)
-    ]
-    out["length, A* (paper)"] = [
-        pair(a, b, 2) for a, b in zip(table["A* length"], table["paper A* length"], strict=True)
-    ]
-    out["length, hybrid (paper)"] = [
-        pair(a, b, 2)
-        for a, b in zip(table["hybrid length"], table["paper hybrid length"], strict=True)
+    for heading, ours, paper, digits in _TABLE2_PAIRS:
+        out[heading] = [
+            f"{a:.{digits}f} ({b:.{digits}f})" if not math.isnan(a) else "—"
+            for a, b in zip(table[ours], table[paper], strict=True)
+        ]
+    out["hybrid search + smoothing ms"] = [
+        f"{v:.3f}" for v in table["hybrid search + smoothing ms"]
     ]
     out["min clearance, A* / hybrid"] = [
         f"{a:.2f} / {b:.2f}"
@@ -240,21 +246,51 @@ def _difference_claim(
     want: str,
     lower_is_better: bool = True,
     claimed_pct: Sequence[int] | None = None,
+    claimed_difference: float | None = None,
 ) -> ClaimCheck:
-    measured, hits, decidable = [], [], []
-    for i, paper in enumerate(TABLE_II):
-        row = _pair(runs, metric, paper.map_name, lower_is_better)
-        decidable.append(_decidable(int(row["n"])))
-        red = stats.reduction(runs, metric, TRADITIONAL, IMPROVED, map=paper.map_name)
-        claimed = f"; the paper: {claimed_pct[i]} %" if claimed_pct else ""
-        measured.append(
-            f"{paper.map_name}: A* {row['median_a']:.4g}, hybrid {row['median_b']:.4g} "
-            f"(median per query, n = {row['n']}); reduction {red.percent:.0f} % "
-            f"(95 % CI {red.low:.0f} to {red.high:.0f}){claimed}; Holm p = {row['p_holm']:.2g}, "
-            f"Cliff's δ = {row['effect_size']:.2f}: {row['verdict']}"
+    """Check a claimed difference on each paper map: its direction (paired Wilcoxon, Holm
+    across the maps, beyond the practical threshold) and, where the paper gives one, its size
+    (the claimed percentage inside our 95 % interval; a claimed difference in the metric's
+    units reached by the median per-query difference)."""
+    maps = [paper.map_name for paper in TABLE_II]
+    rows = [_pair(runs, metric, m, lower_is_better) for m in maps]
+    p_maps = stats.holm([row["p_raw"] for row in rows])
+    measured, hits, sized, decidable = [], [], [], []
+    for i, (map_name, row) in enumerate(zip(maps, rows, strict=True)):
+        found = stats.verdict(p_maps[i], row["ratio"], lower_is_better=lower_is_better)
+        red = stats.reduction(runs, metric, TRADITIONAL, IMPROVED, map=map_name)
+        text = (
+            f"{map_name}: A* {row['median_a']:.4g}, hybrid {row['median_b']:.4g} (median per "
+            f"query, n = {row['n']}); reduction {red.percent:.0f} % (95 % CI {red.low:.0f} to "
+            f"{red.high:.0f})"
         )
-        hits.append(row["verdict"] == want)
-    return ClaimCheck(claim, measured, _verdict(hits, decidable))
+        if claimed_pct is not None:
+            inside = red.low <= claimed_pct[i] <= red.high
+            sized.append(inside)
+            text += f"; the paper: {claimed_pct[i]} % ({'inside' if inside else 'outside'} it)"
+        if claimed_difference is not None:
+            difference = _median_difference(runs, metric, map_name)
+            sized.append(difference >= claimed_difference / 2)
+            text += f"; median difference {difference:+.2f}"
+        measured.append(
+            f"{text}; p = {p_maps[i]:.2g} (Holm over the three maps), paired dominance "
+            f"{row['effect_size']:+.2f}: {found}"
+        )
+        hits.append(found == want)
+        decidable.append(_decidable(int(row["n"])))
+    verdict = _verdict(hits, decidable)
+    if verdict == "holds" and not all(sized):
+        off = ", ".join(m for m, ok in zip(maps, sized, strict=True) if not ok)
+        verdict = f"holds in direction; not in size on {off}"
+    return ClaimCheck(claim, measured, verdict)
+
+
+def _median_difference(runs: pd.DataFrame, metric: str, map_name: str) -> float:
+    """The median over queries of the hybrid's value minus A*'s (per-query medians)."""
+    table = stats.per_query(runs[runs["map"] == map_name], metric)
+    wide = table.pivot(index="query_id", columns="planner_config", values=metric)
+    both = wide[[TRADITIONAL, IMPROVED]].dropna()
+    return float((both[IMPROVED] - both[TRADITIONAL]).median()) if len(both) else math.nan
 
 
 def paper_claims(runs: pd.DataFrame) -> list[ClaimCheck]:
@@ -282,6 +318,7 @@ def paper_claims(runs: pd.DataFrame) -> list[ClaimCheck]:
             "min_clearance_cells",
             want="better",
             lower_is_better=False,
+            claimed_difference=1.0,
         ),
         _difference_claim(
             runs,
@@ -402,7 +439,7 @@ def comparison_table(runs: pd.DataFrame, metric: str, reference: str) -> pd.Data
     """Every configuration against ``reference`` on ``metric``, per map: many-to-one paired
     tests, Holm-corrected over those pairs, with Friedman's test across all of them."""
     frames = []
-    lower = metric != "min_clearance_cells"
+    lower = metric not in HIGHER_IS_BETTER
     for map_name in sorted(set(runs["map"])):
         sub = runs[runs["map"] == map_name]
         if reference not in set(sub["planner_config"]) or sub[metric].notna().sum() == 0:
@@ -583,8 +620,10 @@ def write_report(folder: str | Path, out: str | Path | None = None) -> list[Path
         "never independent observations; the sampling planners' runs are independent samplings "
         "of it. Intervals are bootstrap 95 % intervals of the median over queries (success: "
         "Wilson intervals over runs). Two planners are called different only when the paired "
-        "Wilcoxon test (Holm-corrected over all pairs) gives p < 0.01 and the median ratio is "
-        "beyond 5 %."
+        "Wilcoxon test gives p < 0.01 after Holm's correction (over the three maps of a claim; "
+        "over the pairs of a table) and the median ratio is beyond 5 %. 'Paired dominance' is "
+        "the share of queries on which the second planner's value is larger minus the share "
+        "on which it is smaller."
     )
     drawn: list[tuple] = []
     paper_maps = {p.map_name for p in TABLE_II}

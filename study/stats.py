@@ -406,7 +406,7 @@ def compare(
     )
     pairs["p_holm"] = holm(pairs["p_raw"])
     pairs["verdict"] = [
-        _verdict(p_adj, r, alpha, threshold, lower_is_better)
+        verdict(p_adj, r, alpha=alpha, threshold=threshold, lower_is_better=lower_is_better)
         for p_adj, r in zip(pairs["p_holm"], pairs["ratio"], strict=True)
     ]
     pairs = pairs.loc[:, list(PAIR_COLUMNS)]
@@ -634,9 +634,20 @@ def _ratio_ci(
     return float(np.median(ratios)), float(low), float(high)
 
 
-def _verdict(
-    p_holm: float, ratio: float, alpha: float, threshold: float, lower_is_better: bool
+def verdict(
+    p_holm: float,
+    ratio: float,
+    *,
+    alpha: float = 0.01,
+    threshold: float = 0.05,
+    lower_is_better: bool = True,
 ) -> Verdict:
+    """asv's rule: "better" or "worse" only if ``p_holm < alpha`` and the ratio ``b / a`` is
+    beyond ``1 + threshold`` (or below ``1 / (1 + threshold)``); "no difference" otherwise.
+
+    >>> verdict(0.001, 0.8), verdict(0.001, 0.99), verdict(0.2, 0.5)
+    ('better', 'no difference', 'no difference')
+    """
     # Written so that NaN p-values and ratios fall through to "no difference".
     beyond = ratio > 1.0 + threshold or ratio * (1.0 + threshold) < 1.0
     if not (p_holm < alpha and beyond):

@@ -79,7 +79,7 @@ def run(args: argparse.Namespace) -> int:
         )
     for path in write_report(out):
         print(path)
-    return 0
+    return 1 if not args.reuse and summary.failures else 0
 
 
 USER_ERRORS = (ResultsError, UsageError)
