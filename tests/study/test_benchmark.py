@@ -293,3 +293,20 @@ def test_first_run_paths_and_expanded_cells_are_kept(paper_store):
                 assert cells == row["expanded_nodes"]  # both directions may expand one cell
         else:
             assert record.expanded_x is None
+
+
+def test_a_stochastic_planner_does_not_depend_on_the_other_planners():
+    rrtc = PlannerConfig("rrtc", "ompl-rrtconnect")
+    alone = paper_unit("paper-50x50", (rrtc,), runs=3, time_limit_s=0.5)
+    crowded = paper_unit(
+        "paper-50x50",
+        (PlannerConfig("rrt", "ompl-rrt"), rrtc, PlannerConfig("prm", "ompl-prm")),
+        runs=3,
+        time_limit_s=0.2,
+    )
+    lengths = {}
+    for unit, outcome in LocalEngine(2).run([alone, crowded]):
+        rows = [r for r in outcome.rows if r["planner_config"] == "rrtc"]
+        lengths[len(unit.planners)] = [(r["run_seed"], r["length_cells"]) for r in rows]
+    assert lengths[1] == lengths[3]
+    assert len({seed for seed, _ in lengths[1]}) == 3  # each run its own seed
