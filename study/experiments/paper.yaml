@@ -15,7 +15,8 @@ runs: 5
 # and RRT*, PRM, PRM*, BIT* and Informed RRT* have converged close to the optimum well within
 # this. Those five use their whole limit on every run (about 0.33 s with OMPL's overhead), so
 # the limit sets the study's cost: a unit (22 configurations x 5 runs) takes about 11 s, the
-# experiment 63 units x 11 s / 2 cores = about 6 minutes (a limit of 1 s: about 16).
+# experiment 63 units x 11 s / 2 cores = about 6 minutes (measured: `time make reproduce`, 6 min
+# 48 s with the report; a limit of 1 s: about 16).
 time_limit_s: 0.25
 memory_limit_mb: 4096
 simplify: false
