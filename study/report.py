@@ -452,25 +452,8 @@ def comparison_table(runs: pd.DataFrame, metric: str, reference: str) -> pd.Data
         )
         pairs = result.pairs
         frames.append(
-            pairs.assign(
-                map=map_name,
-                friedman_p=result.friedman_p,
-            )[
-                [
-                    "map",
-                    "planner_a",
-                    "planner_b",
-                    "n",
-                    "median_a",
-                    "median_b",
-                    "ratio",
-                    "ratio_low",
-                    "ratio_high",
-                    "p_holm",
-                    "effect_size",
-                    "verdict",
-                    "friedman_p",
-                ]
+            pairs.assign(map=map_name, friedman_p=result.friedman_p)[
+                ["map", *(c for c in stats.PAIR_COLUMNS if c != "p_raw"), "friedman_p"]
             ]
         )
     return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
