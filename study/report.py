@@ -205,6 +205,15 @@ def table2_markdown(table: pd.DataFrame) -> pd.DataFrame:
 
 
 @dataclass(frozen=True)
+class Rule:
+    """When a difference counts (asv's rule): significant at ``alpha`` after Holm's correction
+    *and* a median ratio beyond ``1 + threshold`` (or below its inverse)."""
+
+    alpha: float = 0.01
+    threshold: float = 0.05
+
+
+@dataclass(frozen=True)
 class ClaimCheck:
     """One of the paper's claims, what we measured, and the verdict."""
 
@@ -247,6 +256,7 @@ def _difference_claim(
     lower_is_better: bool = True,
     claimed_pct: Sequence[int] | None = None,
     claimed_difference: float | None = None,
+    rule: Rule = Rule(),
 ) -> ClaimCheck:
     """Check a claimed difference on each paper map: its direction (paired Wilcoxon, Holm
     across the maps, beyond the practical threshold) and, where the paper gives one, its size
@@ -257,7 +267,13 @@ def _difference_claim(
     p_maps = stats.holm([row["p_raw"] for row in rows])
     measured, hits, sized, decidable = [], [], [], []
     for i, (map_name, row) in enumerate(zip(maps, rows, strict=True)):
-        found = stats.verdict(p_maps[i], row["ratio"], lower_is_better=lower_is_better)
+        found = stats.verdict(
+            p_maps[i],
+            row["ratio"],
+            alpha=rule.alpha,
+            threshold=rule.threshold,
+            lower_is_better=lower_is_better,
+        )
         red = stats.reduction(runs, metric, TRADITIONAL, IMPROVED, map=map_name)
         text = (
             f"{map_name}: A* {row['median_a']:.4g}, hybrid {row['median_b']:.4g} (median per "
@@ -277,7 +293,7 @@ def _difference_claim(
             f"{row['effect_size']:+.2f}: {found}"
         )
         hits.append(found == want)
-        decidable.append(_decidable(int(row["n"])))
+        decidable.append(_decidable(int(row["n"]), rule.alpha))
     verdict = _verdict(hits, decidable)
     if verdict == "holds" and not all(sized):
         off = ", ".join(m for m, ok in zip(maps, sized, strict=True) if not ok)
@@ -293,7 +309,7 @@ def _median_difference(runs: pd.DataFrame, metric: str, map_name: str) -> float:
     return float((both[IMPROVED] - both[TRADITIONAL]).median()) if len(both) else math.nan
 
 
-def paper_claims(runs: pd.DataFrame) -> list[ClaimCheck]:
+def paper_claims(runs: pd.DataFrame, rule: Rule = Rule()) -> list[ClaimCheck]:
     """The paper's claims about its method against traditional A*, checked on every query."""
     checks = [
         _difference_claim(
@@ -303,6 +319,7 @@ def paper_claims(runs: pd.DataFrame) -> list[ClaimCheck]:
             "search_time_s",
             want="better",
             claimed_pct=CLAIMED_TIME_REDUCTION_PCT,
+            rule=rule,
         ),
         _difference_claim(
             runs,
@@ -310,6 +327,7 @@ def paper_claims(runs: pd.DataFrame) -> list[ClaimCheck]:
             "expanded_nodes",
             want="better",
             claimed_pct=CLAIMED_NODE_REDUCTION_PCT,
+            rule=rule,
         ),
         _difference_claim(
             runs,
@@ -319,6 +337,7 @@ def paper_claims(runs: pd.DataFrame) -> list[ClaimCheck]:
             want="better",
             lower_is_better=False,
             claimed_difference=1.0,
+            rule=rule,
         ),
         _difference_claim(
             runs,
@@ -326,6 +345,7 @@ def paper_claims(runs: pd.DataFrame) -> list[ClaimCheck]:
             "path (samples 0.1 cell apart) inside it.",
             "unsafe_fraction",
             want="better",
+            rule=rule,
         ),
         _difference_claim(
             runs,
@@ -334,12 +354,14 @@ def paper_claims(runs: pd.DataFrame) -> list[ClaimCheck]:
             "curvature does not, a polyline's corner having none).",
             "total_turning_rad",
             want="better",
+            rule=rule,
         ),
         _difference_claim(
             runs,
             "The path is longer than traditional A*'s (Table II, §III.B).",
             "length_cells",
             want="worse",
+            rule=rule,
         ),
     ]
     # Optimality is a property of the search's cell path; the spline changes the length by
@@ -435,7 +457,9 @@ def success_table(runs: pd.DataFrame) -> pd.DataFrame:
     )[["map", "planner_config", "success"]]
 
 
-def comparison_table(runs: pd.DataFrame, metric: str, reference: str) -> pd.DataFrame:
+def comparison_table(
+    runs: pd.DataFrame, metric: str, reference: str, rule: Rule = Rule()
+) -> pd.DataFrame:
     """Every configuration against ``reference`` on ``metric``, per map: many-to-one paired
     tests, Holm-corrected over those pairs, with Friedman's test across all of them."""
     frames = []
@@ -448,7 +472,13 @@ def comparison_table(runs: pd.DataFrame, metric: str, reference: str) -> pd.Data
         if reference not in with_values or len(with_values) < 2:
             continue
         result = stats.compare(
-            sub, metric, planners=with_values, lower_is_better=lower, against=reference
+            sub,
+            metric,
+            planners=with_values,
+            lower_is_better=lower,
+            against=reference,
+            alpha=rule.alpha,
+            threshold=rule.threshold,
         )
         pairs = result.pairs
         frames.append(
@@ -584,7 +614,9 @@ def _provenance_bullets(manifest: dict, runs: pd.DataFrame) -> list[str]:
     ]
 
 
-def write_report(folder: str | Path, out: str | Path | None = None) -> list[Path]:
+def write_report(
+    folder: str | Path, out: str | Path | None = None, rule: Rule = Rule()
+) -> list[Path]:
     """Write ``report.md``, ``report.html`` and ``figures/`` for a results folder.
 
     For results of the paper's maps it also writes ``table2.csv`` and ``table2.md`` and the
@@ -603,8 +635,9 @@ def write_report(folder: str | Path, out: str | Path | None = None) -> list[Path
         "never independent observations; the sampling planners' runs are independent samplings "
         "of it. Intervals are bootstrap 95 % intervals of the median over queries (success: "
         "Wilson intervals over runs). Two planners are called different only when the paired "
-        "Wilcoxon test gives p < 0.01 after Holm's correction (over the three maps of a claim; "
-        "over the pairs of a table) and the median ratio is beyond 5 %. 'Paired dominance' is "
+        f"Wilcoxon test gives p < {rule.alpha:g} after Holm's correction (over the three maps "
+        "of a claim; over the pairs of a table) and the median ratio is beyond "
+        f"{100 * rule.threshold:g} %. 'Paired dominance' is "
         "the share of queries on which the second planner's value is larger minus the share "
         "on which it is smaller."
     )
@@ -631,7 +664,7 @@ def write_report(folder: str | Path, out: str | Path | None = None) -> list[Path
         )
         doc.table(pretty)
         doc.heading("The paper's claims")
-        for check in paper_claims(runs):
+        for check in paper_claims(runs, rule):
             doc.paragraph(f"**{check.verdict}** — {check.claim}")
             doc.bullets(check.measured)
         ablations = ablation_table(runs)
@@ -652,7 +685,7 @@ def write_report(folder: str | Path, out: str | Path | None = None) -> list[Path
     doc.table(summary_table(grouped, metrics))
     if IMPROVED in set(runs["planner_config"]):
         for metric in ("ompl_time_s", "length_cells", "min_clearance_cells"):
-            table = comparison_table(grouped, metric, IMPROVED)
+            table = comparison_table(grouped, metric, IMPROVED, rule)
             if len(table):
                 doc.heading(f"Every planner against {IMPROVED}: {REPORT_METRICS[metric]}")
                 doc.table(table)

@@ -5,7 +5,49 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from study.report import ResultsError, write_report
+from study.report import ResultsError, Rule, write_report
+
+
+def _probability(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = -1.0
+    if not 0.0 < value < 1.0:
+        raise argparse.ArgumentTypeError(f"expected a number between 0 and 1, got {text!r}")
+    return value
+
+
+def _fraction(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = -1.0
+    if value < 0.0:
+        raise argparse.ArgumentTypeError(f"expected a number >= 0 (0.05 = 5 %), got {text!r}")
+    return value
+
+
+def add_rule_options(parser: argparse.ArgumentParser) -> None:
+    """``--alpha`` and ``--threshold``: when the report calls a difference real."""
+    default = Rule()
+    parser.add_argument(
+        "--alpha",
+        type=_probability,
+        default=default.alpha,
+        help=f"significance level after Holm's correction (default {default.alpha})",
+    )
+    parser.add_argument(
+        "--threshold",
+        type=_fraction,
+        default=default.threshold,
+        help=f"smallest median ratio change that counts (default {default.threshold} = 5 %%)",
+    )
+
+
+def rule_from(args: argparse.Namespace) -> Rule:
+    """The :class:`study.report.Rule` of the parsed ``--alpha`` and ``--threshold``."""
+    return Rule(alpha=args.alpha, threshold=args.threshold)
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -25,12 +67,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--out", type=Path, metavar="DIR", help="where to write (default: RESULTS_DIR)"
     )
+    add_rule_options(parser)
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Write the report; prints the files written."""
-    for path in write_report(args.results, args.out):
+    for path in write_report(args.results, args.out, rule_from(args)):
         print(path)
     return 0
 

@@ -6,6 +6,7 @@ import argparse
 import time
 from pathlib import Path
 
+from study.commands.report import add_rule_options, rule_from
 from study.engines import LocalEngine
 from study.errors import UsageError
 from study.experiment import load_experiment
@@ -42,6 +43,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--out", type=Path, metavar="DIR", help="default: results/paper (or results/paper-quick)"
     )
     parser.add_argument("--workers", type=int, metavar="N", help="local worker processes")
+    add_rule_options(parser)
     parser.set_defaults(func=run)
 
 
@@ -77,7 +79,7 @@ def run(args: argparse.Namespace) -> int:
             f"paper: {summary.units_committed} units run, {summary.units_already_done} kept "
             f"from before, {summary.units_failed} failed -> {out}"
         )
-    for path in write_report(out):
+    for path in write_report(out, rule=rule_from(args)):
         print(path)
     return 1 if not args.reuse and summary.failures else 0
 

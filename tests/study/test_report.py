@@ -12,7 +12,15 @@ import pytest
 from study.cli import main
 from study.document import Document
 from study.paper import TABLE_II
-from study.report import IMPROVED, TRADITIONAL, _decidable, paper_claims, table2, write_report
+from study.report import (
+    IMPROVED,
+    TRADITIONAL,
+    Rule,
+    _decidable,
+    paper_claims,
+    table2,
+    write_report,
+)
 
 PAPER_MAPS = [row.map_name for row in TABLE_II]
 PAPER_FIGURES = ["fig1", "fig2", "fig3", "fig4", "fig7", "fig8", "fig9"]
@@ -162,3 +170,21 @@ def test_report_errors_are_one_line(tmp_path, capsys):
     assert err.count("\n") == 1 and "a `study run` folder?" in err
     assert main(["reproduce", "--reuse", "--out", str(tmp_path / "none")]) == 2
     assert "no results to reuse" in capsys.readouterr().err
+
+
+def test_the_rule_decides_what_counts():
+    strict = paper_claims(planted(), Rule(alpha=0.01, threshold=1.5))
+    # a 50 % time reduction is a ratio of 0.5, not beyond 1 / 2.5: no longer a difference
+    assert strict[0].verdict == "does not hold"
+    assert strict[1].verdict.startswith("holds in direction")  # nodes: a ratio of 0.2
+
+
+def test_report_options_are_checked(study_results, tmp_path, capsys):
+    with pytest.raises(SystemExit):
+        main(["report", str(study_results / "paper"), "--alpha", "2"])
+    assert "between 0 and 1" in capsys.readouterr().err
+    out = tmp_path / "strict"
+    assert (
+        main(["report", str(study_results / "paper"), "--out", str(out), "--alpha", "0.001"]) == 0
+    )
+    assert "p < 0.001 after Holm" in (out / "report.md").read_text()
