@@ -627,8 +627,16 @@ def write_report(
     figure_dir = out / "figures"
     written: list[Path] = []
     doc = Document(f"{manifest['experiment']['name']}: results")
+    if not manifest.get("complete"):
+        doc.paragraph(
+            "**Incomplete results**: the run was interrupted, is still going, or had units "
+            "that failed twice; the statistics below cover the committed units only."
+        )
     doc.heading("Provenance")
     doc.bullets(_provenance_bullets(manifest, runs))
+    if manifest.get("failures"):
+        doc.heading("Failed units (no rows in the results)")
+        doc.bullets([f"`{f['benchmark']}`: {f['error']}" for f in manifest["failures"]])
     doc.paragraph(
         "Statistics are per query: a query's value is the median of its solved runs. The grid "
         "planners are deterministic, so their repeated runs are timing samples of one query, "

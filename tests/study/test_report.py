@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import base64
+import json
 import re
+import shutil
 
 import numpy as np
 import pandas as pd
@@ -188,3 +190,16 @@ def test_report_options_are_checked(study_results, tmp_path, capsys):
         main(["report", str(study_results / "paper"), "--out", str(out), "--alpha", "0.001"]) == 0
     )
     assert "p < 0.001 after Holm" in (out / "report.md").read_text()
+
+
+def test_an_incomplete_run_says_so_and_lists_its_failures(study_results, tmp_path):
+    copy = tmp_path / "copy"
+    shutil.copytree(study_results / "paper", copy, ignore=shutil.ignore_patterns("figures"))
+    manifest = json.loads((copy / "manifest.json").read_text())
+    manifest.update(
+        complete=False, failures=[{"benchmark": "paper/paper-10x10/random-9", "error": "lost"}]
+    )
+    (copy / "manifest.json").write_text(json.dumps(manifest))
+    write_report(copy)
+    md = (copy / "report.md").read_text()
+    assert "**Incomplete results**" in md and "`paper/paper-10x10/random-9`: lost" in md
