@@ -330,10 +330,10 @@ class _RunCollector:
         og.PathSimplifier(self._ss.getSpaceInformation()).simplifyMax(copy)
         elapsed = time.perf_counter() - t0
         points = self._points(copy)
-        clearance = path_metrics(self._grid, points).min_clearance_cells
+        metrics = path_metrics(self._grid, points)
         return {
-            "simplified length cells": float(np.hypot(*np.diff(points, axis=0).T).sum()),
-            "simplified min clearance cells": clearance,
+            "simplified length cells": metrics.length_cells,
+            "simplified min clearance cells": metrics.min_clearance_cells,
             "simplified path valid": self._is_valid(points),
             "simplification time": elapsed,
         }

@@ -301,11 +301,16 @@ def _difference_claim(
     return ClaimCheck(claim, measured, verdict)
 
 
-def _median_difference(runs: pd.DataFrame, metric: str, map_name: str) -> float:
-    """The median over queries of the hybrid's value minus A*'s (per-query medians)."""
+def _per_query_pairs(runs: pd.DataFrame, metric: str, map_name: str, other: str) -> pd.DataFrame:
+    """Per-query values of A* and ``other`` on one map, the queries both solved."""
     table = stats.per_query(runs[runs["map"] == map_name], metric)
     wide = table.pivot(index="query_id", columns="planner_config", values=metric)
-    both = wide[[TRADITIONAL, IMPROVED]].dropna()
+    return wide[[TRADITIONAL, other]].dropna()
+
+
+def _median_difference(runs: pd.DataFrame, metric: str, map_name: str) -> float:
+    """The median over queries of the hybrid's value minus A*'s (per-query medians)."""
+    both = _per_query_pairs(runs, metric, map_name, IMPROVED)
     return float((both[IMPROVED] - both[TRADITIONAL]).median()) if len(both) else math.nan
 
 
@@ -369,9 +374,7 @@ def paper_claims(runs: pd.DataFrame, rule: Rule = Rule()) -> list[ClaimCheck]:
     searched = UNSMOOTHED if UNSMOOTHED in set(runs["planner_config"]) else IMPROVED
     measured, hits = [], []
     for paper in TABLE_II:
-        table = stats.per_query(runs[runs["map"] == paper.map_name], "length_cells")
-        wide = table.pivot(index="query_id", columns="planner_config", values="length_cells")
-        both = wide[[TRADITIONAL, searched]].dropna()
+        both = _per_query_pairs(runs, "length_cells", paper.map_name, searched)
         optimal = np.isclose(both[searched], both[TRADITIONAL], rtol=1e-9, atol=1e-9)
         measured.append(
             f"{paper.map_name}: the cell path of `{searched}` is as short as A*'s (the "

@@ -33,7 +33,7 @@ from study.errors import UsageError
 from study.experiment import Experiment
 from study.progress import Progress
 from study.provenance import provenance
-from study.storage import ResultStore
+from study.storage import ResultStore, atomic_write_text
 from study.units import Unit
 
 logger = logging.getLogger(__name__)
@@ -128,12 +128,6 @@ def estimate_s(units: Sequence[Unit], workers: int) -> float:
             _run_estimate_s(c.planner, unit.time_limit_s, grids[ref]) for c in unit.planners
         )
     return total / max(1, workers)
-
-
-def _atomic_json(path: Path, data: dict[str, Any]) -> None:
-    partial = path.with_name(f".{path.name}.{os.getpid()}.partial")
-    partial.write_text(json.dumps(data, indent=2, default=str) + "\n")
-    os.replace(partial, path)
 
 
 IDENTITY_KEYS = ("experiment", "narrowing", "code")
@@ -251,7 +245,7 @@ def run_study(
         "complete": False,
         "counts": {"units_planned": len(units), "runs_planned": sum(_runs(u) for u in units)},
     }
-    _atomic_json(store.root / MANIFEST, manifest)
+    _write_manifest(store, manifest)
     grid_planners = sorted({c.planner for u in todo for c in u.planners} & set(registry.PLANNERS))
     if grid_planners:
         # Compile once here, so that parallel workers load the kernels from the cache.
@@ -306,8 +300,12 @@ def run_study(
         units_in_results=len(store.committed_keys()),
         runs_committed=summary.runs,
     )
-    _atomic_json(store.root / MANIFEST, manifest)
+    _write_manifest(store, manifest)
     return summary
+
+
+def _write_manifest(store: ResultStore, manifest: dict[str, Any]) -> None:
+    atomic_write_text(store.root / MANIFEST, json.dumps(manifest, indent=2, default=str) + "\n")
 
 
 def _runs(unit: Unit) -> int:

@@ -53,7 +53,8 @@ def _partial(path: Path) -> Path:
     return path.with_name(f".{path.name}.{os.getpid()}.partial")
 
 
-def _atomic_write(path: Path, text: str) -> None:
+def atomic_write_text(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` under a temporary name, then rename: never half a file."""
     partial = _partial(path)
     partial.write_text(text)
     os.replace(partial, path)
@@ -121,7 +122,7 @@ class ResultStore:
         paths = self.paths_part(outcome.key)
         for folder in (log.parent, part.parent, paths.parent):
             folder.mkdir(parents=True, exist_ok=True)
-        _atomic_write(log, outcome.log_text)
+        atomic_write_text(log, outcome.log_text)
         _atomic_parquet(runs_frame(outcome.rows), part)
         _atomic_parquet(pd.DataFrame(outcome.paths), paths)
         logs_to_database(self.database, [log])

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import argparse
+from collections.abc import Callable
+
 from study.errors import UsageError
 
 
@@ -16,3 +19,24 @@ def key_values(pairs: list[str], flag: str) -> dict[str, str]:
             raise UsageError(f"{flag} {key.strip()!r} is given twice")
         out[key.strip()] = value.strip()
     return out
+
+
+def number_type(
+    convert: Callable[[str], float], accept: Callable[[float], bool], expected: str
+) -> Callable[[str], float]:
+    """An argparse ``type``: ``convert`` the text, refuse it unless ``accept``; the message says
+    what was ``expected`` and what was given."""
+
+    def parse(text: str) -> float:
+        try:
+            value = convert(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected {expected}, got {text!r}") from None
+        if not accept(value):
+            raise argparse.ArgumentTypeError(f"expected {expected}, got {text!r}")
+        return value
+
+    return parse
+
+
+positive_int = number_type(int, lambda v: v >= 1, "a positive whole number")

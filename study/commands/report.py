@@ -5,27 +5,11 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from study.commands._args import number_type
 from study.report import ResultsError, Rule, write_report
 
-
-def _probability(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        value = -1.0
-    if not 0.0 < value < 1.0:
-        raise argparse.ArgumentTypeError(f"expected a number between 0 and 1, got {text!r}")
-    return value
-
-
-def _fraction(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        value = -1.0
-    if value < 0.0:
-        raise argparse.ArgumentTypeError(f"expected a number >= 0 (0.05 = 5 %), got {text!r}")
-    return value
+_probability = number_type(float, lambda v: 0.0 < v < 1.0, "a number between 0 and 1")
+_fraction = number_type(float, lambda v: v >= 0.0, "a number >= 0 (0.05 = 5 %)")
 
 
 def add_rule_options(parser: argparse.ArgumentParser) -> None:

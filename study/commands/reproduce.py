@@ -6,6 +6,7 @@ import argparse
 import time
 from pathlib import Path
 
+from study.commands._args import positive_int
 from study.commands.report import add_rule_options, rule_from
 from study.engines import LocalEngine
 from study.errors import UsageError
@@ -42,7 +43,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--out", type=Path, metavar="DIR", help="default: results/paper (or results/paper-quick)"
     )
-    parser.add_argument("--workers", type=int, metavar="N", help="local worker processes")
+    parser.add_argument("--workers", type=positive_int, metavar="N", help="local worker processes")
     add_rule_options(parser)
     parser.set_defaults(func=run)
 
@@ -64,8 +65,6 @@ def run(args: argparse.Namespace) -> int:
             aside = out.with_name(f"{out.name}.previous-{time.strftime('%Y%m%d-%H%M%S')}")
             out.rename(aside)
             print(f"{out} held a run of other code or settings; moved it to {aside}")
-        if args.workers is not None and args.workers < 1:
-            raise UsageError(f"--workers must be at least 1, got {args.workers}")
         engine = LocalEngine(args.workers)
         summary = run_study(
             experiment,

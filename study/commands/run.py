@@ -6,21 +6,12 @@ import argparse
 import sys
 from pathlib import Path
 
+from study.commands._args import positive_int
 from study.engines import DaskEngine, EngineError, LocalEngine
 from study.errors import UsageError
 from study.experiment import ExperimentError, load_experiment, shipped_experiments
 from study.progress import Progress, format_duration
 from study.runner import Narrowing, estimate_s, plan, run_study
-
-
-def _positive(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        value = 0
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive whole number, got {text!r}")
-    return value
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -45,7 +36,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     parser.add_argument(
         "--workers",
-        type=_positive,
+        type=positive_int,
         metavar="N",
         help="local worker processes (default: the number of CPUs)",
     )
@@ -64,11 +55,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="only these planner configurations of the experiment",
     )
     parser.add_argument(
-        "--max-queries", type=_positive, metavar="N", help="only the first N queries of each map"
+        "--max-queries", type=positive_int, metavar="N", help="only the first N queries of each map"
     )
     parser.add_argument(
         "--runs",
-        type=_positive,
+        type=positive_int,
         metavar="N",
         help="runs per (query, planner) instead of the file's",
     )

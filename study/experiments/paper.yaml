@@ -13,10 +13,10 @@ movement: "8"
 runs: 5
 # The maps are at most 50 x 50 cells: RRT-Connect and the grid planners answer in milliseconds,
 # and RRT*, PRM, PRM*, BIT* and Informed RRT* have converged close to the optimum well within
-# this. Those five use their whole limit on every run (about 0.33 s with OMPL's overhead), so
-# the limit sets the study's cost: a unit (22 configurations x 5 runs) takes about 11 s, the
-# experiment 63 units x 11 s / 2 cores = about 6 minutes (measured: `time make reproduce`, 6 min
-# 48 s with the report; a limit of 1 s: about 16).
+# this. Those five use their whole limit on every run, so the limit sets the study's cost. In
+# the results/paper of `make reproduce` at 37a021d their median ompl_time_s is 0.33 s and a
+# unit (22 configurations x 5 runs) takes a median unit_wall_s of 10.9 s: 63 units / 2 cores,
+# 6 min 48 s with the report (`time make reproduce`).
 time_limit_s: 0.25
 memory_limit_mb: 4096
 simplify: false

@@ -10,7 +10,6 @@ import textwrap
 import numpy as np
 import pandas as pd
 import pytest
-from ompl import base as ob
 
 import maps
 from planners import PLANNERS, solve
@@ -150,7 +149,6 @@ def test_a_crashing_planner_is_a_crash_row_and_the_others_still_run():
     assert broken["error"].str.startswith("QueryError: start (0, 9) is outside").all()
     good = rows[rows["planner_config"] == "astar"]
     assert len(good) == 2 and good["solved"].all() and good["error"].isna().all()
-    assert ob.PlannerStatus.CRASH  # the enum the status column names
 
 
 def test_database_opens_in_planner_arena_and_agrees_with_parquet(paper_store):
