@@ -65,6 +65,11 @@ STATUS_NAMES: dict[int, str] = {
     if name != "TYPE_COUNT"
 }
 
+# The log's type for text values. OMPL's converter declares each column with the log's type
+# word, and SQLite gives "STRING" numeric affinity: a unit key such as 58662635026559e4, a
+# query named 0e0 or the movement model "8" would be stored as numbers. "TEXT" keeps them text.
+TEXT = "TEXT"
+
 GRID_COLUMNS = {
     "search time": "REAL",
     "smoothing time": "REAL",
@@ -77,7 +82,7 @@ METRIC_TYPES = {"unsafe_samples": "INTEGER", "samples": "INTEGER", "turning_poin
 METRIC_COLUMNS = {
     name.replace("_", " "): METRIC_TYPES.get(name, "REAL") for name in PathMetrics.__annotations__
 }
-PATH_COLUMNS = {"path valid": "BOOLEAN", "error": "STRING"}
+PATH_COLUMNS = {"path valid": "BOOLEAN", "error": TEXT}
 SIMPLIFIED_COLUMNS = {
     "simplified length cells": "REAL",
     "simplified min clearance cells": "REAL",
@@ -174,18 +179,18 @@ def _experiment_parameters(unit: Unit) -> dict[str, tuple[str, str]]:
     )
     return {
         # Planner Arena calls the Benchmark's own name "experiment".
-        "study": ("STRING", unit.experiment),
-        "unit_key": ("STRING", unit.key()),
-        "map": ("STRING", unit.map),
-        "query_id": ("STRING", unit.query_id),
+        "study": (TEXT, unit.experiment),
+        "unit_key": (TEXT, unit.key()),
+        "map": (TEXT, unit.map),
+        "query_id": (TEXT, unit.query_id),
         "start_x": ("INTEGER", str(unit.start[0])),
         "start_y": ("INTEGER", str(unit.start[1])),
         "goal_x": ("INTEGER", str(unit.goal[0])),
         "goal_y": ("INTEGER", str(unit.goal[1])),
-        "movement": ("STRING", unit.movement),
+        "movement": (TEXT, unit.movement),
         "safety_distance_cells": ("INTEGER", str(unit.safety_distance_cells)),
         "d": ("REAL", repr(unit.safety_factor)),
-        "penalty": ("STRING", ",".join(penalties) or "none"),
+        "penalty": (TEXT, ",".join(penalties) or "none"),
         # The log's own seed line keeps the first seed a process set (OMPL-NOTES §3); the
         # converter drops spaces from these names, and "seed" is taken by that line's column.
         "rng_seed": ("INTEGER", str(unit.seed)),
@@ -364,7 +369,7 @@ REAL_KINDS = ("REAL", "DOUBLE")
 def _typed(kind: str, text: str) -> Any:
     if text in ("", "nan", "inf", "-inf"):
         # pd.NA keeps a missing integer or boolean from turning its column into floats.
-        return float("nan") if kind in REAL_KINDS else (None if kind == "STRING" else pd.NA)
+        return float("nan") if kind in REAL_KINDS else (None if kind == TEXT else pd.NA)
     if kind in REAL_KINDS:
         return float(text)
     if kind in ("INTEGER", "ENUM"):

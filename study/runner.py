@@ -31,6 +31,7 @@ from study.benchmark import load_unit_map
 from study.engines import UnitFailure
 from study.errors import UsageError
 from study.experiment import Experiment
+from study.folder_lock import LOCK_NAME, writer_lock
 from study.progress import Progress
 from study.provenance import provenance
 from study.storage import ResultStore, atomic_write_text
@@ -158,19 +159,21 @@ def stored_identity(folder: str | os.PathLike) -> dict[str, Any] | None:
     return {key: data.get(key) for key in IDENTITY_KEYS}
 
 
+def _has_results(folder: Path) -> bool:
+    return folder.is_dir() and any(p.name != LOCK_NAME for p in folder.iterdir())
+
+
 def _check_out_dir(store: ResultStore, wanted: dict[str, Any], resume: bool) -> None:
     manifest = store.root / MANIFEST
-    if store.root.exists() and not store.root.is_dir():
-        raise UsageError(f"{store.root} is a file, not a results folder")
     if not resume:
-        if store.root.exists() and any(store.root.iterdir()):
+        if _has_results(store.root):
             raise UsageError(
                 f"{store.root} is not empty: pass --resume to continue the run there, or "
                 "choose another --out"
             )
         return
     if not manifest.exists():
-        if store.root.exists() and any(store.root.iterdir()):
+        if _has_results(store.root):
             raise UsageError(f"{store.root} has no {MANIFEST}: it is not a study's results")
         return
     before = stored_identity(store.root)
@@ -222,86 +225,92 @@ def run_study(
     ------
     UsageError
         A non-empty ``out`` without ``resume``, or one holding a different run.
+    FolderBusyError
+        Another live process is writing ``out`` (:mod:`study.folder_lock`).
+    StoreError
+        ``out``'s database and files disagree (:meth:`study.storage.ResultStore.recover`).
     """
     t0 = time.perf_counter()
     store = ResultStore(out)
     wanted = identity(experiment, narrowing)
-    _check_out_dir(store, wanted, resume)
     units = list(units) if units is not None else plan(experiment, narrowing)
-    store.root.mkdir(parents=True, exist_ok=True)
-    removed = store.discard_uncommitted()
-    if removed:
-        logger.info("removed %d file(s) of units that never reached the database", len(removed))
-    done = store.committed_keys()
-    todo = [unit for unit in units if unit.key() not in done]
-    summary = Summary(Path(out), len(units), len(units) - len(todo))
-    manifest = {
-        **wanted,
-        "command": sys.argv,
-        "engine": engine.describe(),
-        "provenance": provenance(),
-        "started_at": datetime.now(UTC).isoformat(timespec="seconds"),
-        "finished_at": None,
-        "complete": False,
-        "counts": {"units_planned": len(units), "runs_planned": sum(_runs(u) for u in units)},
-    }
-    _write_manifest(store, manifest)
-    grid_planners = sorted({c.planner for u in todo for c in u.planners} & set(registry.PLANNERS))
-    if grid_planners:
-        # Compile once here, so that parallel workers load the kernels from the cache.
-        planners.warm_up(grid_planners)
-    display = progress(len(todo), sum(_runs(u) for u in todo)) if progress else None
-    failures: dict[str, str] = {}
-    attempt_units = todo
-    for attempt in range(1, ATTEMPTS + 1):
-        retry = []
-        with contextlib.closing(engine.run(attempt_units)) as outcomes:
-            for unit, outcome in outcomes:
-                if isinstance(outcome, UnitFailure):
-                    failures[unit.key()] = outcome.error
-                    if attempt < ATTEMPTS:
-                        logger.warning(
-                            "%s failed (%s); retrying", unit.benchmark_name, outcome.error
+    with writer_lock(store.root):
+        _check_out_dir(store, wanted, resume)
+        changed = store.recover()
+        if changed:
+            logger.info("finished or removed %d file(s) of interrupted commits", len(changed))
+        done = store.committed_keys()
+        todo = [unit for unit in units if unit.key() not in done]
+        summary = Summary(store.root, len(units), len(units) - len(todo))
+        manifest = {
+            **wanted,
+            "command": sys.argv,
+            "engine": engine.describe(),
+            "provenance": provenance(),
+            "started_at": datetime.now(UTC).isoformat(timespec="seconds"),
+            "finished_at": None,
+            "complete": False,
+            "counts": {"units_planned": len(units), "runs_planned": sum(_runs(u) for u in units)},
+        }
+        _write_manifest(store, manifest)
+        grid_planners = sorted(
+            {c.planner for u in todo for c in u.planners} & set(registry.PLANNERS)
+        )
+        if grid_planners:
+            # Compile once here, so that parallel workers load the kernels from the cache.
+            planners.warm_up(grid_planners)
+        display = progress(len(todo), sum(_runs(u) for u in todo)) if progress else None
+        failures: dict[str, str] = {}
+        attempt_units = todo
+        for attempt in range(1, ATTEMPTS + 1):
+            retry = []
+            with contextlib.closing(engine.run(attempt_units)) as outcomes:
+                for unit, outcome in outcomes:
+                    if isinstance(outcome, UnitFailure):
+                        failures[unit.key()] = outcome.error
+                        if attempt < ATTEMPTS:
+                            logger.warning(
+                                "%s failed (%s); retrying", unit.benchmark_name, outcome.error
+                            )
+                            retry.append(unit)
+                            continue
+                    else:
+                        failures.pop(unit.key(), None)
+                        if store.commit(outcome):
+                            summary.units_committed += 1
+                            summary.runs += len(outcome.rows)
+                    if display is not None:
+                        display.update(
+                            0 if isinstance(outcome, UnitFailure) else len(outcome.rows),
+                            failed=isinstance(outcome, UnitFailure),
                         )
-                        retry.append(unit)
-                        continue
-                else:
-                    store.commit(outcome)
-                    failures.pop(unit.key(), None)
-                    summary.units_committed += 1
-                    summary.runs += len(outcome.rows)
-                if display is not None:
-                    display.update(
-                        0 if isinstance(outcome, UnitFailure) else len(outcome.rows),
-                        failed=isinstance(outcome, UnitFailure),
-                    )
-        attempt_units = retry
-        if not retry:
-            break
-    if display is not None:
-        display.close()
-    by_key = {unit.key(): unit for unit in units}
-    summary.failures = [
-        {"unit_key": key, "benchmark": by_key[key].benchmark_name, "error": error}
-        for key, error in failures.items()
-    ]
-    store.consolidate()
-    summary.wall_s = time.perf_counter() - t0
-    manifest.update(
-        finished_at=datetime.now(UTC).isoformat(timespec="seconds"),
-        complete=not summary.failures,
-        failures=summary.failures,
-        wall_s=round(summary.wall_s, 3),
-    )
-    manifest["counts"].update(
-        units_already_done=summary.units_already_done,
-        units_committed=summary.units_committed,
-        units_failed=summary.units_failed,
-        units_in_results=len(store.committed_keys()),
-        runs_committed=summary.runs,
-    )
-    _write_manifest(store, manifest)
-    return summary
+            attempt_units = retry
+            if not retry:
+                break
+        if display is not None:
+            display.close()
+        by_key = {unit.key(): unit for unit in units}
+        summary.failures = [
+            {"unit_key": key, "benchmark": by_key[key].benchmark_name, "error": error}
+            for key, error in failures.items()
+        ]
+        store.consolidate()
+        summary.wall_s = time.perf_counter() - t0
+        manifest.update(
+            finished_at=datetime.now(UTC).isoformat(timespec="seconds"),
+            complete=not summary.failures,
+            failures=summary.failures,
+            wall_s=round(summary.wall_s, 3),
+        )
+        manifest["counts"].update(
+            units_already_done=summary.units_already_done,
+            units_committed=summary.units_committed,
+            units_failed=summary.units_failed,
+            units_in_results=len(store.committed_keys()),
+            runs_committed=summary.runs,
+        )
+        _write_manifest(store, manifest)
+        return summary
 
 
 def _write_manifest(store: ResultStore, manifest: dict[str, Any]) -> None:

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from study.commands._args import number_type
 from study.report import ResultsError, Rule, write_report
+from study.storage import StoreError
 
 _probability = number_type(float, lambda v: 0.0 < v < 1.0, "a number between 0 and 1")
 _fraction = number_type(float, lambda v: v >= 0.0, "a number >= 0 (0.05 = 5 %)")
@@ -62,4 +63,4 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-USER_ERRORS = (ResultsError,)
+USER_ERRORS = (ResultsError, StoreError)

@@ -11,6 +11,7 @@ from study.commands.report import add_rule_options, rule_from
 from study.engines import LocalEngine
 from study.errors import UsageError
 from study.experiment import load_experiment
+from study.folder_lock import writer_lock
 from study.progress import Progress
 from study.report import ResultsError, write_report
 from study.runner import Narrowing, identity, run_study, stored_identity
@@ -61,9 +62,11 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError(f"{out} holds a run with other settings ({stored['narrowing']})")
     else:
         if stored is not None and stored != identity(experiment, narrowing):
-            # Results of other code or settings are kept aside, never mixed in or deleted.
-            aside = out.with_name(f"{out.name}.previous-{time.strftime('%Y%m%d-%H%M%S')}")
-            out.rename(aside)
+            # Results of other code or settings are kept aside, never mixed in or deleted;
+            # not while another process writes them.
+            with writer_lock(out):
+                aside = out.with_name(f"{out.name}.previous-{time.strftime('%Y%m%d-%H%M%S')}")
+                out.rename(aside)
             print(f"{out} held a run of other code or settings; moved it to {aside}")
         engine = LocalEngine(args.workers)
         summary = run_study(

@@ -16,7 +16,7 @@ from planners import PLANNERS, solve
 from planners.ompl import BASELINES, GridPlanner, make_ompl_planner
 from study.benchmark import STATUS_NAMES, run_unit
 from study.engines import LocalEngine, UnitFailure, _exit_reason
-from study.storage import ResultStore, logs_to_database, runs_frame
+from study.storage import ResultStore, runs_frame
 from study.units import PlannerConfig, Unit
 
 PAPER_MAPS = ["paper-10x10", "paper-20x20", "paper-50x50"]
@@ -213,20 +213,6 @@ def test_parallel_equals_sequential_and_seeds_reproduce(paper_store):
     columns = [c for c in first.columns if c not in TIMING and not c.startswith("simplif")]
     # the baselines too: RRT-Connect's paths follow from the recorded seed (OMPL-NOTES §3)
     pd.testing.assert_frame_equal(first[columns], again[columns])
-
-
-def test_store_commits_whole_units_and_discards_debris(paper_store, tmp_path):
-    store, units = paper_store
-    assert store.committed_keys() == {u.key() for u in units}
-    copy = ResultStore(tmp_path)
-    key = units[0].key()
-    copy.log_path(key).parent.mkdir(parents=True)
-    copy.log_path(key).write_text(store.log_path(key).read_text())  # killed before the DB
-    (copy.log_path(key).parent / ".x.log.7.partial").write_text("half")
-    assert copy.committed_keys() == set()
-    assert len(copy.discard_uncommitted()) == 2
-    logs_to_database(copy.database, [store.log_path(key)])
-    assert copy.committed_keys() == {key}
 
 
 def test_engine_reports_failures_per_unit():

@@ -282,3 +282,55 @@ def test_resume_refuses_results_of_other_code(reference, tmp_path, capsys):
     (copy / "manifest.json").write_text(json.dumps(manifest))
     assert main(["run", str(experiment.path), "--out", str(copy), "--resume"]) == 2
     assert "different code" in capsys.readouterr().err
+
+
+# `study run paper` narrowed so that one unit's key, 58662635026559e4, looks like a number.
+NUMERIC_KEY_RUN = [
+    "run",
+    "paper",
+    "--planners",
+    "astar,improved-hybrid-astar,jps",
+    "--max-queries",
+    "6",
+    "--runs",
+    "3",
+]
+
+
+def test_a_second_writer_is_refused_and_a_killed_one_is_taken_over(tmp_path):
+    out = tmp_path / "r"
+    command = [sys.executable, "-m", "study.cli", *NUMERIC_KEY_RUN, "--out", str(out)]
+    first = subprocess.Popen(
+        [*command, "--workers", "2"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+    store = ResultStore(out)
+    try:
+        deadline = time.monotonic() + 240
+        while len(store.committed_keys()) < 2 and time.monotonic() < deadline:
+            assert first.poll() is None, "the run ended before the second writer started"
+            time.sleep(0.05)
+        second = subprocess.run(
+            [*command, "--resume"], capture_output=True, text=True, timeout=120, check=False
+        )
+        assert second.returncode == 2
+        assert second.stderr.count("\n") == 1
+        assert f"is being written by process {first.pid} on " in second.stderr
+    finally:
+        os.killpg(first.pid, signal.SIGKILL)
+        first.wait()
+    before = store.committed_keys()
+    assert 2 <= len(before) < 18
+    # the killed driver's lock is free: --resume takes the folder over and finishes it
+    assert main([*NUMERIC_KEY_RUN, "--out", str(out), "--resume", "--workers", "2"]) == 0
+    assert "58662635026559e4" in store.committed_keys()
+    with sqlite3.connect(store.database) as con:
+        keys = con.execute("SELECT unit_key, typeof(unit_key) FROM experiments").fetchall()
+        runs = con.execute("SELECT COUNT(*) FROM runs").fetchone()[0]
+    assert len(keys) == 18 and len({key for key, _ in keys}) == 18 and runs == 162
+    assert {kind for _, kind in keys} == {"text"}
+    table = pd.read_parquet(out / "runs.parquet")
+    assert len(table) == 162 and set(table["unit_key"]) == {key for key, _ in keys}
+    assert table.groupby("unit_key").size().eq(9).all()
