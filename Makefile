@@ -28,5 +28,6 @@ lint: $(STAMP)
 test: lint
 	$(PY) -m pytest
 
+# Speed against the peer libraries (benchmarks/README.md); the study never imports benchmarks/.
 bench: $(STAMP)
-	$(VENV)/bin/study bench
+	$(PY) -m benchmarks.peer_speed

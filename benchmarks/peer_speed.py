@@ -13,7 +13,7 @@ median path length under our movement model (√2 diagonals), and the share of q
 is optimal under our model: a legal 8-connected path without corner cutting whose length is the
 scenario's optimum within 1e-3.
 
-Run with ``study bench`` or ``python -m benchmarks.peer_speed`` from the repository root.
+Run with ``make bench`` or ``python -m benchmarks.peer_speed`` from the repository root.
 """
 
 from __future__ import annotations
@@ -224,7 +224,7 @@ def positive_int(text: str) -> int:
 
 
 def build_parser(parser: argparse.ArgumentParser | None = None) -> argparse.ArgumentParser:
-    """The benchmark's options (shared with ``study bench``)."""
+    """The benchmark's options."""
     parser = parser or argparse.ArgumentParser(prog="python -m benchmarks.peer_speed")
     parser.add_argument(
         "--maps", nargs="+", default=[*MAPS_512, *MAPS_MID], help="catalogue map names"
@@ -255,7 +255,8 @@ def run(args: argparse.Namespace) -> int:
         If a map is not in the catalogue or has no Moving AI scenario file.
     """
     for name in args.maps:
-        if name not in maps.catalog_names() or maps.entry(name).scenario_path is None:
+        scenarios = maps.entry(name).scenario_path if name in maps.catalog_names() else None
+        if scenarios is None or scenarios.suffix != ".scen":
             with_scenarios = [e.name for e in maps.catalog() if e.family == "movingai"]
             raise ValueError(
                 f"--maps {name!r}: the benchmark needs a Moving AI map with scenarios; "
@@ -274,5 +275,20 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+def main(argv: list[str] | None = None) -> int:
+    """``python -m benchmarks.peer_speed``: a user's mistake is one line and status 2."""
+    args = build_parser().parse_args(argv)
+    try:
+        return run(args)
+    except ValueError as exc:
+        print(f"peer_speed: error: {exc}", file=sys.stderr)
+    except ImportError as exc:
+        print(
+            f"peer_speed: error: a peer library is missing ({exc.name}); install the 'bench' extra",
+            file=sys.stderr,
+        )
+    return 2
+
+
 if __name__ == "__main__":
-    sys.exit(run(build_parser().parse_args()))
+    sys.exit(main())

@@ -20,12 +20,37 @@ Every planner searches the same graph for a given movement model (see
   how long that took; timed runs never include it.
 """
 
-from planners.api import Search, solve, warm_up
+import importlib
+
 from planners.errors import PathValidationError, PlannerConfigError, QueryError
 from planners.movement import DEFAULT_MOVEMENT, MOVEMENTS
-from planners.registry import PLANNERS, ParamSpec, PlannerSpec
+from planners.params import ParamSpec
 from planners.result import SearchResult
 from planners.validation import validate_path
+
+# The compiled kernels load on first use, so that a module that needs only the light parts
+# (``planners.security``, ``planners.baselines``) does not load numba: reading results and
+# drawing figures never does.
+_COMPILED = {
+    "Search": "planners.api",
+    "solve": "planners.api",
+    "warm_up": "planners.api",
+    "PLANNERS": "planners.registry",
+    "PlannerSpec": "planners.registry",
+}
+
+
+def __getattr__(name: str):
+    if name not in _COMPILED:
+        raise AttributeError(f"module 'planners' has no attribute {name!r}")
+    value = getattr(importlib.import_module(_COMPILED[name]), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)
+
 
 __all__ = [
     "DEFAULT_MOVEMENT",

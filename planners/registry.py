@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import Any, ClassVar
 
 from planners.astar import AStarEngine
 from planners.bidirectional import BidirectionalAStarEngine
@@ -31,86 +31,9 @@ from planners.hybrid import (
 )
 from planners.jps import JPSEngine
 from planners.movement import DEFAULT_MOVEMENT, MOVEMENTS
+from planners.params import ParamSpec
 from planners.problem import GridProblem
 from planners.security import PAPER_SAFETY_DISTANCE_CELLS, PAPER_SAFETY_FACTOR
-
-_TRUE = ("true", "yes", "on", "1")
-_FALSE = ("false", "no", "off", "0")
-
-
-@dataclass(frozen=True)
-class ParamSpec:
-    """One named planner parameter.
-
-    Parameters
-    ----------
-    name : str
-        The keyword (``--param NAME=VALUE`` on the command line).
-    type : type
-        ``str``, ``int``, ``float`` or ``bool``; strings from the command line are converted.
-    default : Any
-        The value when the parameter is not given.
-    doc : str
-        One line for ``--help`` and the README.
-    choices : tuple, optional
-        The allowed values, if they are a fixed set.
-    bounds : tuple of (float or None), optional
-        ``(low, high)`` inclusive range for numbers; ``None`` leaves a side open.
-    engine : bool
-        Whether the search engine takes it; the movement model, the safety costs and the
-        smoothing are applied around the engine instead.
-    """
-
-    name: str
-    type: type
-    default: Any
-    doc: str
-    choices: tuple[Any, ...] | None = None
-    bounds: tuple[float | None, float | None] | None = None
-    engine: bool = True
-
-    def coerce(self, value: Any) -> Any:
-        """``value`` converted to the parameter's type and checked, or ``PlannerConfigError``."""
-        converted = self._convert(value)
-        if self.choices is not None and converted not in self.choices:
-            valid = ", ".join(repr(c) for c in self.choices)
-            raise PlannerConfigError(
-                f"parameter {self.name!r} cannot be {value!r}; valid values: {valid}"
-            )
-        if self.bounds is not None:
-            low, high = self.bounds
-            if (low is not None and converted < low) or (high is not None and converted > high):
-                raise PlannerConfigError(
-                    f"parameter {self.name!r} = {value!r} is outside its range [{low}, {high}]"
-                )
-        return converted
-
-    def _convert(self, value: Any) -> Any:
-        bad = PlannerConfigError(
-            f"parameter {self.name!r} must be a {self.type.__name__}, got {value!r}"
-        )
-        if self.type is bool:
-            if isinstance(value, bool):
-                return value
-            if isinstance(value, str) and value.lower() in _TRUE + _FALSE:
-                return value.lower() in _TRUE
-            raise bad
-        if self.type is str:
-            # Movement models are named by numbers; accept movement=4 as well as "4".
-            if isinstance(value, int) and not isinstance(value, bool):
-                return str(value)
-            if isinstance(value, str):
-                return value
-            raise bad
-        if isinstance(value, bool):
-            raise bad
-        try:
-            converted = self.type(value)
-        except (TypeError, ValueError):
-            raise bad from None
-        if self.type is int and isinstance(value, float) and value != converted:
-            raise bad
-        return converted
 
 
 @dataclass(frozen=True)
@@ -137,6 +60,10 @@ class PlannerSpec:
         ``costs(grid, params)`` → :class:`planners.hybrid.SafetyCosts`: the per-cell penalty
         arrays the search runs with (the safety-aware planners).
     """
+
+    # A grid planner searches the map's graph; it returns at its first complete answer.
+    grid: ClassVar[bool] = True
+    anytime: ClassVar[bool] = False
 
     name: str
     summary: str

@@ -15,7 +15,7 @@ OMPL planner's states. Definitions:
 * **turning points** — vertices of the path (not of its resampling) where the heading changes;
   **total turning** — the sum of the absolute heading changes there, in radians.
 * **maximum curvature** — the largest Menger curvature (1 / radius of the circle through three
-  consecutive vertices), in 1/cell. A grid path's 45° and 90° corners have curvature 0.77 and
+  consecutive vertices), in 1/cell. A grid path's 45° and 90° corners have curvature 0.63 and
   1.41 per cell; a smoothed curve sampled finely approaches its true curvature.
 * **safety cost** — the paper's penalty ``m · d`` summed over the cells the path enters (the
   cells of its samples, in order, the start cell excluded): the extra ``g`` that the
@@ -117,8 +117,8 @@ def path_metrics(
     --------
     >>> g = GridMap(np.zeros((3, 5), bool))
     >>> m = path_metrics(g, [(0.5, 1.5), (4.5, 1.5)])
-    >>> m.length_cells, m.min_clearance_cells, m.turning_points
-    (4.0, 0.5, 0)
+    >>> m.length_cells, m.min_clearance_cells, m.turning_points  # the map's edge is 1 cell away
+    (4.0, 1.0, 0)
     """
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     if len(pts) == 0:

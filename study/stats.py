@@ -44,17 +44,8 @@ import numpy.typing as npt
 import pandas as pd
 from scipy import stats
 
-DEFAULT_METRICS: tuple[str, ...] = (
-    "search_time_s",
-    "ompl_time_s",
-    "expanded_nodes",
-    "length_cells",
-    "min_clearance_cells",
-    "unsafe_samples",
-    "safety_cost",
-    "total_turning_rad",
-    "max_curvature",
-)
+from study.columns import DEFAULT_METRICS
+
 """The metric columns that `summarize` reports when not told otherwise."""
 
 KEYS: tuple[str, ...] = ("map", "query_id", "planner_config")
@@ -653,3 +644,12 @@ def verdict(
     if not (p_holm < alpha and beyond):
         return "no difference"
     return "better" if (ratio < 1.0) == lower_is_better else "worse"
+
+
+@dataclass(frozen=True)
+class Rule:
+    """When a difference counts (asv's rule): significant at ``alpha`` after Holm's correction
+    *and* a median ratio beyond ``1 + threshold`` (or below its inverse)."""
+
+    alpha: float = 0.01
+    threshold: float = 0.05

@@ -22,8 +22,15 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 from typing import Any
+
+import pandas as pd
+
+import maps
+from maps.grid import GridMap
 
 Cell = tuple[int, int]
 
@@ -174,3 +181,91 @@ def derive_seed(base_seed: int, *parts: Any) -> int:
     text = json.dumps([int(base_seed), *map(str, parts)])
     value = int.from_bytes(hashlib.sha256(text.encode()).digest()[:8], "big")
     return 1 + value % (2**31 - 1)
+
+
+@dataclass(frozen=True)
+class UnitOutcome:
+    """What running a unit produced: plain data, so that it can come back from any worker.
+
+    Attributes
+    ----------
+    key : str
+        The unit's key.
+    log_text : str
+        The OMPL log (custom columns included).
+    rows : list of dict
+        One row per run, typed (see :func:`study.run.unit.rows_from_experiment`).
+    paths : list of dict
+        The first run's path of every planner configuration, for figures: ``unit_key``,
+        ``map``, ``query_id``, ``planner_config``, ``planner``, ``status``, ``points_x`` and
+        ``points_y`` (the OMPL path's states, cell units; empty without an exact solution), and
+        for grid planners ``expanded_x``/``expanded_y`` (the cells taken off an open list).
+    warm_up_s : float
+        Compiling or loading the grid planners' kernels, before any timed run.
+    wall_s : float
+        The whole unit, map loading included.
+    """
+
+    key: str
+    log_text: str
+    rows: list[dict[str, Any]]
+    paths: list[dict[str, Any]]
+    warm_up_s: float
+    wall_s: float
+
+
+def load_unit_map(unit: Unit) -> GridMap:
+    """The unit's map, resampled to its resolution if it has one.
+
+    >>> unit = Unit("demo", "paper-10x10", "q", (0, 9), (9, 0), (), seed=1, resolution_m=0.25)
+    >>> load_unit_map(unit).shape  # the 0.5 m map at 0.25 m
+    (20, 20)
+    """
+    return load_run_map(unit.map, dict(unit.map_options), unit.resolution_m)
+
+
+def load_run_map(
+    name: str, options: Mapping[str, Any], resolution_m: float | None = None
+) -> GridMap:
+    """A map as a unit planned on it: loaded with ``options``, resampled to ``resolution_m``
+    (``None`` or NaN: as loaded) — the grid of a result row's ``map``, ``map_options`` and
+    ``resolution_m`` columns.
+
+    >>> load_run_map("paper-10x10", {}, float("nan")).shape
+    (10, 10)
+    """
+    grid = maps.load(name, **dict(options))
+    if resolution_m is not None and not math.isnan(resolution_m):
+        if not math.isclose(resolution_m, grid.resolution_m):
+            grid = grid.at_resolution(resolution_m)
+    return grid
+
+
+def map_family(name: str) -> str:
+    """The catalogue family of a map name, or ``"file"`` for a map given by path.
+
+    >>> map_family("arena"), map_family("paper-10x10"), map_family("some/hotel.yaml")
+    ('movingai', 'paper', 'file')
+    """
+    return maps.entry(name).family if name in maps.catalog_names() else "file"
+
+
+def run_seed(unit_seed: int, config: str, run: int) -> int:
+    """The seed OMPL's generator gets before run ``run`` of configuration ``config``.
+
+    >>> run_seed(7, "rrt", 0) == run_seed(7, "rrt", 0) != run_seed(7, "rrt", 1)
+    True
+    """
+    return derive_seed(unit_seed, config, run)
+
+
+def row_map(runs: pd.DataFrame, map_name: str) -> GridMap:
+    """The grid a map's runs were planned on: its loader options and resampling from the first
+    of ``runs``' rows for that map (the columns ``map_options`` and ``resolution_m``).
+
+    >>> rows = pd.DataFrame({"map": ["paper-20x20"], "map_options": ["{}"], "resolution_m": [1.0]})
+    >>> row_map(rows, "paper-20x20").shape  # the 0.5 m map planned at 1 m
+    (10, 10)
+    """
+    row = runs[runs["map"] == map_name].iloc[0]
+    return load_run_map(map_name, json.loads(row["map_options"]), float(row["resolution_m"]))

@@ -41,9 +41,9 @@ def study_results(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """
     # Imported here, so that collecting the tests that do not use the fixture stays light.
     from study.cli import main
-    from study.engines import LocalEngine
     from study.experiment import load_experiment
-    from study.runner import Narrowing, run_study
+    from study.run.engines import LocalEngine
+    from study.run.runner import Narrowing, run_study
 
     root = tmp_path_factory.mktemp("study-results")
     took = {}

@@ -20,20 +20,14 @@ from ompl import base as ob
 from ompl import util as ou
 
 from maps.grid import GridMap
-from planners import registry
-from planners.errors import PlannerConfigError
+from planners.lookup import planner_spec
 from planners.ompl.adapter import GridPlanner
-from planners.ompl.baselines import BASELINES
+from planners.ompl.baselines import make_baseline
 from planners.ompl.setup import GridMotionValidator, GridValidityChecker, make_setup
 
 # The wheel logs at debug level to stdout by default; a library keeps quiet unless asked
 # (``ou.setLogLevel(ou.LOG_INFO)`` brings OMPL's messages back).
 ou.setLogLevel(ou.LOG_WARN)
-
-
-def planner_names() -> list[str]:
-    """Every name :func:`make_ompl_planner` accepts: the grid planners, then OMPL's."""
-    return [*registry.PLANNERS, *BASELINES]
 
 
 def make_ompl_planner(
@@ -61,24 +55,18 @@ def make_ompl_planner(
     **params
         The planner's parameters.
     """
-    if name in registry.PLANNERS:
+    if planner_spec(name).grid:
         return GridPlanner(si, grid, name, name=config_name, **params)
-    if name in BASELINES:
-        planner = BASELINES[name].make(si, params)
-        if config_name:
-            planner.setName(config_name)
-        return planner
-    raise PlannerConfigError(
-        f"unknown planner {name!r}; valid planners: {', '.join(planner_names())}"
-    )
+    planner = make_baseline(name, si, params)
+    if config_name:
+        planner.setName(config_name)
+    return planner
 
 
 __all__ = [
-    "BASELINES",
     "GridMotionValidator",
     "GridPlanner",
     "GridValidityChecker",
     "make_ompl_planner",
     "make_setup",
-    "planner_names",
 ]

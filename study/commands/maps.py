@@ -10,7 +10,7 @@ import yaml
 import maps
 from study.commands._args import key_values
 from study.errors import UsageError
-from study.mapimage import map_image
+from study.figures.maps import map_picture
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -65,6 +65,7 @@ def parse_map_options(pairs: list[str]) -> dict[str, object]:
 
 
 def run_list(args: argparse.Namespace) -> int:
+    """``study maps list``: one line per catalogue map."""
     header = ("name", "family", "size (WxH)", "free cells", "resolution", "source")
     rows = []
     for item in maps.catalog():
@@ -93,8 +94,9 @@ def run_list(args: argparse.Namespace) -> int:
 
 
 def run_show(args: argparse.Namespace) -> int:
+    """``study maps show``: a map's facts, and its picture with ``--png``."""
     grid = maps.load(args.map, **parse_map_options(args.option))
-    image = map_image(grid, args.scale)
+    image = map_picture(grid, scale=args.scale)
     try:
         image.save(args.png, format="PNG")
     except OSError as exc:

@@ -6,8 +6,9 @@ import argparse
 from pathlib import Path
 
 from study.commands._args import number_type
-from study.report import ResultsError, Rule, write_report
-from study.storage import StoreError
+from study.report import write_report
+from study.results import ResultsError
+from study.stats import Rule
 
 _probability = number_type(float, lambda v: 0.0 < v < 1.0, "a number between 0 and 1")
 _fraction = number_type(float, lambda v: v >= 0.0, "a number >= 0 (0.05 = 5 %)")
@@ -31,7 +32,7 @@ def add_rule_options(parser: argparse.ArgumentParser) -> None:
 
 
 def rule_from(args: argparse.Namespace) -> Rule:
-    """The :class:`study.report.Rule` of the parsed ``--alpha`` and ``--threshold``."""
+    """The :class:`study.stats.Rule` of the parsed ``--alpha`` and ``--threshold``."""
     return Rule(alpha=args.alpha, threshold=args.threshold)
 
 
@@ -63,4 +64,4 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-USER_ERRORS = (ResultsError, StoreError)
+USER_ERRORS = (ResultsError,)

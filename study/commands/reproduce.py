@@ -8,13 +8,14 @@ from pathlib import Path
 
 from study.commands._args import positive_int
 from study.commands.report import add_rule_options, rule_from
-from study.engines import LocalEngine
 from study.errors import UsageError
 from study.experiment import load_experiment
-from study.folder_lock import writer_lock
-from study.progress import Progress
-from study.report import ResultsError, write_report
-from study.runner import Narrowing, identity, run_study, stored_identity
+from study.report import write_report
+from study.results import ResultsError
+from study.run.engines import LocalEngine
+from study.run.folder_lock import writer_lock
+from study.run.progress import Progress
+from study.run.runner import Narrowing, identity, run_study, stored_identity
 
 # --quick: the paper query and two random queries per map, one run each (about a minute).
 QUICK = Narrowing(max_queries=3, runs=1)

@@ -7,11 +7,11 @@ import sys
 from pathlib import Path
 
 from study.commands._args import positive_int
-from study.engines import DaskEngine, EngineError, LocalEngine
 from study.errors import UsageError
 from study.experiment import ExperimentError, load_experiment, shipped_experiments
-from study.progress import Progress, format_duration
-from study.runner import Narrowing, estimate_s, plan, run_study
+from study.run.engines import DaskEngine, EngineError, LocalEngine
+from study.run.progress import Progress, format_duration
+from study.run.runner import Narrowing, estimate_s, plan, run_study
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:

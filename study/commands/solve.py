@@ -8,23 +8,13 @@ import math
 import textwrap
 from pathlib import Path
 
-import numpy as np
-from PIL import Image, ImageDraw
-
 import maps
 import planners
 from planners import PlannerConfigError, QueryError, SearchResult
 from study.commands._args import key_values
 from study.commands.maps import add_map_options, parse_map_options
 from study.errors import UsageError
-from study.mapimage import map_image
-
-# Colours of the picture (the paper's figures: pink search nodes, a green path).
-EXPANDED_RGB = (255, 182, 213)
-PATH_RGB = (0, 160, 0)
-START_RGB = (0, 200, 0)
-GOAL_RGB = (220, 0, 0)
-SMOOTHED_RGB = (0, 70, 200)
+from study.figures.maps import map_picture
 
 
 def planner_help() -> str:
@@ -89,27 +79,6 @@ def parse_params(pairs: list[str]) -> dict[str, str]:
     return key_values(pairs, "--param")
 
 
-def draw(grid: maps.GridMap, result: SearchResult) -> Image.Image:
-    """The map with the expanded cells, the path and its ends (one pixel block per cell)."""
-    scale = max(1, 800 // max(grid.shape))
-    rgb = np.asarray(map_image(grid, scale)).copy()
-
-    def paint(cells, colour) -> None:
-        for x, y in cells:
-            rgb[y * scale : (y + 1) * scale, x * scale : (x + 1) * scale] = colour
-
-    if result.expanded is not None:
-        paint(result.expanded.tolist(), EXPANDED_RGB)
-    paint(result.path, PATH_RGB)
-    paint([result.start], START_RGB)
-    paint([result.goal], GOAL_RGB)
-    image = Image.fromarray(rgb, mode="RGB")
-    if result.smoothed is not None and len(result.smoothed) > 1:
-        line = [(float(x) * scale, float(y) * scale) for x, y in result.smoothed]
-        ImageDraw.Draw(image).line(line, fill=SMOOTHED_RGB, width=max(1, scale // 4))
-    return image
-
-
 def _summary(grid: maps.GridMap, result: SearchResult) -> str:
     head = f"{result.planner} on {grid.name or 'map'}: {result.status}"
     if not result.solved:
@@ -139,7 +108,15 @@ def run(args: argparse.Namespace) -> int:
     )
     if args.png is not None:
         try:
-            draw(grid, result).save(args.png, format="PNG")
+            picture = map_picture(
+                grid,
+                expanded=result.expanded,
+                path_cells=result.path,
+                start=result.start,
+                goal=result.goal,
+                curve=result.smoothed,
+            )
+            picture.save(args.png, format="PNG")
         except OSError as exc:
             raise UsageError(f"cannot write {args.png}: {exc.strerror or exc}") from None
     if args.json:

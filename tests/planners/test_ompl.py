@@ -13,7 +13,9 @@ from ompl import base as ob
 
 import maps
 from planners import PLANNERS, PlannerConfigError, solve
-from planners.ompl import BASELINES, GridPlanner, make_ompl_planner, make_setup, planner_names
+from planners.baselines import BASELINES
+from planners.lookup import planner_names, planner_spec, with_movement
+from planners.ompl import GridPlanner, make_ompl_planner, make_setup
 from planners.traversal import colliding_segments
 
 PAPER_MAPS = ["paper-10x10", "paper-20x20", "paper-50x50"]
@@ -123,3 +125,14 @@ def test_a_run_leaves_nothing_on_stderr():
     assert proc.returncode == 0, proc.stderr
     assert proc.stderr == ""
     assert "improved-hybrid-astar Exact solution" in proc.stdout
+
+
+def test_one_lookup_serves_both_kinds_of_planner():
+    assert planner_names() == [*PLANNERS, *BASELINES]
+    assert planner_spec("jps").grid and not planner_spec("ompl-rrtstar").grid
+    assert planner_spec("ompl-rrtstar").anytime and not planner_spec("astar").anytime
+    with pytest.raises(PlannerConfigError, match="unknown planner 'rrt'; valid planners: dijkstra"):
+        planner_spec("rrt")
+    assert with_movement("jps", {"movement": "4"}, "4") == {"movement": "4"}
+    with pytest.raises(PlannerConfigError, match="movement '4' differs from the study's '8'"):
+        with_movement("jps", {"movement": "4"}, "8")

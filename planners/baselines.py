@@ -1,0 +1,108 @@
+"""OMPL's own planners under registry names, as data: names, parameters and guarantees.
+
+Listing, checking and configuring them needs no OMPL: the classes that build them are named
+here and made by :mod:`planners.ompl.baselines`, the only part that imports OMPL. Each one
+runs with the problem's exact grid validity checker and motion validator (set by
+:func:`planners.ompl.make_setup`) and, where it optimises, the path-length objective set there.
+Parameters: ``range`` (the longest motion a tree planner adds, in cells; 0 keeps OMPL's default,
+a fraction of the space's extent) and, for the roadmap and FMT planners, nothing else yet.
+
+>>> BASELINES["ompl-rrtstar"].resolve({"range": "2"})
+{'range': 2.0}
+>>> BASELINES["ompl-rrtstar"].anytime, BASELINES["ompl-rrtconnect"].anytime
+(True, False)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+from planners.errors import PlannerConfigError
+from planners.params import ParamSpec
+
+RANGE = ParamSpec(
+    "range",
+    float,
+    0.0,
+    "longest motion added to the tree, in cells (0: OMPL's default)",
+    bounds=(0.0, None),
+)
+
+
+@dataclass(frozen=True)
+class BaselineSpec:
+    """An OMPL planner class under a registry name, with the interface of
+    :class:`planners.registry.PlannerSpec` (``params``, ``resolve``, ``is_optimal``).
+
+    Parameters
+    ----------
+    name : str
+        The registry name (``ompl-rrtstar``).
+    summary : str
+        One line for listings.
+    ompl_class : str
+        The class in ``ompl.geometric`` that runs it.
+    params : tuple of ParamSpec
+        Every parameter the planner accepts.
+    optimising : bool
+        Whether it improves its path towards the optimum (asymptotically; never a guarantee
+        at a finite time).
+    anytime : bool
+        Whether it goes on improving until the time limit (a run costs the whole limit).
+    """
+
+    # A baseline samples the continuous space; it does not search the grid's graph.
+    grid: ClassVar[bool] = False
+
+    name: str
+    summary: str
+    ompl_class: str
+    params: tuple[ParamSpec, ...] = ()
+    optimising: bool = False
+    anytime: bool = False
+
+    @property
+    def param_names(self) -> tuple[str, ...]:
+        """The names of the parameters, in declaration order."""
+        return tuple(p.name for p in self.params)
+
+    def resolve(self, given: Mapping[str, Any]) -> dict[str, Any]:
+        """Every parameter's value, defaults filled in (unknown names or bad values:
+        ``PlannerConfigError``)."""
+        unknown = sorted(set(given) - set(self.param_names))
+        if unknown:
+            raise PlannerConfigError(
+                f"planner {self.name!r} has no parameter {', '.join(map(repr, unknown))}; "
+                f"valid parameters: {', '.join(self.param_names) or 'none'}"
+            )
+        return {p.name: p.coerce(given.get(p.name, p.default)) for p in self.params}
+
+    def is_optimal(self, params: Mapping[str, Any]) -> bool:
+        """Never: a sampling planner stops with a path of unknown quality, at best
+        asymptotically optimal."""
+        return False
+
+
+BASELINES: dict[str, BaselineSpec] = {
+    b.name: b
+    for b in (
+        BaselineSpec("ompl-rrt", "OMPL RRT", "RRT", (RANGE,)),
+        BaselineSpec("ompl-rrtconnect", "OMPL RRT-Connect", "RRTConnect", (RANGE,)),
+        BaselineSpec("ompl-rrtstar", "OMPL RRT* (path length)", "RRTstar", (RANGE,), True, True),
+        BaselineSpec(
+            "ompl-informed-rrtstar",
+            "OMPL Informed RRT*",
+            "InformedRRTstar",
+            (RANGE,),
+            True,
+            True,
+        ),
+        BaselineSpec("ompl-bitstar", "OMPL BIT*", "BITstar", (), True, True),
+        BaselineSpec("ompl-prm", "OMPL PRM", "PRM", (), True, True),
+        BaselineSpec("ompl-prmstar", "OMPL PRM*", "PRMstar", (), True, True),
+        BaselineSpec("ompl-fmt", "OMPL FMT*", "FMT", (), True),
+        BaselineSpec("ompl-kpiece1", "OMPL KPIECE1", "KPIECE1", (RANGE,)),
+    )
+}

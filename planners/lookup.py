@@ -1,0 +1,55 @@
+"""One lookup for every planner name: the grid planners and OMPL's, with one interface.
+
+>>> planner_spec("jps").grid, planner_spec("ompl-prm").grid
+(True, False)
+>>> planner_spec("ompl-prm").param_names, "movement" in planner_spec("astar").param_names
+((), True)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+from planners.baselines import BASELINES, BaselineSpec
+from planners.errors import PlannerConfigError
+from planners.registry import PLANNERS, PlannerSpec
+
+AnySpec = PlannerSpec | BaselineSpec
+
+
+def planner_names() -> list[str]:
+    """Every planner name: the grid planners, then OMPL's."""
+    return [*PLANNERS, *BASELINES]
+
+
+def planner_spec(name: str) -> AnySpec:
+    """The spec of any planner, or ``PlannerConfigError`` listing the valid names."""
+    spec = PLANNERS.get(name) or BASELINES.get(name) if isinstance(name, str) else None
+    if spec is None:
+        raise PlannerConfigError(
+            f"unknown planner {name!r}; valid planners: {', '.join(planner_names())}"
+        )
+    return spec
+
+
+def with_movement(name: str, params: Mapping[str, Any], movement: str) -> dict[str, Any]:
+    """The parameters of planner ``name`` when it searches with ``movement``.
+
+    The one place where a study's movement model reaches its planners: set where the planner
+    has the parameter (a grid planner), and a different value refused, because planners
+    compared on different graphs are not comparable.
+
+    >>> with_movement("astar", {}, "4"), with_movement("ompl-prm", {}, "4")
+    ({'movement': '4'}, {})
+    """
+    result = dict(params)
+    if "movement" not in planner_spec(name).param_names:
+        return result
+    given = result.setdefault("movement", movement)
+    if given != movement:
+        raise PlannerConfigError(
+            f"movement {given!r} differs from the study's {movement!r}: every planner "
+            "of a benchmark searches the same graph"
+        )
+    return result

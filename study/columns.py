@@ -1,0 +1,330 @@
+"""The runs table's vocabulary: every column once, with its type, unit, label and direction.
+
+Everything that writes, reads, compares or draws a column takes its facts from here: the OMPL
+log's property names and types (:mod:`study.run.unit`), the statistics' metrics
+(:mod:`study.stats`), the report's words and which direction is better (:mod:`study.report`),
+the figures' axis labels (:mod:`study.figures`) and the experiment files' ``metrics`` list.
+
+>>> COLUMNS["search_time_s"].label, COLUMNS["search_time_s"].better
+('search time (s)', 'lower')
+>>> COLUMNS["min_clearance_cells"].higher_is_better
+True
+>>> LOG_TYPES["grid"]["expanded nodes"]
+'INTEGER'
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+# The OMPL log's type for text values. OMPL's converter declares each column with the log's
+# type word, and SQLite gives "STRING" numeric affinity: a unit key such as 58662635026559e4, a
+# query named 0e0 or the movement model "8" would be stored as numbers. "TEXT" keeps them text.
+TEXT = "TEXT"
+_LOG_TYPE = {"float": "REAL", "int": "INTEGER", "bool": "BOOLEAN", "str": TEXT}
+
+
+@dataclass(frozen=True)
+class Column:
+    """One column of the runs table.
+
+    Parameters
+    ----------
+    name : str
+        The Parquet column's name.
+    dtype : str
+        ``"float"``, ``"int"``, ``"bool"`` or ``"str"``.
+    group : str
+        Who writes it: ``"unit"`` (the unit's description), ``"ompl"`` (OMPL's Benchmark),
+        ``"grid"`` (a grid planner's own search), ``"metric"`` (:mod:`study.metrics`, every
+        planner alike), ``"check"`` (the exact path check), ``"simplified"`` (OMPL's
+        simplifier, when an experiment asks) or ``"derived"`` (computed when results are read).
+    unit : str
+        ``"s"``, ``"cells"``, ``"m"``, ``"rad"``, ``"1/cell"``, ``"count"`` or empty.
+    label : str
+        The axis label, with the unit.
+    description : str
+        The report's words for it, where they say more than the label.
+    better : str or None
+        ``"lower"`` or ``"higher"`` for a metric, ``None`` for anything else.
+    log_name : str or None
+        Its property name in the OMPL log and database (``"search time"``; the database turns
+        spaces into ``_``), for the columns that pass through the log.
+    timing : bool
+        Whether two runs of the same search give different values (a clock, the memory).
+    """
+
+    name: str
+    dtype: str
+    group: str
+    unit: str = ""
+    label: str = ""
+    description: str = ""
+    better: str | None = None
+    log_name: str | None = None
+    timing: bool = False
+
+    @property
+    def higher_is_better(self) -> bool:
+        """Whether more of it is better (clearances)."""
+        return self.better == "higher"
+
+    @property
+    def log_type(self) -> str:
+        """Its type word in the OMPL log."""
+        return _LOG_TYPE[self.dtype]
+
+    @property
+    def words(self) -> str:
+        """The report's words for it: its description, or its label."""
+        return self.description or self.label or self.name
+
+
+def _metric(name, dtype, unit, label, better, description="", log=True) -> Column:
+    log_name = name.replace("_", " ") if log else None
+    return Column(
+        name,
+        dtype=dtype,
+        group="metric",
+        unit=unit,
+        label=label,
+        description=description,
+        better=better,
+        log_name=log_name,
+    )
+
+
+_ALL = (
+    # What the grid planners measure of their own search, outside OMPL's clock.
+    Column(
+        "search_time_s",
+        dtype="float",
+        group="grid",
+        unit="s",
+        label="search time (s)",
+        description="search time (s, the planner's own timer)",
+        better="lower",
+        log_name="search time",
+        timing=True,
+    ),
+    Column(
+        "smoothing_time_s",
+        dtype="float",
+        group="grid",
+        unit="s",
+        label="smoothing time (s)",
+        better="lower",
+        log_name="smoothing time",
+        timing=True,
+    ),
+    Column(
+        "expanded_nodes",
+        dtype="int",
+        group="grid",
+        unit="count",
+        label="searched nodes",
+        better="lower",
+        log_name="expanded nodes",
+    ),
+    Column(
+        "generated_nodes",
+        dtype="int",
+        group="grid",
+        unit="count",
+        label="generated nodes",
+        better="lower",
+        log_name="generated nodes",
+    ),
+    Column(
+        "smoothing_repairs",
+        dtype="int",
+        group="grid",
+        unit="count",
+        label="smoothing repairs",
+        log_name="smoothing repairs",
+    ),
+    Column("safety_fallback", dtype="bool", group="grid", log_name="safety fallback"),
+    # Every planner's path, measured alike (study.metrics.PathMetrics).
+    _metric(
+        "length_cells", dtype="float", unit="cells", label="path length (cells)", better="lower"
+    ),
+    _metric("length_m", dtype="float", unit="m", label="path length (m)", better="lower"),
+    _metric(
+        "min_clearance_cells",
+        dtype="float",
+        unit="cells",
+        label="minimum clearance (cells)",
+        better="higher",
+    ),
+    _metric(
+        "mean_clearance_cells",
+        dtype="float",
+        unit="cells",
+        label="mean clearance (cells)",
+        better="higher",
+    ),
+    _metric(
+        "min_clearance_m", dtype="float", unit="m", label="minimum clearance (m)", better="higher"
+    ),
+    _metric(
+        "mean_clearance_m", dtype="float", unit="m", label="mean clearance (m)", better="higher"
+    ),
+    _metric(
+        "unsafe_samples",
+        dtype="int",
+        unit="count",
+        label="unsafe samples (count)",
+        better="lower",
+        description="path samples (0.1 cell apart) inside the safety distance",
+    ),
+    _metric("samples", dtype="int", unit="count", label="path samples (count)", better=None),
+    _metric(
+        "turning_points", dtype="int", unit="count", label="turning points (count)", better=None
+    ),
+    _metric(
+        "total_turning_rad", dtype="float", unit="rad", label="total turning (rad)", better="lower"
+    ),
+    _metric(
+        "max_curvature",
+        dtype="float",
+        unit="1/cell",
+        label="maximum curvature (1/cell)",
+        better="lower",
+    ),
+    _metric(
+        "safety_cost",
+        dtype="float",
+        unit="",
+        label="safety cost (Σ m·d)",
+        better="lower",
+        description="safety cost (the paper's m·d summed over entered cells)",
+    ),
+    Column(
+        "unsafe_fraction",
+        dtype="float",
+        group="derived",
+        unit="",
+        label="share of the path inside the safety distance",
+        better="lower",
+    ),
+    # The exact grid check of the path, and what went wrong in a run.
+    Column("path_valid", dtype="bool", group="check", log_name="path valid"),
+    Column("error", dtype="str", group="check", log_name="error"),
+    Column("run_seed", dtype="int", group="check", log_name="run seed"),
+    # OMPL's simplifier, on a copy, when an experiment sets simplify.
+    Column(
+        "simplified_length_cells",
+        dtype="float",
+        group="simplified",
+        unit="cells",
+        label="simplified length (cells)",
+        log_name="simplified length cells",
+    ),
+    Column(
+        "simplified_min_clearance_cells",
+        dtype="float",
+        group="simplified",
+        unit="cells",
+        label="simplified minimum clearance (cells)",
+        log_name="simplified min clearance cells",
+    ),
+    Column(
+        "simplified_path_valid", dtype="bool", group="simplified", log_name="simplified path valid"
+    ),
+    Column(
+        "simplification_time_s",
+        dtype="float",
+        group="simplified",
+        unit="s",
+        label="simplification time (s)",
+        log_name="simplification time",
+        timing=True,
+    ),
+    # OMPL's own columns whose database names hide a unit or collide with ours.
+    Column(
+        "ompl_time_s",
+        dtype="float",
+        group="ompl",
+        unit="s",
+        label="planning time with OMPL (s)",
+        description="OMPL time (s, with the framework's overhead)",
+        better="lower",
+        log_name="time",
+        timing=True,
+    ),
+    Column(
+        "memory_mb",
+        dtype="float",
+        group="ompl",
+        unit="MB",
+        label="memory (MB)",
+        log_name="memory",
+        timing=True,
+    ),
+    Column("ompl_solved", dtype="bool", group="ompl", log_name="solved"),
+    Column("status_code", dtype="int", group="ompl", log_name="status"),
+    # When and how long, per unit and run.
+    Column("started_at", dtype="str", group="unit", timing=True),
+    Column("unit_warm_up_s", dtype="float", group="unit", unit="s", timing=True),
+    Column("unit_wall_s", dtype="float", group="unit", unit="s", timing=True),
+)
+
+COLUMNS: dict[str, Column] = {c.name: c for c in _ALL}
+
+# The path metrics, in the order study.metrics.PathMetrics declares them.
+METRICS: tuple[str, ...] = tuple(c.name for c in _ALL if c.group == "metric")
+# Two runs of the same search differ in these, and in nothing else.
+TIMING: frozenset[str] = frozenset(c.name for c in _ALL if c.timing)
+HIGHER_IS_BETTER: frozenset[str] = frozenset(c.name for c in _ALL if c.higher_is_better)
+# What the statistics summarise by default, and what each report shows.
+DEFAULT_METRICS: tuple[str, ...] = (
+    "search_time_s",
+    "ompl_time_s",
+    "expanded_nodes",
+    "length_cells",
+    "min_clearance_cells",
+)
+REPORT_METRICS: tuple[str, ...] = (
+    "search_time_s",
+    "ompl_time_s",
+    "expanded_nodes",
+    "length_cells",
+    "min_clearance_cells",
+    "unsafe_fraction",
+    "unsafe_samples",
+    "safety_cost",
+    "total_turning_rad",
+    "max_curvature",
+)
+# Log property name -> type, per group of the columns our runs write into OMPL's log.
+LOG_TYPES: dict[str, dict[str, str]] = {
+    group: {c.log_name: c.log_type for c in _ALL if c.group == group and c.log_name}
+    for group in ("grid", "metric", "check", "simplified")
+}
+# Database name (the log's, spaces as _) -> Parquet name, where they differ.
+PARQUET_RENAMES: dict[str, str] = {
+    c.log_name.replace(" ", "_"): c.name
+    for c in _ALL
+    if c.log_name and c.log_name.replace(" ", "_") != c.name
+}
+
+
+def label(name: str) -> str:
+    """A column's axis label (its name, for a column without one, such as a planner's own
+    OMPL property).
+
+    >>> label("length_m"), label("iterations")
+    ('path length (m)', 'iterations')
+    """
+    column = COLUMNS.get(name)
+    return column.label if column is not None and column.label else name
+
+
+def words(name: str) -> str:
+    """A column's words in the report.
+
+    >>> words("ompl_time_s")
+    "OMPL time (s, with the framework's overhead)"
+    """
+    column = COLUMNS.get(name)
+    return column.words if column is not None else name

@@ -1,0 +1,219 @@
+"""What a parsed experiment is: its settings, maps, queries and planner configurations, as data."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+from typing import Any
+
+import maps
+from maps.grid import GridMap
+from planners.movement import DEFAULT_MOVEMENT
+from planners.security import safety_distance_cells
+from study.columns import METRICS
+from study.experiment.expand import expand
+from study.units import (
+    DEFAULT_SAFETY_DISTANCE_CELLS,
+    DEFAULT_SAFETY_FACTOR,
+    PlannerConfig,
+    Unit,
+)
+
+TOP_LEVEL_KEYS = (
+    "name",
+    "description",
+    "seed",
+    "movement",
+    "runs",
+    "time_limit_s",
+    "memory_limit_mb",
+    "simplify",
+    "resolution_m",
+    "safety",
+    "maps",
+    "queries",
+    "planners",
+    "metrics",
+)
+
+
+SAFETY_KEYS = ("distance_cells", "distance_m", "d", "penalty")
+
+
+PENALTIES = ("paper", "cost")
+
+
+QUERY_KINDS = ("map", "scen", "pairs", "random")
+
+
+MIN_DISTANCE_KEYS = ("min_distance_cells", "min_distance_m", "min_distance_fraction")
+
+
+METRIC_NAMES = METRICS
+
+
+NAME_PATTERN = "[A-Za-z0-9._-]+"
+
+
+CONFIG_NAME_PATTERN = "[A-Za-z0-9._+-]+"
+
+
+_NAME_CHARS = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-")
+
+
+_UNIT_DEFAULTS = {f.name: f.default for f in fields(Unit)}
+
+
+@dataclass(frozen=True)
+class SafetySettings:
+    """The experiment's safety distance and penalty (metrics and planner defaults).
+
+    Exactly one of ``distance_cells`` and ``distance_m`` is set.
+    """
+
+    distance_cells: int | None = DEFAULT_SAFETY_DISTANCE_CELLS
+    distance_m: float | None = None
+    d: float = DEFAULT_SAFETY_FACTOR
+    penalty: str = "paper"
+
+    def cells(self, grid: GridMap) -> int:
+        """The safety distance in whole cells on ``grid`` (metres rounded up)."""
+        if self.distance_m is not None:
+            return safety_distance_cells(grid, metres=self.distance_m)
+        return int(self.distance_cells)
+
+
+@dataclass(frozen=True)
+class MapRef:
+    """One map of an experiment, after glob expansion.
+
+    Attributes
+    ----------
+    map : str
+        A catalogue name, or a map file's absolute path.
+    options : tuple of (key, value)
+        Options for :func:`maps.load`, sorted by key.
+    key : str
+        Where the file lists it (``"maps[2]"``), for error messages.
+    label : str
+        A name independent of the machine: the catalogue name, or the path as the experiment
+        file writes it; random and sampled queries are seeded with it.
+    """
+
+    map: str
+    options: tuple[tuple[str, Any], ...] = ()
+    key: str = ""
+    label: str = ""
+
+    @property
+    def in_catalogue(self) -> bool:
+        """Whether :attr:`map` is a catalogue name."""
+        return self.map in maps.catalog_names()
+
+
+@dataclass(frozen=True)
+class QueryPair:
+    """An explicit query, applied to every map."""
+
+    id: str
+    start: tuple[int, int]
+    goal: tuple[int, int]
+
+
+@dataclass(frozen=True)
+class ScenSample:
+    """A seeded sample of ``sample`` queries from each map's ``.scen`` file."""
+
+    sample: int
+    seed: int
+
+
+@dataclass(frozen=True)
+class RandomQueries:
+    """``count`` random connected pairs per map, at least a minimum distance apart.
+
+    At most one of the three minimum distances is set; none means any two different cells.
+    """
+
+    count: int
+    seed: int
+    min_distance_cells: float | None = None
+    min_distance_m: float | None = None
+    min_distance_fraction: float | None = None
+
+    def min_cells(self, grid: GridMap) -> float:
+        """The minimum Euclidean distance in cells on ``grid``."""
+        if self.min_distance_m is not None:
+            return self.min_distance_m / grid.resolution_m
+        if self.min_distance_fraction is not None:
+            return self.min_distance_fraction * min(grid.width, grid.height)
+        return self.min_distance_cells or 0.0
+
+
+@dataclass(frozen=True)
+class QuerySettings:
+    """Which queries every map gets, in the order map → scen → pairs → random."""
+
+    own: bool = False
+    scen: ScenSample | None = None
+    pairs: tuple[QueryPair, ...] = ()
+    random: RandomQueries | None = None
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """A parsed, validated experiment file.
+
+    Attributes
+    ----------
+    name, description : str
+        From the file.
+    seed : int
+        The base of every unit's seed (:func:`study.units.derive_seed`).
+    maps : tuple of MapRef
+        The maps, globs expanded, in file order.
+    queries : QuerySettings
+        Which queries each map gets.
+    planner_configs : tuple of PlannerConfig
+        The configurations as the file writes them (values converted to the parameters'
+        types); :meth:`units` adds the experiment's movement and safety values to each.
+    path : Path
+        The file, absolute.
+    text_sha256 : str
+        The SHA-256 of the file's bytes, to record with results.
+    movement, runs, time_limit_s, memory_limit_mb, simplify, resolution_m, safety, metrics
+        The run settings (see the module docstring); ``metrics`` empty means all.
+    """
+
+    name: str
+    seed: int
+    maps: tuple[MapRef, ...]
+    queries: QuerySettings
+    planner_configs: tuple[PlannerConfig, ...]
+    path: Path
+    text_sha256: str
+    description: str = ""
+    movement: str = DEFAULT_MOVEMENT
+    runs: int = _UNIT_DEFAULTS["runs"]
+    time_limit_s: float = _UNIT_DEFAULTS["time_limit_s"]
+    memory_limit_mb: float = _UNIT_DEFAULTS["memory_limit_mb"]
+    simplify: bool = _UNIT_DEFAULTS["simplify"]
+    resolution_m: float | None = None
+    safety: SafetySettings = field(default_factory=SafetySettings)
+    metrics: tuple[str, ...] = ()
+
+    @property
+    def config_names(self) -> tuple[str, ...]:
+        """The planner configurations' names, in file order."""
+        return tuple(c.name for c in self.planner_configs)
+
+    def units(
+        self,
+        *,
+        planners: Sequence[str] | None = None,
+        max_queries: int | None = None,
+        runs: int | None = None,
+    ) -> list[Unit]:
+        """The experiment's units (:func:`study.experiment.expand.expand`)."""
+        return expand(self, planners=planners, max_queries=max_queries, runs=runs)

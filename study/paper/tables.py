@@ -1,0 +1,158 @@
+"""The paper's Table II regenerated from results, beside the paper's values, and the ablation
+table of its method."""
+
+from __future__ import annotations
+
+import math
+
+import pandas as pd
+
+from study import stats
+from study.paper import (
+    ABLATIONS,
+    CLAIMED_NODE_REDUCTION_PCT,
+    CLAIMED_TIME_REDUCTION_PCT,
+    IMPROVED,
+    PAPER_QUERY,
+    TABLE_II,
+    TRADITIONAL,
+)
+
+
+def _median(runs: pd.DataFrame, map_name: str, config: str, metric: str) -> float:
+    rows = runs[
+        (runs["map"] == map_name)
+        & (runs["query_id"] == PAPER_QUERY)
+        & (runs["planner_config"] == config)
+        & runs["solved"]
+    ]
+    return float(rows[metric].astype(float).median()) if len(rows) else math.nan
+
+
+def _reduction_pct(before: float, after: float) -> float:
+    return 100.0 * (1.0 - after / before) if before else math.nan
+
+
+def table2(runs: pd.DataFrame) -> pd.DataFrame:
+    """Table II on the paper's query of each paper map, ours beside the paper's.
+
+    Times are in milliseconds (the paper's seconds × 1000): ours are the search's own timer,
+    the median over the runs of the query. Lengths are in cells. The last two columns give the
+    node reduction over *all* queries of the map (median per query, bootstrap 95 % interval).
+    """
+    rows = []
+    for paper, claimed_time, claimed_nodes in zip(
+        TABLE_II, CLAIMED_TIME_REDUCTION_PCT, CLAIMED_NODE_REDUCTION_PCT, strict=True
+    ):
+        m = paper.map_name
+        ours = {
+            (config, metric): _median(runs, m, config, metric)
+            for config in (TRADITIONAL, IMPROVED)
+            for metric in (
+                "search_time_s",
+                "smoothing_time_s",
+                "expanded_nodes",
+                "length_cells",
+                "min_clearance_cells",
+            )
+        }
+        everywhere = stats.reduction(runs, "expanded_nodes", TRADITIONAL, IMPROVED, map=m)
+        rows.append(
+            {
+                "map": m,
+                "A* time ms": 1e3 * ours[TRADITIONAL, "search_time_s"],
+                "paper A* time ms": 1e3 * paper.time_s[0],
+                "hybrid time ms": 1e3 * ours[IMPROVED, "search_time_s"],
+                "paper hybrid time ms": 1e3 * paper.time_s[1],
+                # The paper's times are its method's whole; ours with the spline as well.
+                "hybrid search + smoothing ms": 1e3
+                * (ours[IMPROVED, "search_time_s"] + ours[IMPROVED, "smoothing_time_s"]),
+                "time reduction %": _reduction_pct(
+                    ours[TRADITIONAL, "search_time_s"], ours[IMPROVED, "search_time_s"]
+                ),
+                "paper time reduction %": float(claimed_time),
+                "A* nodes": ours[TRADITIONAL, "expanded_nodes"],
+                "paper A* nodes": paper.nodes[0],
+                "hybrid nodes": ours[IMPROVED, "expanded_nodes"],
+                "paper hybrid nodes": paper.nodes[1],
+                "node reduction %": _reduction_pct(
+                    ours[TRADITIONAL, "expanded_nodes"], ours[IMPROVED, "expanded_nodes"]
+                ),
+                "paper node reduction %": float(claimed_nodes),
+                "A* length": ours[TRADITIONAL, "length_cells"],
+                "paper A* length": paper.length[0],
+                "hybrid length": ours[IMPROVED, "length_cells"],
+                "paper hybrid length": paper.length[1],
+                "A* min clearance": ours[TRADITIONAL, "min_clearance_cells"],
+                "hybrid min clearance": ours[IMPROVED, "min_clearance_cells"],
+                "node reduction % all queries": everywhere.percent,
+                "node reduction % all queries low": everywhere.low,
+                "node reduction % all queries high": everywhere.high,
+                "queries": everywhere.n,
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+# The readable Table II: heading, our column, the paper's column, digits.
+_TABLE2_PAIRS = (
+    ("search time ms, A* (paper)", "A* time ms", "paper A* time ms", 3),
+    ("search time ms, hybrid (paper)", "hybrid time ms", "paper hybrid time ms", 3),
+    ("time reduction % (paper)", "time reduction %", "paper time reduction %", 0),
+    ("nodes, A* (paper)", "A* nodes", "paper A* nodes", 0),
+    ("nodes, hybrid (paper)", "hybrid nodes", "paper hybrid nodes", 0),
+    ("node reduction % (paper)", "node reduction %", "paper node reduction %", 0),
+    ("length, A* (paper)", "A* length", "paper A* length", 2),
+    ("length, hybrid (paper)", "hybrid length", "paper hybrid length", 2),
+)
+
+
+def table2_markdown(table: pd.DataFrame) -> pd.DataFrame:
+    """Table II for reading: ours and the paper's side by side in one cell each."""
+    out = pd.DataFrame({"map": table["map"]})
+    for heading, ours, paper, digits in _TABLE2_PAIRS:
+        out[heading] = [
+            f"{a:.{digits}f} ({b:.{digits}f})" if not math.isnan(a) else "—"
+            for a, b in zip(table[ours], table[paper], strict=True)
+        ]
+    out["hybrid search + smoothing ms"] = [
+        f"{v:.3f}" for v in table["hybrid search + smoothing ms"]
+    ]
+    out["min clearance, A* / hybrid"] = [
+        f"{a:.2f} / {b:.2f}"
+        for a, b in zip(table["A* min clearance"], table["hybrid min clearance"], strict=True)
+    ]
+    out["node reduction %, all queries (95 % CI)"] = [
+        f"{p:.0f} ({lo:.0f}–{hi:.0f}), n = {n}"
+        for p, lo, hi, n in zip(
+            table["node reduction % all queries"],
+            table["node reduction % all queries low"],
+            table["node reduction % all queries high"],
+            table["queries"],
+            strict=True,
+        )
+    ]
+    return out
+
+
+def ablation_table(runs: pd.DataFrame) -> pd.DataFrame:
+    """Each component's contribution: the median per-query ratio ablation / full method."""
+    rows = []
+    present = set(runs["planner_config"])
+    for map_name in sorted(set(runs["map"]) & {p.map_name for p in TABLE_II}):
+        for config, label in ABLATIONS.items():
+            if config not in present or IMPROVED not in present:
+                continue
+            row = {"map": map_name, "configuration": config, "component": label}
+            for metric in (
+                "expanded_nodes",
+                "search_time_s",
+                "min_clearance_cells",
+                "length_cells",
+            ):
+                pair = stats.compare(
+                    runs, metric, map=map_name, planners=[IMPROVED, config]
+                ).pairs.iloc[0]
+                row[f"{metric} ratio"] = pair["ratio"]
+            rows.append(row)
+    return pd.DataFrame(rows)

@@ -1,0 +1,48 @@
+"""Writing a report: Table II as CSV and Markdown, every figure as PNG and PDF, ``report.md``
+and a self-contained ``report.html``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from study.figures import save_figure
+from study.paper.tables import table2_markdown
+from study.report.build import build_report
+from study.report.document import FIGURE_DIR, Document
+from study.results import load_results
+from study.stats import Rule
+
+
+def write_report(
+    folder: str | Path, out: str | Path | None = None, rule: Rule = Rule()
+) -> list[Path]:
+    """Write the report of the results folder ``folder`` into ``out`` (default: ``folder``).
+
+    Returns every file written: ``table2.csv`` and ``table2.md`` for results of the paper's
+    maps, ``figures/<name>.png`` and ``.pdf``, ``report.md`` and ``report.html``.
+
+    Raises
+    ------
+    ResultsError
+        ``folder`` is not a study's results, or holds no committed runs.
+    """
+    runs, paths, manifest = load_results(folder)
+    report = build_report(runs, paths, manifest, rule)
+    out = Path(out or folder)
+    out.mkdir(parents=True, exist_ok=True)
+    written: list[Path] = []
+    if report.table2 is not None:
+        report.table2.to_csv(out / "table2.csv", index=False)
+        table_doc = Document("Table II, regenerated")
+        table_doc.paragraph(
+            "Ours on the reconstructed maps and the paper's query, the paper's value in "
+            "parentheses; times are the search's own timer in ms, median over the query's runs."
+        )
+        table_doc.table(table2_markdown(report.table2))
+        (out / "table2.md").write_text(table_doc.markdown())
+        written += [out / "table2.csv", out / "table2.md"]
+    for block in report.document.figures():
+        written += save_figure(block.draw(), out / FIGURE_DIR, block.name)
+    (out / "report.md").write_text(report.document.markdown())
+    (out / "report.html").write_text(report.document.html(out))
+    return [*written, out / "report.md", out / "report.html"]

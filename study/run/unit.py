@@ -1,0 +1,444 @@
+"""One unit of work as one ``ompl.tools.Benchmark``: every planner on one query, with our columns.
+
+:func:`run_unit` builds the map, the OMPL problem and every planner configuration of a
+:class:`study.units.Unit` in this process, runs OMPL's Benchmark, and writes its log with our
+own per-run columns added. It returns the same runs as typed rows for the Parquet table.
+
+Our columns, added to every planner's runs (grid planners and OMPL's alike, so that they compare):
+
+* from the grid planners' own search: ``search time`` (the core's timer; OMPL's ``time`` also
+  holds about 1–4 ms of framework overhead, which dominates on small maps), ``expanded nodes``,
+  ``generated nodes``, ``smoothing repairs``, ``smoothing time``, ``safety fallback``; ``graph
+  states`` is replaced by the expansions (OMPL records 0 for a Python planner). Empty — NULL in
+  the database — for OMPL's planners.
+* for every planner, from the returned path, by :func:`study.metrics.path_metrics`: ``length
+  cells``, ``min clearance cells`` (OMPL's own ``solution clearance`` is a *mean over vertices*;
+  both are kept), ``unsafe samples``, ``safety cost``, ``total turning rad``, ``max curvature``
+  and the rest of :class:`study.metrics.PathMetrics`; ``path valid`` (the exact grid check of
+  every state and segment); ``error`` (a crash's message).
+* with ``simplify``: OMPL's ``simplifyMax`` (what its Benchmark does) on a copy of the path,
+  recorded as ``simplified length cells``, ``simplified min clearance cells``, ``simplified
+  path valid`` and ``simplification time`` — separate columns, because the simplifier turns a
+  grid path into another path; the headline columns are always the planner's own path.
+
+Rules of the OMPL 2.0.1 binding followed here: values written in the post-run event are lost
+(the event gets a copy of the run's record), so they are collected there and written back
+through ``getRecordedExperimentData()`` before the log is saved; the ``SimpleSetup`` outlives
+the Benchmark; the post-run callback is replaced by a no-op before the objects die, so that no
+nanobind leak is reported at exit.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import math
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from ompl import base as ob
+from ompl import geometric as og
+from ompl import tools as ot
+from ompl import util as ou
+
+import planners
+from maps.grid import GridMap
+from planners.lookup import planner_spec, with_movement
+from planners.ompl import GridPlanner, make_ompl_planner, make_setup
+from planners.traversal import colliding_segments
+from study.columns import LOG_TYPES, METRICS, PARQUET_RENAMES, TEXT
+from study.metrics import path_metrics
+from study.run.provenance import provenance
+from study.units import Unit, UnitOutcome, derive_seed, load_unit_map, map_family, run_seed
+
+logger = logging.getLogger(__name__)
+
+# OMPL's status enum, value -> name, as its log and database number them.
+STATUS_NAMES: dict[int, str] = {
+    member.value: name.lower().replace("_", " ")
+    for name, member in type(ob.PlannerStatus.EXACT_SOLUTION).__members__.items()
+    if name != "TYPE_COUNT"
+}
+
+
+def _experiment_parameters(unit: Unit) -> dict[str, tuple[str, str]]:
+    penalties = sorted(
+        {
+            str(planner_spec(c.planner).resolve(c.param_dict)["penalty"])
+            for c in unit.planners
+            if "penalty" in planner_spec(c.planner).param_names
+        }
+    )
+    return {
+        # Planner Arena calls the Benchmark's own name "experiment".
+        "study": (TEXT, unit.experiment),
+        "unit_key": (TEXT, unit.key()),
+        "map": (TEXT, unit.map),
+        "query_id": (TEXT, unit.query_id),
+        "start_x": ("INTEGER", str(unit.start[0])),
+        "start_y": ("INTEGER", str(unit.start[1])),
+        "goal_x": ("INTEGER", str(unit.goal[0])),
+        "goal_y": ("INTEGER", str(unit.goal[1])),
+        "movement": (TEXT, unit.movement),
+        "safety_distance_cells": ("INTEGER", str(unit.safety_distance_cells)),
+        "d": ("REAL", repr(unit.safety_factor)),
+        "penalty": (TEXT, ",".join(penalties) or "none"),
+        # The log's own seed line keeps the first seed a process set, whatever came after; the
+        # converter drops spaces from these names, and "seed" is taken by that line's column.
+        "rng_seed": ("INTEGER", str(unit.seed)),
+    }
+
+
+def _log_value(value: Any) -> str:
+    """A run property's text: empty for missing values, never the log's separator."""
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return ""
+    if isinstance(value, bool | np.bool_):
+        return "1" if value else "0"
+    if isinstance(value, float):
+        return repr(value)
+    return str(value).replace(";", ",").replace("\n", " ")
+
+
+class _RunCollector:
+    """The pre- and post-run events: measures each run's path, remembers the values per
+    planner, and keeps the first run's path (and a grid planner's expanded cells)."""
+
+    def __init__(self, unit: Unit, grid: GridMap, ss: og.SimpleSetup) -> None:
+        self._unit = unit
+        self._grid = grid
+        self._ss = ss
+        self._occupancy = np.ascontiguousarray(grid.occupancy)
+        self._corner_cutting = unit.movement == "8-corner-cutting"
+        self._metrics = set(unit.metrics) or set(METRICS)
+        self.values: dict[str, list[dict[str, str]]] = {}
+        self.paths: list[dict[str, Any]] = []
+
+    def before(self, planner: ob.Planner) -> None:
+        # Each run's samplers are created in it, from OMPL's global generator: reseeding it
+        # here makes a run depend on its own seed only, not on the planners run before it.
+        run = len(self.values.get(planner.getName(), []))
+        _seed(run_seed(self._unit.seed, planner.getName(), run))
+
+    def __call__(self, planner: ob.Planner, run: Any) -> None:
+        name = planner.getName()
+        values: dict[str, Any] = {
+            "run seed": run_seed(self._unit.seed, name, len(self.values.get(name, [])))
+        }
+        typed = {**LOG_TYPES["grid"], **LOG_TYPES["metric"], **LOG_TYPES["check"]}
+        if self._unit.simplify:
+            typed.update(LOG_TYPES["simplified"])
+        if isinstance(planner, GridPlanner):
+            typed["graph states"] = "INTEGER"  # OMPL recorded 0: it cannot ask a Python planner
+        try:
+            if isinstance(planner, GridPlanner):
+                values.update(self._grid_values(planner))
+            pdef = planner.getProblemDefinition()
+            path = self._ss.getSolutionPath() if pdef.hasExactSolution() else None
+            if name not in self.values:
+                self.paths.append(self._first_path(planner, path))
+            values.update(self._path_values(path))
+            if self._unit.simplify:
+                values.update(self._simplified_values(path))
+        except Exception as exc:  # an exception here would abort every planner's runs
+            values["error"] = f"measuring the run failed: {type(exc).__name__}: {exc}"
+            logger.error("%s: %s", name, values["error"])
+        self.values.setdefault(name, []).append(
+            {f"{key} {kind}": _log_value(values.get(key)) for key, kind in typed.items()}
+        )
+
+    @staticmethod
+    def _grid_values(planner: GridPlanner) -> dict[str, Any]:
+        out: dict[str, Any] = {"error": planner.error}
+        result = planner.last_result
+        if result is not None:
+            out.update(
+                {
+                    "search time": result.time_s,
+                    "smoothing time": result.smoothing_time_s,
+                    "expanded nodes": result.expansions,
+                    "generated nodes": result.generated,
+                    "smoothing repairs": result.smoothing_repairs,
+                    "safety fallback": result.safety_fallback,
+                    "graph states": result.expansions,
+                }
+            )
+        return out
+
+    def _first_path(self, planner: ob.Planner, path: og.PathGeometric | None) -> dict[str, Any]:
+        points = self._points(path) if path is not None else np.zeros((0, 2))
+        record: dict[str, Any] = {
+            "planner_config": planner.getName(),
+            "points_x": points[:, 0].tolist(),
+            "points_y": points[:, 1].tolist(),
+            "expanded_x": None,
+            "expanded_y": None,
+        }
+        if isinstance(planner, GridPlanner) and planner.last_result is not None:
+            # The same deterministic search again, outside OMPL's clock, to list its cells.
+            result = planners.solve(
+                planner.planner,
+                self._grid,
+                self._unit.start,
+                self._unit.goal,
+                return_expanded=True,
+                **planner.params,
+            )
+            record["expanded_x"] = result.expanded[:, 0].tolist()
+            record["expanded_y"] = result.expanded[:, 1].tolist()
+        return record
+
+    def _points(self, path: og.PathGeometric) -> np.ndarray:
+        return np.array([(s[0], s[1]) for s in path.getStates()], dtype=np.float64)
+
+    def _is_valid(self, points: np.ndarray) -> bool:
+        h, w = self._occupancy.shape
+        x, y = points[:, 0], points[:, 1]
+        inside = (x >= 0) & (y >= 0) & (x < w) & (y < h)
+        if not inside.all():
+            return False
+        if self._occupancy[y.astype(np.int64), x.astype(np.int64)].any():
+            return False
+        return not colliding_segments(self._occupancy, points, self._corner_cutting).any()
+
+    def _path_values(self, path: og.PathGeometric | None) -> dict[str, Any]:
+        if path is None:
+            return {}
+        points = self._points(path)
+        metrics = path_metrics(
+            self._grid,
+            points,
+            safety_distance_cells=self._unit.safety_distance_cells,
+            safety_factor=self._unit.safety_factor,
+        ).as_dict()
+        out: dict[str, Any] = {
+            name.replace("_", " "): value
+            for name, value in metrics.items()
+            if name in self._metrics
+        }
+        out["path valid"] = self._is_valid(points)
+        return out
+
+    def _simplified_values(self, path: og.PathGeometric | None) -> dict[str, Any]:
+        if path is None:
+            return {}
+        copy = og.PathGeometric(path)  # a deep copy: the headline path stays as planned
+        t0 = time.perf_counter()
+        og.PathSimplifier(self._ss.getSpaceInformation()).simplifyMax(copy)
+        elapsed = time.perf_counter() - t0
+        points = self._points(copy)
+        metrics = path_metrics(self._grid, points)
+        return {
+            "simplified length cells": metrics.length_cells,
+            "simplified min clearance cells": metrics.min_clearance_cells,
+            "simplified path valid": self._is_valid(points),
+            "simplification time": elapsed,
+        }
+
+
+def _write_back(benchmark: ot.Benchmark, values: dict[str, list[dict[str, str]]]) -> None:
+    """Put the collected values into the Benchmark's record, the one place from which they
+    reach the log (the post-run event writes into a copy)."""
+    exp = benchmark.getRecordedExperimentData()
+    recorded = exp.planners
+    for planner in recorded:
+        name = planner.name.removeprefix("geometric_")
+        runs = planner.runs
+        collected = values.get(name, [])
+        if len(collected) != len(runs):
+            raise RuntimeError(f"{name}: {len(collected)} post-run records for {len(runs)} runs")
+        for run, extra in zip(runs, collected, strict=True):
+            for key, value in extra.items():
+                run[key] = value
+        planner.runs = runs
+    exp.planners = recorded
+    del exp, recorded
+
+
+# OMPL's planners name their real-valued properties REAL, and BIT* also DOUBLE.
+REAL_KINDS = ("REAL", "DOUBLE")
+
+
+def _typed(kind: str, text: str) -> Any:
+    if text in ("", "nan", "inf", "-inf"):
+        # pd.NA keeps a missing integer or boolean from turning its column into floats.
+        return float("nan") if kind in REAL_KINDS else (None if kind == TEXT else pd.NA)
+    if kind in REAL_KINDS:
+        return float(text)
+    if kind in ("INTEGER", "ENUM"):
+        return int(float(text))
+    if kind == "BOOLEAN":
+        return text not in ("0", "false")
+    return text
+
+
+def rows_from_experiment(benchmark: ot.Benchmark, unit: Unit) -> list[dict[str, Any]]:
+    """One typed row per recorded run: the unit's identity, OMPL's and our columns, provenance.
+
+    Column names are the database's (spaces → ``_``), renamed by
+    :data:`study.columns.PARQUET_RENAMES` where a unit belongs in the name; ``status`` is the
+    status's name; ``solved`` means an exact solution whose path passed the exact grid check
+    (``ompl_solved`` is OMPL's own flag, true for approximate solutions too).
+    """
+    exp = benchmark.getRecordedExperimentData()
+    configs = {c.name: c for c in unit.planners}
+    base = {
+        "experiment": unit.experiment,
+        "unit_key": unit.key(),
+        "map": unit.map,
+        "map_family": map_family(unit.map),
+        # What rebuilds the unit's grid for figures (load_unit_map): loader options, resampling.
+        "map_options": json.dumps(dict(unit.map_options), sort_keys=True),
+        "resolution_m": float("nan") if unit.resolution_m is None else unit.resolution_m,
+        "query_id": unit.query_id,
+        "start_x": unit.start[0],
+        "start_y": unit.start[1],
+        "goal_x": unit.goal[0],
+        "goal_y": unit.goal[1],
+        "reference_length_cells": (
+            float("nan") if unit.reference_length is None else unit.reference_length
+        ),
+        "movement": unit.movement,
+        "safety_distance_cells": unit.safety_distance_cells,
+        "safety_factor": unit.safety_factor,
+        "seed": unit.seed,
+        "time_limit_s": unit.time_limit_s,
+        "memory_limit_mb": unit.memory_limit_mb,
+        "started_at": exp.startTime.isoformat() if exp.startTime else None,
+        **provenance(),
+    }
+    rows = []
+    for planner in exp.planners:
+        name = planner.name.removeprefix("geometric_")
+        config = configs[name]
+        for index, run in enumerate(planner.runs):
+            row = dict(
+                base,
+                planner_config=name,
+                planner=config.planner,
+                params=json.dumps(config.param_dict, sort_keys=True),
+                run=index,
+            )
+            for key, text in run.to_dict().items():
+                label, kind = key.rsplit(" ", 1)
+                column = "_".join(label.split())
+                row[PARQUET_RENAMES.get(column, column)] = _typed(kind, text)
+            row["status"] = STATUS_NAMES.get(row["status_code"], "unknown")
+            row["solved"] = bool(
+                row["status"] == "exact solution" and row.get("path_valid") is True
+            )
+            rows.append(row)
+    del exp
+    return rows
+
+
+def _paths_with_identity(
+    paths: list[dict[str, Any]], unit: Unit, rows: list[dict[str, Any]]
+) -> list[dict[str, Any]]:
+    """The first runs' paths with the unit's identity and each run's status."""
+    first = {row["planner_config"]: row for row in rows if row["run"] == 0}
+    return [
+        {
+            "unit_key": unit.key(),
+            "map": unit.map,
+            "query_id": unit.query_id,
+            "planner": first[p["planner_config"]]["planner"],
+            "status": first[p["planner_config"]]["status"],
+            **p,
+        }
+        for p in paths
+    ]
+
+
+def _log_text(benchmark: ot.Benchmark) -> str:
+    """The Benchmark's log, through a private temporary file (OMPL writes only to files)."""
+    with tempfile.TemporaryDirectory(prefix="study-log-") as folder:
+        path = Path(folder) / "unit.log"
+        benchmark.saveResultsToFile(str(path))
+        return path.read_text()
+
+
+def _seed(seed: int) -> None:
+    # Only the first setSeed of a process makes OMPL's log line right (the unit's seed is an
+    # experiment parameter as well); later ones still reseed every new generator, so the
+    # "already started" error a reused process would print is silenced.
+    ou.noOutputHandler()
+    try:
+        ou.RNG.setSeed(int(seed))
+    finally:
+        ou.restorePreviousOutputHandler()
+
+
+def run_unit(
+    unit: Unit, *, planner_factory: Callable[..., ob.Planner] = make_ompl_planner
+) -> UnitOutcome:
+    """Run ``unit`` as one OMPL Benchmark in this process.
+
+    Parameters
+    ----------
+    unit : Unit
+        What to run.
+    planner_factory : callable
+        Makes each planner, called as ``make_ompl_planner`` is; tests pass a failing one.
+
+    Returns
+    -------
+    UnitOutcome
+        The log's text and the typed rows (nothing is written: :mod:`study.results` does).
+
+    Notes
+    -----
+    Run it in a fresh process per unit (:mod:`study.run.engines` does) for the log's seed line
+    to be right and for stochastic runs to be reproducible from the recorded seed.
+    """
+    t0 = time.perf_counter()
+    _seed(unit.seed)
+    grid = load_unit_map(unit)
+    grid_planners = [c.planner for c in unit.planners if planner_spec(c.planner).grid]
+    warm_up_s = planners.warm_up(grid_planners) if grid_planners else 0.0
+    ss = make_setup(grid, unit.start, unit.goal, movement=unit.movement)
+    si = ss.getSpaceInformation()
+    # The Benchmark holds only a C++ reference to ss: without ss alive, benchmark() segfaults.
+    benchmark = ot.Benchmark(ss, unit.benchmark_name)
+    try:
+        for name, (kind, value) in _experiment_parameters(unit).items():
+            benchmark.addExperimentParameter(name, kind, value)
+        for config in unit.planners:
+            params = with_movement(config.planner, config.param_dict, unit.movement)
+            # A planner's own generator is made with it: seeded per configuration, so that
+            # it does not depend on which configurations were made before.
+            _seed(derive_seed(unit.seed, config.name))
+            benchmark.addPlanner(
+                planner_factory(config.planner, si, grid, config_name=config.name, **params)
+            )
+        collector = _RunCollector(unit, grid, ss)
+        benchmark.setPreRunEvent(collector.before)
+        benchmark.setPostRunEvent(collector)
+        request = ot.Request(
+            maxTime=float(unit.time_limit_s),
+            maxMem=float(unit.memory_limit_mb),
+            runCount=int(unit.runs),
+            timeBetweenUpdates=0.05,
+            displayProgress=False,
+            saveConsoleOutput=False,
+            simplify=False,  # see the module docstring: simplified columns are our own
+        )
+        benchmark.benchmark(request)
+        _write_back(benchmark, collector.values)
+        log_text = _log_text(benchmark)
+        rows = rows_from_experiment(benchmark, unit)
+        paths = _paths_with_identity(collector.paths, unit, rows)
+    finally:
+        # nanobind reports callbacks that still hold OMPL objects at exit as leaks.
+        benchmark.setPreRunEvent(lambda planner: None)
+        benchmark.setPostRunEvent(lambda planner, run: None)
+    wall_s = time.perf_counter() - t0
+    for row in rows:
+        row.update(unit_warm_up_s=warm_up_s, unit_wall_s=wall_s)
+    logger.info("%s: %d runs in %.2f s", unit.benchmark_name, len(rows), wall_s)
+    return UnitOutcome(unit.key(), log_text, rows, paths, warm_up_s, wall_s)

@@ -1,0 +1,203 @@
+"""Reports: Table II against the paper, the claims, the promised files of `study reproduce`."""
+
+from __future__ import annotations
+
+import base64
+import json
+import re
+import shutil
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from study.cli import main
+from study.paper import IMPROVED, TABLE_II, TRADITIONAL
+from study.paper.claims import _decidable, paper_claims
+from study.paper.tables import table2
+from study.report import write_report
+from study.report.document import Document
+from study.stats import Rule
+
+PAPER_MAPS = [row.map_name for row in TABLE_II]
+PAPER_FIGURES = ["fig1", "fig2", "fig3", "fig4", "fig7", "fig8", "fig9"]
+
+
+def test_reproduce_quick_writes_every_promised_file(study_results):
+    out = study_results / "paper"
+    promised = [
+        "results.db",
+        "runs.parquet",
+        "paths.parquet",
+        "manifest.json",
+        "table2.csv",
+        "table2.md",
+        "report.md",
+        "report.html",
+    ]
+    promised += [f"figures/{name}.{ext}" for name in PAPER_FIGURES for ext in ("png", "pdf")]
+    promised += [f"figures/ablation.{ext}" for ext in ("png", "pdf")]
+    promised += [f"figures/{kind}-ompl_time_s.png" for kind in ("ecdf", "box")]
+    promised += [f"figures/{kind}-expanded_nodes.png" for kind in ("ecdf", "box")]
+    for name in promised:
+        assert (out / name).stat().st_size > 0, name
+
+
+def test_table2_has_the_paper_values_beside_ours(study_results):
+    table = pd.read_csv(study_results / "paper" / "table2.csv")
+    assert table["map"].tolist() == PAPER_MAPS
+    assert table["paper A* time ms"].tolist() == pytest.approx([82, 198, 1211])
+    assert table["paper hybrid nodes"].tolist() == [12, 33, 42]
+    assert table["paper time reduction %"].tolist() == [67, 77, 95]
+    assert table["paper node reduction %"].tolist() == [80, 76, 95]
+    assert table["paper hybrid length"].tolist() == pytest.approx([23.1, 29.9, 87.0])
+    ours = ["A* time ms", "hybrid time ms", "A* nodes", "hybrid nodes", "A* min clearance"]
+    assert np.isfinite(table[ours].to_numpy(float)).all()
+    assert (table["hybrid nodes"] < table["A* nodes"]).all()
+    text = (study_results / "paper" / "table2.md").read_text()
+    assert "| paper-50x50 |" in text and "(787)" in text
+
+
+def test_report_html_is_self_contained_and_md_links_exist(study_results):
+    out = study_results / "paper"
+    html = (out / "report.html").read_text()
+    assert html.count("data:image/png;base64,") >= len(PAPER_FIGURES)
+    assert 'src="figures/' not in html
+    md = (out / "report.md").read_text()
+    links = re.findall(r"!\[[^]]*\]\(([^)]+)\)", md)
+    assert links and all((out / link).exists() for link in links)
+    assert "The paper's claims" in md and "inconclusive" in md  # three queries per map
+
+
+def test_building_and_benchmark_reports(study_results, tmp_path):
+    for name in ("movingai", "indoor"):
+        files = write_report(study_results / name, tmp_path / name)
+        assert all(path.stat().st_size > 0 for path in files)
+        md = (tmp_path / name / "report.md").read_text()
+        assert "Table II" not in md and "Success per" in md
+    indoor = pd.read_parquet(study_results / "indoor" / "runs.parquet")
+    for map_name in set(indoor["map"]):
+        assert (tmp_path / "indoor" / "figures" / f"paths-{map_name}.png").exists()
+
+
+def planted(n_queries: int = 12) -> pd.DataFrame:
+    """A* and the hybrid on the paper maps, with the hybrid's advantages planted."""
+    rng = np.random.default_rng(3)
+    rows = []
+    for map_name in PAPER_MAPS:
+        for q in range(n_queries):
+            base = {
+                "search_time_s": rng.uniform(1e-4, 2e-4),
+                "smoothing_time_s": rng.uniform(1e-3, 2e-3),
+                "expanded_nodes": rng.uniform(50, 500),
+                "min_clearance_cells": rng.uniform(0.5, 1.0),
+                "unsafe_fraction": rng.uniform(0.3, 0.6),
+                "total_turning_rad": rng.uniform(3, 6),
+                "length_cells": rng.uniform(10, 50),
+            }
+            factor = {
+                "search_time_s": 0.5,
+                "smoothing_time_s": 1.0,
+                "expanded_nodes": 0.2,
+                "min_clearance_cells": 3.0,
+                "unsafe_fraction": 0.4,
+                "total_turning_rad": 0.6,
+                "length_cells": 1.1,
+            }
+            for config, scale in ((TRADITIONAL, False), (IMPROVED, True)):
+                values = {k: v * (factor[k] if scale else 1.0) for k, v in base.items()}
+                rows.append(
+                    {
+                        "map": map_name,
+                        "query_id": f"q{q}",
+                        "planner_config": config,
+                        "run": 0,
+                        "solved": True,
+                        **values,
+                    }
+                )
+    return pd.DataFrame(rows)
+
+
+def test_claims_hold_on_planted_differences_and_are_inconclusive_on_few_queries():
+    checks = paper_claims(planted())
+    verdicts = [c.verdict for c in checks]
+    # time, nodes, clearance, safety, turning, length: every direction holds; the planted
+    # 50 % and 80 % reductions lie outside the paper's claimed sizes except 80 % on 10x10
+    assert verdicts[0] == "holds in direction; not in size on " + ", ".join(PAPER_MAPS)
+    assert verdicts[1] == "holds in direction; not in size on paper-20x20, paper-50x50"
+    assert verdicts[2:6] == ["holds"] * 4
+    assert verdicts[6] == "does not hold"  # the hybrid's paths are not the shortest
+    assert all(len(c.measured) == 3 for c in checks)
+    few = paper_claims(planted(n_queries=5))
+    assert few[0].verdict.startswith("inconclusive")
+    assert not _decidable(7) and _decidable(8)
+
+
+def test_table2_reads_the_paper_query_only():
+    runs = planted().assign(query_id="paper")
+    runs = pd.concat([runs, planted().assign(expanded_nodes=1e6)], ignore_index=True)
+    table = table2(runs)
+    paper = runs[(runs["query_id"] == "paper") & (runs["planner_config"] == TRADITIONAL)]
+    assert table["A* nodes"].tolist() == pytest.approx(
+        paper.groupby("map")["expanded_nodes"].median().loc[PAPER_MAPS].tolist()
+    )
+
+
+def test_document_renders_markdown_and_embedded_html(tmp_path):
+    png = tmp_path / "figures" / "f.png"
+    png.parent.mkdir()
+    png.write_bytes(b"\x89PNG fake")
+    doc = Document("T <1>")
+    doc.heading("A & B")
+    doc.paragraph("use `x < y` and **bold**")
+    doc.bullets(["one"])
+    doc.table(pd.DataFrame({"v": [np.nan, 2.0], "s": ["a|b", None]}))
+    drawn = []
+    doc.figure("f", "cap", lambda: drawn.append(1))
+    md = doc.markdown()
+    assert "| — | a\\|b |" in md and "![cap](figures/f.png)" in md
+    assert not drawn and [f.name for f in doc.figures()] == ["f"]  # building draws nothing
+    html = doc.html(tmp_path)
+    assert "<h1>T &lt;1&gt;</h1>" in html and "<code>x &lt; y</code>" in html
+    assert "<strong>bold</strong>" in html
+    assert base64.b64encode(png.read_bytes()).decode() in html
+
+
+def test_report_errors_are_one_line(tmp_path, capsys):
+    assert main(["report", str(tmp_path / "nothing")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "a `study run` folder?" in err
+    assert main(["reproduce", "--reuse", "--out", str(tmp_path / "none")]) == 2
+    assert "no results to reuse" in capsys.readouterr().err
+
+
+def test_the_rule_decides_what_counts():
+    strict = paper_claims(planted(), Rule(alpha=0.01, threshold=1.5))
+    # a 50 % time reduction is a ratio of 0.5, not beyond 1 / 2.5: no longer a difference
+    assert strict[0].verdict == "does not hold"
+    assert strict[1].verdict.startswith("holds in direction")  # nodes: a ratio of 0.2
+
+
+def test_report_options_are_checked(study_results, tmp_path, capsys):
+    with pytest.raises(SystemExit):
+        main(["report", str(study_results / "paper"), "--alpha", "2"])
+    assert "between 0 and 1" in capsys.readouterr().err
+    out = tmp_path / "strict"
+    assert (
+        main(["report", str(study_results / "paper"), "--out", str(out), "--alpha", "0.001"]) == 0
+    )
+    assert "p < 0.001 after Holm" in (out / "report.md").read_text()
+
+
+def test_an_incomplete_run_says_so_and_lists_its_failures(study_results, tmp_path):
+    copy = tmp_path / "copy"
+    shutil.copytree(study_results / "paper", copy, ignore=shutil.ignore_patterns("figures"))
+    manifest = json.loads((copy / "manifest.json").read_text())
+    manifest.update(
+        complete=False, failures=[{"benchmark": "paper/paper-10x10/random-9", "error": "lost"}]
+    )
+    (copy / "manifest.json").write_text(json.dumps(manifest))
+    write_report(copy)
+    md = (copy / "report.md").read_text()
+    assert "**Incomplete results**" in md and "`paper/paper-10x10/random-9`: lost" in md

@@ -1,0 +1,290 @@
+"""Units as OMPL Benchmarks: our columns in the log, the database, the Parquet table, engines."""
+
+from __future__ import annotations
+
+import sqlite3
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import maps
+from planners import PLANNERS, solve
+from planners.baselines import BASELINES
+from planners.ompl import GridPlanner, make_ompl_planner
+from study.columns import TIMING
+from study.results import ResultStore, runs_frame
+from study.run.engines import LocalEngine, UnitFailure, _exit_reason
+from study.run.unit import STATUS_NAMES, run_unit
+from study.units import PlannerConfig, Unit
+
+PAPER_MAPS = ["paper-10x10", "paper-20x20", "paper-50x50"]
+GRID_CONFIGS = tuple(PlannerConfig(name, name) for name in PLANNERS)
+
+
+def paper_unit(map_name: str, planners=GRID_CONFIGS, **kwargs) -> Unit:
+    (q,) = maps.entry(map_name).queries()
+    options = {"experiment": "test", "seed": 11, "runs": 2, "time_limit_s": 1.0} | kwargs
+    return Unit(
+        map=map_name, query_id=q.name, start=q.start, goal=q.goal, planners=planners, **options
+    )
+
+
+@pytest.fixture(scope="module")
+def paper_store(tmp_path_factory):
+    """The grid planners and two baselines on the three paper maps, run by the local engine."""
+    store = ResultStore(tmp_path_factory.mktemp("results"))
+    configs = (*GRID_CONFIGS, PlannerConfig("rrtc", "ompl-rrtconnect"))
+    units = [paper_unit(name, configs) for name in PAPER_MAPS]
+    outcomes = dict(LocalEngine(2).run(units))
+    for unit in units:
+        assert not isinstance(outcomes[unit], UnitFailure), outcomes[unit]
+        store.commit(outcomes[unit])
+    return store, units
+
+
+def test_status_names_follow_ompl():
+    assert STATUS_NAMES[6] == "exact solution" and STATUS_NAMES[4] == "timeout"
+    assert STATUS_NAMES[7] == "crash" and len(STATUS_NAMES) == 10
+
+
+def test_grid_planners_in_benchmark_match_the_core(paper_store):
+    store, units = paper_store
+    runs = store.read_runs()
+    assert len(runs) == 3 * (len(PLANNERS) + 1) * 2
+    assert runs["solved"].all() and runs["path_valid"].all()
+    for unit in units:
+        grid = maps.load(unit.map)
+        for name in PLANNERS:
+            core = solve(name, grid, unit.start, unit.goal)
+            rows = runs[(runs["map"] == unit.map) & (runs["planner_config"] == name)]
+            assert len(rows) == 2 and (rows["status"] == "exact solution").all()
+            assert (rows["expanded_nodes"] == core.expansions).all()
+            assert (rows["graph_states"] == core.expansions).all()  # not OMPL's 0
+            assert (rows["generated_nodes"] == core.generated).all()
+            assert (rows["search_time_s"] > 0).all()
+            if core.smoothed is None:
+                assert rows["length_cells"].to_numpy() == pytest.approx(core.length_cells)
+            else:
+                curve = np.hypot(*np.diff(core.smoothed, axis=0).T).sum()
+                assert rows["length_cells"].to_numpy() == pytest.approx(curve)
+            assert rows["solution_length"].to_numpy() == pytest.approx(
+                rows["length_cells"].to_numpy(), rel=1e-5
+            )
+
+
+def test_deterministic_rows_repeat_exactly(paper_store):
+    store, _ = paper_store
+    runs = store.read_runs()
+    grid_rows = runs[runs["planner"].isin(list(PLANNERS))]
+    same = grid_rows.drop(columns=[*TIMING, "run", "run_seed"], errors="ignore").groupby(
+        ["map", "planner_config"]
+    )
+    assert (same.nunique(dropna=False) <= 1).all().all()
+
+
+def test_every_baseline_returns_only_exactly_valid_paths():
+    configs = tuple(
+        PlannerConfig(
+            name,
+            name,
+            {"range": 3.0} if any(p.name == "range" for p in BASELINES[name].params) else {},
+        )
+        for name in BASELINES
+    )
+    # in worker processes: BIT* leaves a C++ reference cycle that nanobind reports at exit
+    units = [paper_unit(name, configs, runs=1, time_limit_s=0.2) for name in PAPER_MAPS]
+    for _, outcome in LocalEngine(2).run(units):
+        rows = pd.DataFrame(outcome.rows)
+        assert set(rows["planner_config"]) == set(BASELINES)
+        exact = rows[rows["status"] == "exact solution"]
+        assert len(exact) >= len(BASELINES) - 1, rows[["planner_config", "status"]]
+        assert exact["path_valid"].all() and exact["solved"].all()
+        assert exact["expanded_nodes"].isna().all()  # ours only
+
+
+def test_time_limit_in_benchmark_is_a_prompt_timeout(tmp_path):
+    occupancy = np.zeros((1500, 1500), dtype=bool)
+    occupancy[100:, 750] = True  # a long wall: Dijkstra must flood most of the map
+    path = tmp_path / "wall.npy"
+    np.save(path, occupancy)
+    unit = Unit(
+        "test",
+        str(path),
+        "far",
+        (10, 1400),
+        (1490, 1400),
+        (PlannerConfig("dijkstra", "dijkstra"),),
+        seed=1,
+        map_options={"resolution_m": 1.0},
+        time_limit_s=0.02,
+    )
+    (row,) = run_unit(unit).rows
+    assert row["status"] == "timeout" and not row["solved"]
+    assert 0 < row["expanded_nodes"] and np.isnan(row["length_cells"])
+    # OMPL's helper thread looks at the limit every 0.1 s at the latest
+    assert row["ompl_time_s"] < 0.5
+
+
+def test_a_crashing_planner_is_a_crash_row_and_the_others_still_run():
+    def factory(name, si, grid, *, config_name, **params):
+        if config_name == "broken":
+            # the goal lies off this 1 x 1 map, so the search raises inside solve
+            return GridPlanner(si, np.zeros((1, 1), bool), name, name=config_name)
+        return make_ompl_planner(name, si, grid, config_name=config_name, **params)
+
+    configs = (PlannerConfig("astar", "astar"), PlannerConfig("broken", "astar"))
+    rows = pd.DataFrame(run_unit(paper_unit("paper-10x10", configs), planner_factory=factory).rows)
+    broken = rows[rows["planner_config"] == "broken"]
+    assert (broken["status"] == "crash").all() and not broken["solved"].any()
+    assert broken["error"].str.startswith("QueryError: start (0, 9) is outside").all()
+    good = rows[rows["planner_config"] == "astar"]
+    assert len(good) == 2 and good["solved"].all() and good["error"].isna().all()
+
+
+def test_database_opens_in_planner_arena_and_agrees_with_parquet(paper_store):
+    from plannerarena.database import load_database
+
+    store, units = paper_store
+    data = load_database(store.database)
+    assert data["problem_names"] == [u.benchmark_name for u in units]
+    assert {"map", "query id", "unit key", "rng seed", "movement", "d", "penalty"} <= set(
+        data["parameters"]
+    )
+    assert {
+        "expanded nodes",
+        "generated nodes",
+        "search time",
+        "min clearance cells",
+        "unsafe samples",
+        "safety cost",
+        "total turning rad",
+        "max curvature",
+        "smoothing repairs",
+        "path valid",
+    } <= set(data["attributes"])
+    assert set(data["planner_configs"]["planner"].to_list()) == {*PLANNERS, "rrtc"}
+
+    with sqlite3.connect(store.database) as con:
+        db = pd.read_sql_query(
+            "SELECT e.unit_key, p.name AS planner, r.* FROM runs r "
+            "JOIN plannerConfigs p ON r.plannerid = p.id "
+            "JOIN experiments e ON r.experimentid = e.id ORDER BY r.id",
+            con,
+        )
+    db["planner"] = db["planner"].str.removeprefix("geometric_")
+    db["run"] = db.groupby(["unit_key", "planner"]).cumcount()
+    db = db.add_prefix("db_")
+    table = store.read_runs()
+    joined = table.merge(
+        db,
+        left_on=["unit_key", "planner_config", "run"],
+        right_on=["db_unit_key", "db_planner", "db_run"],
+    )
+    assert len(joined) == len(table) == len(db)
+    for ours, theirs in [
+        ("ompl_time_s", "time"),
+        ("search_time_s", "search_time"),
+        ("expanded_nodes", "expanded_nodes"),
+        ("length_cells", "length_cells"),
+        ("min_clearance_cells", "min_clearance_cells"),
+        ("status_code", "status"),
+    ]:
+        a = joined[ours].astype(float).to_numpy()
+        b = joined[f"db_{theirs}"].astype(float).to_numpy()
+        np.testing.assert_allclose(a, b, rtol=1e-5, equal_nan=True)
+
+
+def test_parallel_equals_sequential_and_seeds_reproduce(paper_store):
+    store, units = paper_store
+    unit = units[1]
+    again = runs_frame(dict(LocalEngine(1).run([unit]))[unit].rows)
+    first = store.read_runs()
+    first = first[first["unit_key"] == unit.key()].reset_index(drop=True)
+    columns = [c for c in first.columns if c not in TIMING and not c.startswith("simplif")]
+    # the baselines too: RRT-Connect's paths follow from the recorded seed
+    pd.testing.assert_frame_equal(first[columns], again[columns])
+
+
+def test_engine_reports_failures_per_unit():
+    bad = Unit("test", "no-such-map.map", "q", (0, 0), (1, 1), GRID_CONFIGS[:1], seed=1)
+    ((unit, failure),) = list(LocalEngine(1).run([bad]))
+    assert unit == bad and isinstance(failure, UnitFailure)
+    assert failure.error.startswith("MapFormatError: no-such-map.map")
+    assert _exit_reason(-9) == "the worker process was killed by SIGKILL"
+
+
+def test_a_benchmark_run_leaves_nothing_on_stderr(tmp_path):
+    script = textwrap.dedent(
+        f"""
+        from study.run.engines import LocalEngine
+        from study.results import ResultStore
+        from study.units import PlannerConfig, Unit
+
+        def main():
+            configs = (PlannerConfig("hybrid", "improved-hybrid-astar"),
+                       PlannerConfig("rrtc", "ompl-rrtconnect"), PlannerConfig("prm", "ompl-prm"),
+                       PlannerConfig("bitstar", "ompl-bitstar"))
+            unit = Unit("t", "paper-50x50", "paper", (2, 47), (45, 3), configs, seed=3,
+                        time_limit_s=0.1)
+            store = ResultStore({str(tmp_path)!r})
+            for _, outcome in LocalEngine(1).run([unit]):
+                store.commit(outcome)
+            print(len(store.read_runs()))
+
+        if __name__ == "__main__":
+            main()
+        """
+    )
+    proc = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, check=False, timeout=300
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr == ""
+    assert proc.stdout.strip() == "4"
+
+
+def test_first_run_paths_and_expanded_cells_are_kept(paper_store):
+    store, units = paper_store
+    paths, runs = store.read_paths(), store.read_runs()
+    assert len(paths) == 3 * (len(PLANNERS) + 1)
+    first = runs[runs["run"] == 0].set_index(["unit_key", "planner_config"])
+    for record in paths.itertuples():
+        unit = next(u for u in units if u.key() == record.unit_key)
+        assert (record.points_x[0], record.points_y[0]) == (
+            unit.start[0] + 0.5,
+            unit.start[1] + 0.5,
+        )
+        assert (record.points_x[-1], record.points_y[-1]) == (
+            unit.goal[0] + 0.5,
+            unit.goal[1] + 0.5,
+        )
+        row = first.loc[(record.unit_key, record.planner_config)]
+        assert record.status == row["status"] == "exact solution"
+        if record.planner in PLANNERS:
+            cells = len(record.expanded_x)
+            assert cells == len(record.expanded_y) and 0 < cells <= row["expanded_nodes"]
+            if "bidirectional" not in record.planner and record.planner != "improved-hybrid-astar":
+                assert cells == row["expanded_nodes"]  # both directions may expand one cell
+        else:
+            assert record.expanded_x is None
+
+
+def test_a_stochastic_planner_does_not_depend_on_the_other_planners():
+    rrtc = PlannerConfig("rrtc", "ompl-rrtconnect")
+    alone = paper_unit("paper-50x50", (rrtc,), runs=3, time_limit_s=0.5)
+    crowded = paper_unit(
+        "paper-50x50",
+        (PlannerConfig("rrt", "ompl-rrt"), rrtc, PlannerConfig("prm", "ompl-prm")),
+        runs=3,
+        time_limit_s=0.2,
+    )
+    lengths = {}
+    for unit, outcome in LocalEngine(2).run([alone, crowded]):
+        rows = [r for r in outcome.rows if r["planner_config"] == "rrtc"]
+        lengths[len(unit.planners)] = [(r["run_seed"], r["length_cells"]) for r in rows]
+    assert lengths[1] == lengths[3]
+    assert len({seed for seed, _ in lengths[1]}) == 3  # each run its own seed
