@@ -5,7 +5,7 @@ compiled search in slices of ``slice_expansions`` expansions and polls OMPL's te
 condition between slices (OMPL does not pre-empt a Python planner), and returns the cell path
 — or, with ``smooth``, the smoothed curve — as an ``og.PathGeometric``.
 
-What the OMPL 2.0.1 binding requires, and why the code looks as it does (see OMPL-NOTES):
+What the OMPL 2.0.1 binding requires, and why the code looks as it does:
 
 * no ``getPlannerData`` method: C++ calling a Python override aborts the process;
 * an exception must not leave ``solve``: inside a Benchmark it would abort every planner's
@@ -127,7 +127,9 @@ class GridPlanner(ob.Planner):
         """
         si = self.getSpaceInformation()
         path = og.PathGeometric(si)
-        state = si.allocState()  # path.append copies it; never freed by hand (OMPL-NOTES B)
+        # path.append copies it; never freed by hand: allocState's shared pointer frees it, and a
+        # second free corrupts the heap.
+        state = si.allocState()
         first, last = points[0], points[-1]
         if (start_state[0], start_state[1]) != (first[0], first[1]):
             path.append(start_state)

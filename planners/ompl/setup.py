@@ -8,7 +8,8 @@ cells × ``resolution_m``.
 Validity is exact on the grid. A state is valid when it lies in a free cell. A motion is valid
 when the straight segment meets only free cells (:func:`planners.traversal.segment_is_free`,
 with the movement model's corner rule); OMPL's default discrete motion checking would let
-segments cross thin walls and clip corners (OMPL-NOTES item M). The checker also implements
+segments cross thin walls and clip corners (at the default resolution 26 of 100 crossings of
+a one-cell wall pass as valid). The checker also implements
 ``clearance()``, from the exact clearance of :mod:`planners.clearance`.
 
 Objects follow the OMPL 2.0.1 binding's rules: no ``SpaceInformation`` is stored on a checker
@@ -111,6 +112,7 @@ def make_setup(
     g[0], g[1] = goal[0] + 0.5, goal[1] + 0.5
     ss.setStartAndGoalStates(s, g)
     # Path length is what the optimising baselines (RRT*, PRM*, BIT* ...) minimise; a C++
-    # objective, because Python objectives deadlock PRM (OMPL-NOTES item D).
+    # objective, because a Python objective deadlocks PRM: the main thread holds the GIL while
+    # it waits for the graph's mutex, which PRM's thread holds while it calls the objective.
     ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
     return ss

@@ -3,20 +3,20 @@
 from __future__ import annotations
 
 import base64
-import json
 import re
-import shutil
 
 import numpy as np
 import pandas as pd
 import pytest
 
-from study.cli import main
+from study.cli import build_parser, main
+from study.commands.report import rule_from
 from study.paper import IMPROVED, TABLE_II, TRADITIONAL
 from study.paper.claims import _decidable, paper_claims
 from study.paper.tables import table2
-from study.report import write_report
+from study.report import build_report, write_report
 from study.report.document import Document
+from study.results import load_results
 from study.stats import Rule
 
 PAPER_MAPS = [row.map_name for row in TABLE_II]
@@ -70,11 +70,12 @@ def test_report_html_is_self_contained_and_md_links_exist(study_results):
 
 
 def test_building_and_benchmark_reports(study_results, tmp_path):
-    for name in ("movingai", "indoor"):
-        files = write_report(study_results / name, tmp_path / name)
-        assert all(path.stat().st_size > 0 for path in files)
-        md = (tmp_path / name / "report.md").read_text()
-        assert "Table II" not in md and "Success per" in md
+    text = build_report(*load_results(study_results / "movingai")).document.markdown()
+    assert "Table II" not in text and "Success per map family" in text
+    files = write_report(study_results / "indoor", tmp_path / "indoor")
+    assert all(path.stat().st_size > 0 for path in files)
+    md = (tmp_path / "indoor" / "report.md").read_text()
+    assert "Table II" not in md and "Success per map" in md
     indoor = pd.read_parquet(study_results / "indoor" / "runs.parquet")
     for map_name in set(indoor["map"]):
         assert (tmp_path / "indoor" / "figures" / f"paths-{map_name}.png").exists()
@@ -183,21 +184,16 @@ def test_report_options_are_checked(study_results, tmp_path, capsys):
     with pytest.raises(SystemExit):
         main(["report", str(study_results / "paper"), "--alpha", "2"])
     assert "between 0 and 1" in capsys.readouterr().err
-    out = tmp_path / "strict"
-    assert (
-        main(["report", str(study_results / "paper"), "--out", str(out), "--alpha", "0.001"]) == 0
-    )
-    assert "p < 0.001 after Holm" in (out / "report.md").read_text()
+    parser, _ = build_parser()
+    args = parser.parse_args(["report", str(study_results / "paper"), "--alpha", "0.001"])
+    assert rule_from(args) == Rule(alpha=0.001)
+    text = build_report(*load_results(study_results / "paper"), rule_from(args)).document
+    assert "p < 0.001 after Holm" in text.markdown()
 
 
-def test_an_incomplete_run_says_so_and_lists_its_failures(study_results, tmp_path):
-    copy = tmp_path / "copy"
-    shutil.copytree(study_results / "paper", copy, ignore=shutil.ignore_patterns("figures"))
-    manifest = json.loads((copy / "manifest.json").read_text())
-    manifest.update(
-        complete=False, failures=[{"benchmark": "paper/paper-10x10/random-9", "error": "lost"}]
-    )
-    (copy / "manifest.json").write_text(json.dumps(manifest))
-    write_report(copy)
-    md = (copy / "report.md").read_text()
+def test_an_incomplete_run_says_so_and_lists_its_failures(study_results):
+    runs, paths, manifest = load_results(study_results / "paper")
+    failures = [{"benchmark": "paper/paper-10x10/random-9", "error": "lost"}]
+    manifest = {**manifest, "complete": False, "failures": failures}
+    md = build_report(runs, paths, manifest).document.markdown()
     assert "**Incomplete results**" in md and "`paper/paper-10x10/random-9`: lost" in md

@@ -64,7 +64,8 @@ def reference(tmp_path_factory):
 
 def comparable(frame: pd.DataFrame) -> pd.DataFrame:
     keep = [c for c in frame.columns if c not in TIMING]
-    return frame[keep].sort_values(["unit_key", "planner_config", "run"]).reset_index(drop=True)
+    order = ["map", "query_id", "planner_config", "run"]
+    return frame[keep].sort_values(order).reset_index(drop=True)
 
 
 def test_a_local_run_writes_every_unit_once(reference, capsys):
@@ -113,38 +114,6 @@ def test_dask_cluster_gives_the_same_rows(reference, tmp_path):
     theirs = comparable(store.read_runs())
     # RRT-Connect too: its runs follow from the unit's seed in a reused worker process
     pd.testing.assert_frame_equal(ours, theirs)
-
-
-def test_sigkill_then_resume_holds_every_unit_once(reference, experiment_file, tmp_path):
-    _, store = reference
-    out = tmp_path / "killed"
-    command = [sys.executable, "-m", "study.cli", "run", str(experiment_file), "--out", str(out)]
-    proc = subprocess.Popen(
-        [*command, "--workers", "1"],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-        start_new_session=True,  # so that the kill takes the worker process with the driver
-    )
-    killed = ResultStore(out)
-    deadline = time.monotonic() + 240
-    while len(killed.committed_keys()) < 2 and time.monotonic() < deadline:
-        assert proc.poll() is None, "the run ended before it could be killed"
-        time.sleep(0.05)
-    os.killpg(proc.pid, signal.SIGKILL)
-    proc.wait()
-    before = killed.committed_keys()
-    assert 2 <= len(before) < 6
-    assert main(["run", str(experiment_file), "--out", str(out)]) == 2  # no --resume: refused
-    assert main(["run", str(experiment_file), "--out", str(out), "--resume"]) == 0
-    manifest = json.loads((out / "manifest.json").read_text())
-    assert manifest["counts"]["units_already_done"] == len(before)
-    with sqlite3.connect(killed.database) as con:
-        keys = [row[0] for row in con.execute("SELECT unit_key FROM experiments")]
-        runs = con.execute("SELECT COUNT(*) FROM runs").fetchone()[0]
-    assert sorted(keys) == sorted(store.committed_keys()) and runs == 36
-    pd.testing.assert_frame_equal(
-        comparable(pd.read_parquet(out / "runs.parquet")), comparable(store.read_runs())
-    )
 
 
 @pytest.mark.parametrize(
@@ -277,63 +246,68 @@ def test_resume_refuses_results_of_other_code(reference, tmp_path, capsys):
     assert "different code" in capsys.readouterr().err
 
 
-# `study run paper` as a new user ran it, narrowed to 18 units of 9 runs each.
-NARROWING = ["--planners", "astar,improved-hybrid-astar,jps", "--max-queries", "6", "--runs", "3"]
 NUMBER_LIKE = re.compile(r"^[0-9]+(e[0-9]+)?$")
 
 
-def paper_copy_with_a_numeric_key(folder) -> tuple[Path, str]:
-    """The paper experiment under a name that gives one of the narrowed units a key that looks
-    like a number (as 58662635026559e4 did), and that key."""
-    paper = load_experiment("paper")
-    units = plan(paper, Narrowing(("astar", "improved-hybrid-astar", "jps"), 6, 3))
+def renamed_for_a_numeric_key(experiment_file, folder) -> tuple[Path, str]:
+    """The small experiment under a name that gives one of its units a key that looks like a
+    number (as 58662635026559e4 did in a user's run of the paper experiment), and that key.
+    The name is not part of any seed, so the runs are the uninterrupted reference's."""
+    units = plan(load_experiment(experiment_file))
     for i in itertools.count():
-        name = f"paper-{i}"
+        name = f"small-{i}"
         keys = [dataclasses.replace(u, experiment=name).key() for u in units]
         numeric = [k for k in keys if NUMBER_LIKE.match(k)]
         if numeric:
             break
     path = Path(folder) / f"{name}.yaml"
-    path.write_text(paper.path.read_text().replace("name: paper\n", f"name: {name}\n", 1))
+    path.write_text(EXPERIMENT.replace("name: small\n", f"name: {name}\n", 1))
     return path, numeric[0]
 
 
-def test_a_second_writer_is_refused_and_a_killed_one_is_taken_over(tmp_path):
-    experiment, numeric_key = paper_copy_with_a_numeric_key(tmp_path)
-    out = tmp_path / "r"
-    run = ["run", str(experiment), *NARROWING, "--out", str(out)]
+def test_kill_second_writer_and_resume_keep_every_unit_once(reference, experiment_file, tmp_path):
+    experiment, numeric_key = renamed_for_a_numeric_key(experiment_file, tmp_path)
+    out = tmp_path / "killed"
+    run = ["run", str(experiment), "--out", str(out)]
     command = [sys.executable, "-m", "study.cli", *run]
     first = subprocess.Popen(
-        [*command, "--workers", "2"],
+        [*command, "--workers", "1"],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
-        start_new_session=True,
+        start_new_session=True,  # so that the kill takes the worker process with the driver
     )
-    store = ResultStore(out)
+    killed = ResultStore(out)
     try:
         deadline = time.monotonic() + 240
-        while len(store.committed_keys()) < 2 and time.monotonic() < deadline:
-            assert first.poll() is None, "the run ended before the second writer started"
+        while len(killed.committed_keys()) < 2 and time.monotonic() < deadline:
+            assert first.poll() is None, "the run ended before it could be killed"
             time.sleep(0.05)
-        second = subprocess.run(
-            [*command, "--resume"], capture_output=True, text=True, timeout=120, check=False
-        )
-        assert second.returncode == 2
-        assert second.stderr.count("\n") == 1
-        assert f"is being written by process {first.pid} on " in second.stderr
+        # a second writer, with or without --resume, is refused and names the first
+        for extra in ([], ["--resume"]):
+            second = subprocess.run(
+                [*command, *extra], capture_output=True, text=True, timeout=120, check=False
+            )
+            assert second.returncode == 2 and second.stderr.count("\n") == 1
+            assert f"is being written by process {first.pid} on " in second.stderr
     finally:
         os.killpg(first.pid, signal.SIGKILL)
         first.wait()
-    before = store.committed_keys()
-    assert 2 <= len(before) < 18
+    before = killed.committed_keys()
+    assert 2 <= len(before) < 6
+    assert main(run) == 2  # no --resume: refused
     # the killed driver's lock is free: --resume takes the folder over and finishes it
-    assert main([*run, "--resume", "--workers", "2"]) == 0
-    assert numeric_key in store.committed_keys()
-    with sqlite3.connect(store.database) as con:
+    assert main([*run, "--resume"]) == 0
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert manifest["counts"]["units_already_done"] == len(before)
+    with sqlite3.connect(killed.database) as con:
         keys = con.execute("SELECT unit_key, typeof(unit_key) FROM experiments").fetchall()
         runs = con.execute("SELECT COUNT(*) FROM runs").fetchone()[0]
-    assert len(keys) == 18 and len({key for key, _ in keys}) == 18 and runs == 162
-    assert {kind for _, kind in keys} == {"text"}
-    table = pd.read_parquet(out / "runs.parquet")
-    assert len(table) == 162 and set(table["unit_key"]) == {key for key, _ in keys}
-    assert table.groupby("unit_key").size().eq(9).all()
+    assert len(keys) == len({k for k, _ in keys}) == 6 and runs == 36
+    assert {kind for _, kind in keys} == {"text"} and numeric_key in killed.committed_keys()
+    _, store = reference
+    ours = pd.read_parquet(out / "runs.parquet")
+    assert set(ours["unit_key"]) == {k for k, _ in keys}
+    pd.testing.assert_frame_equal(
+        comparable(ours.drop(columns=["experiment", "unit_key"])),
+        comparable(store.read_runs().drop(columns=["experiment", "unit_key"])),
+    )
