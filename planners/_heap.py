@@ -10,6 +10,15 @@ Order (the tie-breaking rule of every planner): smaller key first; on equal keys
 a total order on distinct nodes, so the expansion order depends only on the keys, never on
 the heap's internal layout: runs are identical in every process.
 
+Keys and ``g`` enter the heap rounded to a multiple of :data:`TIE_QUANTUM` (2⁻²⁴ cell), so
+that ties are ties. A length is a sum of 1s and √2s, and the same length summed in another
+order differs in its last bits: without the rounding, two nodes on equally short paths
+compare by that rounding noise, not by ``g``, and on open maps — where most nodes tie on
+``f`` — A* then explored the whole plateau of equal ``f`` instead of following the deepest
+node (twice the expansions on the Open-RMF hotel at 0.05 m). Rounding cannot reorder nodes
+whose keys really differ: distinct path costs ``a + b√2`` differ by more than ``1 / (3 b)``,
+far above the quantum for any map that fits in memory.
+
 Indices are unsigned (``np.uint64``) throughout the kernels: numba then skips its
 negative-index wrap-around code on every array access, which made the searches 15–25 % faster.
 """
@@ -22,6 +31,9 @@ from planners._jit import jit
 
 UNSEEN = -1
 CLOSED = -2
+
+TIE_QUANTUM = 2.0**-24
+_PER_QUANTUM = 2.0**24
 
 ONE = np.uint64(1)
 ZERO = np.uint64(0)
@@ -71,8 +83,19 @@ def _sift_down(nodes, keys, gs, st, i, size):
 
 
 @jit
+def tie_rounded(value):
+    """``value`` rounded to the nearest multiple of :data:`TIE_QUANTUM`."""
+    return np.floor(value * _PER_QUANTUM + 0.5) * TIE_QUANTUM
+
+
+@jit
 def push_or_decrease(nodes, keys, gs, st, size, node, key, g):
-    """Insert ``node`` (a ``uint64``) or lower its key to ``key``; returns the new size."""
+    """Insert ``node`` (a ``uint64``) or lower its key to ``key``; returns the new size.
+
+    ``key`` and ``g`` are stored rounded (:func:`tie_rounded`), for the order only; the node's
+    own ``g`` stays exact.
+    """
+    key, g = tie_rounded(key), tie_rounded(g)
     slot = st[node].pos
     if slot < 0:
         i = np.uint64(size)

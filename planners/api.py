@@ -142,9 +142,11 @@ class Search:
         path: tuple[Cell, ...] = ()
         waypoints: tuple[Cell, ...] = ()
         cost = length = float("inf")
-        t0 = time.perf_counter()
+        route_s = 0.0
         if self._status == FOUND:
+            t0 = time.perf_counter()
             cells_idx, jumps, cost = engine.route()
+            route_s = time.perf_counter() - t0  # the search's own path; not the result's tuples
             simple, junctions = _without_loops(cells_idx)
             cells, corners, length = geometry(simple, problem.padded_width)
             if jumps is not None:
@@ -155,7 +157,7 @@ class Search:
                 cost = length + float(extra)
             path, waypoints = _as_tuples(cells), _as_tuples(corners)
         status = {FOUND: SOLVED, NO_PATH: NO_PATH_STATUS}.get(self._status, BUDGET_EXHAUSTED)
-        time_s = self._time_s + time.perf_counter() - t0
+        time_s = self._time_s + route_s
         expanded = None
         if return_expanded:
             here = cells_of(engine.expanded(), problem.padded_width)

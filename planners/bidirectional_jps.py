@@ -47,13 +47,13 @@ from planners._state import (
     scratch_directions,
 )
 from planners.bidirectional import proven
-from planners.jps import jps_expand, reject_enter_cost
+from planners.jps import jps_expand, reject_enter_cost, scan_tables
 from planners.problem import GridProblem
 
 
 @jit
 def _bidirectional_jps_kernel(
-    free, wp, start, goal, model, hmode, bias, first_meeting,
+    free, rows, cols, table, wp, start, goal, model, scan, hmode, bias, first_meeting,
     st_f, came_f, nodes_f, keys_f, gs_f, touched_f, nt_f,
     st_b, came_b, nodes_b, keys_b, gs_b, touched_b, nt_b,
     counters, mu_box, budget, out_dx, out_dy,
@@ -79,14 +79,16 @@ def _bidirectional_jps_kernel(
         if turn == 0:
             u, size_f = pop(nodes_f, keys_f, gs_f, st_f, size_f)
             size_f, gen, cand, node, hit = jps_expand(
-                free, wp, model, hmode, tx, ty, goal_u, bias, st_f, came_f, nodes_f, keys_f, gs_f,
-                touched_f, nt_f, size_f, u, st_b, first_meeting, out_dx, out_dy,
+                free, rows, cols, table, wp, model, scan, hmode, tx, ty, goal_u, bias, st_f,
+                came_f, nodes_f, keys_f, gs_f, touched_f, nt_f, size_f, u, st_b, first_meeting,
+                out_dx, out_dy,
             )  # fmt: skip
         else:
             u, size_b = pop(nodes_b, keys_b, gs_b, st_b, size_b)
             size_b, gen, cand, node, hit = jps_expand(
-                free, wp, model, hmode, sx, sy, start_u, bias, st_b, came_b, nodes_b, keys_b, gs_b,
-                touched_b, nt_b, size_b, u, st_f, first_meeting, out_dx, out_dy,
+                free, rows, cols, table, wp, model, scan, hmode, sx, sy, start_u, bias, st_b,
+                came_b, nodes_b, keys_b, gs_b, touched_b, nt_b, size_b, u, st_f, first_meeting,
+                out_dx, out_dy,
             )  # fmt: skip
         turn = 1 - turn
         generated += gen
@@ -105,9 +107,10 @@ def _bidirectional_jps_kernel(
 class BidirectionalJPSEngine:
     """A resumable bidirectional Jump Point Search of one query (see the module notes)."""
 
-    def __init__(self, problem: GridProblem, *, stop: str) -> None:
+    def __init__(self, problem: GridProblem, *, stop: str, scan: str = "block") -> None:
         reject_enter_cost(problem)
         self.problem = problem
+        self.tables = scan_tables(problem, scan)
         self._first_meeting = stop == "first-meeting"
         s, t, wp = problem.start, problem.goal, problem.padded_width
         h = float(heuristic(problem.moves.heuristic, s % wp, s // wp, t % wp, t // wp))
@@ -124,11 +127,12 @@ class BidirectionalJPSEngine:
 
     def advance(self, budget: int) -> int:
         """Run up to ``budget`` expansions (both directions); returns the status."""
-        p, f, b = self.problem, self.forward, self.backward
+        p, f, b, tab = self.problem, self.forward, self.backward, self.tables
         return _bidirectional_jps_kernel(
-            p.free, p.padded_width, p.start, p.goal, p.moves.code, p.moves.heuristic,
-            p.priority_bias, self._first_meeting, f.state, f.came, f.nodes, f.keys, f.gs,
-            f.touched, f.n_touched, b.state, b.came, b.nodes, b.keys, b.gs, b.touched, b.n_touched,
+            p.free, tab.rows, tab.cols, tab.table, p.padded_width, p.start, p.goal, p.moves.code,
+            tab.scan, p.moves.heuristic, p.priority_bias, self._first_meeting, f.state, f.came,
+            f.nodes, f.keys, f.gs, f.touched, f.n_touched, b.state, b.came, b.nodes, b.keys, b.gs,
+            b.touched, b.n_touched,
             self.counters, self.mu, budget, self._dirs[0], self._dirs[1],
         )  # fmt: skip
 

@@ -129,14 +129,17 @@ def _penalty(
     return per_map[key]
 
 
-def hybrid_engine(problem: GridProblem, *, bidirectional: bool, jps: bool, stop: str) -> Any:
-    """The search engine of one ablation: A*, bidirectional A*, JPS or bidirectional JPS."""
+def hybrid_engine(
+    problem: GridProblem, *, bidirectional: bool, jps: bool, stop: str, scan: str = "block"
+) -> Any:
+    """The search engine of one ablation: A*, bidirectional A*, JPS or bidirectional JPS
+    (``scan``: how the JPS searches find their jump points, see :mod:`planners._jps_scans`)."""
     if bidirectional and jps:
-        return BidirectionalJPSEngine(problem, stop=stop)
+        return BidirectionalJPSEngine(problem, stop=stop, scan=scan)
     if bidirectional:
         return BidirectionalAStarEngine(problem, stop=stop, potential="front-to-end")
     if jps:
-        return JPSEngine(problem)
+        return JPSEngine(problem, scan=scan)
     return AStarEngine(problem)
 
 

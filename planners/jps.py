@@ -27,6 +27,13 @@ Canonical paths and rules (``(dx, dy)`` is the direction a node was reached in)
 The start expands every direction of the model. Scans stop at the target, so the goal is
 always a jump point. The heuristic and the tie-breaking are those of A*.
 
+How a scan finds its jump point is the engine's ``scan`` (:mod:`planners._jps_scans`):
+``"block"`` (the default) reads 64 cells per step from bit-packed rows and columns — every
+straight scan, in every model; diagonal scans and ``"4"``'s vertical scans still step cell by
+cell, each step running two block scans — and ``"cell"`` tests one cell per step. They find
+the same jump points, so the two searches are identical (paths, costs, jump points, counts);
+``"plus"`` is JPS+ (:mod:`planners.jps_plus`).
+
 Of the per-cell hooks only ``priority_bias`` applies. Jumps assume uniform cell costs, so a
 per-cell ``enter_cost`` is refused (supporting it would need jumps that stop wherever the cost
 changes).
@@ -34,10 +41,21 @@ changes).
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+
 import numpy as np
 
-from planners._heap import CLOSED, ONE, pop, push_or_decrease
+from planners._grid_tables import bit_lines
+from planners._heap import CLOSED, pop, push_or_decrease
 from planners._jit import jit
+from planners._jps_scans import (
+    SCAN_BLOCK,
+    SCAN_CODES,
+    SCAN_PLUS,
+    direction_code,
+    jump,
+    offset,
+)
 from planners._moves import heuristic
 from planners._paths import chain, interpolate
 from planners._state import (
@@ -57,87 +75,9 @@ from planners._state import (
     scratch_directions,
 )
 from planners.errors import PlannerConfigError
+from planners.jps_plus import jump_table
 from planners.movement import MODEL_4, MODEL_8, MODEL_8_CUT, SQRT2
 from planners.problem import GridProblem
-
-
-@jit
-def _offset(dx, dy, wp):
-    """The index offset of ``(dx, dy)`` as a ``uint64`` (two's complement)."""
-    return np.uint64(dy * wp + dx)
-
-
-@jit
-def _jump_straight(free, wp, model, c, ddx, ddy, target):
-    """Scan from ``c`` along a straight direction; the steps to the jump point, or 0."""
-    d = _offset(ddx, ddy, wp)
-    o = _offset(0, 1, wp) if ddy == 0 else ONE  # to the cells beside the scan line
-    k = 0
-    while True:
-        c += d
-        k += 1
-        if not free[c]:
-            return 0
-        if c == target:
-            return k
-        if model == MODEL_8_CUT:
-            if (not free[c + o] and free[c + o + d]) or (not free[c - o] and free[c - o + d]):
-                return k
-        elif (free[c + o] and not free[c + o - d]) or (free[c - o] and not free[c - o - d]):
-            return k
-
-
-@jit
-def _jump_diagonal(free, wp, model, c, ddx, ddy, target):
-    """Scan from ``c`` along a diagonal, trying the two straight scans at every cell."""
-    h = _offset(ddx, 0, wp)
-    v = _offset(0, ddy, wp)
-    k = 0
-    while True:
-        if model == MODEL_8 and not (free[c + h] and free[c + v]):
-            return 0
-        c += h + v
-        k += 1
-        if not free[c]:
-            return 0
-        if c == target:
-            return k
-        if model == MODEL_8_CUT and (
-            (free[c - h + v] and not free[c - h]) or (free[c + h - v] and not free[c - v])
-        ):
-            return k
-        if _jump_straight(free, wp, model, c, ddx, 0, target) or _jump_straight(
-            free, wp, model, c, 0, ddy, target
-        ):
-            return k
-
-
-@jit
-def _jump_vertical_4(free, wp, c, ddy, target):
-    """4-connected vertical scan, trying the two horizontal scans at every cell."""
-    v = _offset(0, ddy, wp)
-    k = 0
-    while True:
-        c += v
-        k += 1
-        if not free[c]:
-            return 0
-        if c == target:
-            return k
-        if _jump_straight(free, wp, MODEL_4, c, 1, 0, target) or _jump_straight(
-            free, wp, MODEL_4, c, -1, 0, target
-        ):
-            return k
-
-
-@jit
-def _jump(free, wp, model, c, ddx, ddy, target):
-    """Steps from ``c`` along ``(ddx, ddy)`` to the next jump point, or 0 if there is none."""
-    if ddx != 0 and ddy != 0:
-        return _jump_diagonal(free, wp, model, c, ddx, ddy, target)
-    if model == MODEL_4 and ddy != 0:
-        return _jump_vertical_4(free, wp, c, ddy, target)
-    return _jump_straight(free, wp, model, c, ddx, ddy, target)
 
 
 @jit
@@ -159,10 +99,10 @@ def _directions(free, wp, model, u, pdx, pdy, out_dx, out_dy):
         out_dx[2], out_dy[2] = pdx, pdy
         n = 3
         if model == MODEL_8_CUT:
-            if not free[u + _offset(-pdx, 0, wp)] and free[u + _offset(-pdx, pdy, wp)]:
+            if not free[u + offset(-pdx, 0, wp)] and free[u + offset(-pdx, pdy, wp)]:
                 out_dx[n], out_dy[n] = -pdx, pdy
                 n += 1
-            if not free[u + _offset(0, -pdy, wp)] and free[u + _offset(pdx, -pdy, wp)]:
+            if not free[u + offset(0, -pdy, wp)] and free[u + offset(pdx, -pdy, wp)]:
                 out_dx[n], out_dy[n] = pdx, -pdy
                 n += 1
         return n
@@ -176,10 +116,10 @@ def _directions(free, wp, model, u, pdx, pdy, out_dx, out_dy):
     for s in (-1, 1):
         ox, oy = (0, s) if pdy == 0 else (s, 0)
         if model == MODEL_8_CUT:
-            if not free[u + _offset(ox, oy, wp)] and free[u + _offset(ox + pdx, oy + pdy, wp)]:
+            if not free[u + offset(ox, oy, wp)] and free[u + offset(ox + pdx, oy + pdy, wp)]:
                 out_dx[n], out_dy[n] = pdx + ox, pdy + oy
                 n += 1
-        elif free[u + _offset(ox, oy, wp)] and not free[u + _offset(ox - pdx, oy - pdy, wp)]:
+        elif free[u + offset(ox, oy, wp)] and not free[u + offset(ox - pdx, oy - pdy, wp)]:
             out_dx[n], out_dy[n] = ox, oy
             n += 1
             if model == MODEL_8:
@@ -190,8 +130,8 @@ def _directions(free, wp, model, u, pdx, pdy, out_dx, out_dy):
 
 @jit
 def jps_expand(
-    free, wp, model, hmode, tx, ty, target, bias, st, came, nodes, keys, gs, touched, n_touched,
-    size, u, other, first_meeting, out_dx, out_dy,
+    free, rows, cols, table, wp, model, scan, hmode, tx, ty, target, bias, st, came, nodes, keys,
+    gs, touched, n_touched, size, u, other, first_meeting, out_dx, out_dy,
 ):  # fmt: skip
     """Jump from ``u`` along each successor direction and relax the jump points found.
 
@@ -213,13 +153,13 @@ def jps_expand(
     n_dirs = _directions(free, wp, model, u, pdx, pdy, out_dx, out_dy)
     for i in range(n_dirs):
         ddx, ddy = out_dx[i], out_dy[i]
-        k = _jump(free, wp, model, u, ddx, ddy, target)
+        k = jump(free, rows, cols, table, wp, model, scan, u, ux, uy, ddx, ddy, target, tx, ty)
         if k == 0:
             continue
-        j = u + _offset(k * ddx, k * ddy, wp)
+        j = u + offset(k * ddx, k * ddy, wp)
         jx, jy = ux + k * ddx, uy + k * ddy
         ng = gu + (k * SQRT2 if ddx != 0 and ddy != 0 else float(k))
-        direction = ddx + 1 + 3 * (ddy + 1)
+        direction = direction_code(ddx, ddy)
         node = st[j]
         if first_meeting and other[j].g < np.inf:
             if ng < node.g:
@@ -249,8 +189,8 @@ def jps_expand(
 
 @jit
 def _jps_kernel(
-    free, wp, goal, model, hmode, bias, st, came, nodes, keys, gs, touched, n_touched, counters,
-    budget, no_other, out_dx, out_dy,
+    free, rows, cols, table, wp, goal, model, scan, hmode, bias, st, came, nodes, keys, gs,
+    touched, n_touched, counters, budget, no_other, out_dx, out_dy,
 ):  # fmt: skip
     size = counters[SIZE_F]
     expansions = counters[EXPANSIONS]
@@ -272,8 +212,8 @@ def _jps_kernel(
             status = FOUND
             break
         size, gen, _, _, _ = jps_expand(
-            free, wp, model, hmode, tx, ty, target, bias, st, came, nodes, keys, gs, touched,
-            n_touched, size, u, no_other, False, out_dx, out_dy,
+            free, rows, cols, table, wp, model, scan, hmode, tx, ty, target, bias, st, came,
+            nodes, keys, gs, touched, n_touched, size, u, no_other, False, out_dx, out_dy,
         )  # fmt: skip
         generated += gen
     counters[SIZE_F] = size
@@ -283,20 +223,57 @@ def _jps_kernel(
     return status
 
 
-def reject_enter_cost(problem: GridProblem) -> None:
+def reject_enter_cost(problem: GridProblem, planner: str = "JPS") -> None:
     """Jumps assume uniform cell costs: refuse a per-cell ``enter_cost`` rather than ignore it."""
     if problem.enter_cost.size:
         raise PlannerConfigError(
-            "the JPS planners assume uniform cell costs and do not support enter_cost"
+            f"{planner} assumes uniform cell costs and does not support a per-cell enter_cost"
         )
 
 
-class JPSEngine:
-    """A resumable Jump Point Search of one query."""
+# Stand-ins for the tables a scan does not read (read-only, as the real ones: one compilation).
+_NO_LINES = np.zeros((0, 0), dtype=np.uint64)
+_NO_TABLE = np.zeros((0, 9), dtype=np.int32)
+_NO_LINES.setflags(write=False)
+_NO_TABLE.setflags(write=False)
 
-    def __init__(self, problem: GridProblem) -> None:
+
+@dataclass(frozen=True, eq=False)
+class ScanTables:
+    """What the scans of one search read besides ``free``: a scan code and its per-map tables."""
+
+    scan: int
+    rows: np.ndarray = field(default_factory=lambda: _NO_LINES)
+    cols: np.ndarray = field(default_factory=lambda: _NO_LINES)
+    table: np.ndarray = field(default_factory=lambda: _NO_TABLE)
+
+
+def scan_tables(problem: GridProblem, scan: str) -> ScanTables:
+    """The tables of ``scan`` (``"cell"``, ``"block"`` or ``"plus"``) for ``problem``'s map,
+    made on first use and cached with the map (see :mod:`planners._grid_tables`)."""
+    code = SCAN_CODES[scan]
+    if code == SCAN_BLOCK:
+        rows, cols = bit_lines(problem.free, problem.padded_width)
+        return ScanTables(code, rows, cols)
+    if code == SCAN_PLUS:
+        return ScanTables(
+            code, table=jump_table(problem.free, problem.padded_width, problem.moves.code)
+        )
+    return ScanTables(code)
+
+
+class JPSEngine:
+    """A resumable Jump Point Search of one query.
+
+    ``scan`` picks how jumps are found (:mod:`planners._jps_scans`): ``"block"`` (the
+    default) and ``"cell"`` find the same jump points, so the searches are identical;
+    ``"plus"`` is JPS+ (:mod:`planners.jps_plus`).
+    """
+
+    def __init__(self, problem: GridProblem, *, scan: str = "block") -> None:
         reject_enter_cost(problem)
         self.problem = problem
+        self.tables = scan_tables(problem, scan)
         s, t, wp = problem.start, problem.goal, problem.padded_width
         bias = problem.priority_bias
         key = float(heuristic(problem.moves.heuristic, s % wp, s // wp, t % wp, t // wp))
@@ -307,11 +284,12 @@ class JPSEngine:
 
     def advance(self, budget: int) -> int:
         """Run up to ``budget`` expansions (jump points taken off the open list)."""
-        p, side = self.problem, self.side
+        p, side, tab = self.problem, self.side, self.tables
         return _jps_kernel(
-            p.free, p.padded_width, p.goal, p.moves.code, p.moves.heuristic, p.priority_bias,
-            side.state, side.came, side.nodes, side.keys, side.gs, side.touched, side.n_touched,
-            self.counters, budget, NO_OTHER, self._dirs[0], self._dirs[1],
+            p.free, tab.rows, tab.cols, tab.table, p.padded_width, p.goal, p.moves.code, tab.scan,
+            p.moves.heuristic, p.priority_bias, side.state, side.came, side.nodes, side.keys,
+            side.gs, side.touched, side.n_touched, self.counters, budget, NO_OTHER,
+            self._dirs[0], self._dirs[1],
         )  # fmt: skip
 
     def route(self) -> tuple[np.ndarray, np.ndarray, float]:

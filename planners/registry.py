@@ -3,11 +3,12 @@
 Examples
 --------
 >>> list(PLANNERS)  # doctest: +NORMALIZE_WHITESPACE
-['dijkstra', 'astar', 'bidirectional-astar', 'jps', 'bidirectional-jps', 'safe-astar',
- 'improved-hybrid-astar']
+['dijkstra', 'astar', 'bidirectional-astar', 'jps', 'jps-plus', 'bidirectional-jps',
+ 'safe-astar', 'improved-hybrid-astar']
 >>> spec = PLANNERS["bidirectional-jps"]
->>> spec.resolve({"stop": "first-meeting"})
-{'movement': '8', 'stop': 'first-meeting', 'smooth': False, 'keep_clearance': True}
+>>> spec.resolve({"stop": "first-meeting"})  # doctest: +NORMALIZE_WHITESPACE
+{'movement': '8', 'stop': 'first-meeting', 'scan': 'block', 'smooth': False,
+ 'keep_clearance': True}
 >>> spec.is_optimal(spec.resolve({"stop": "first-meeting"}))
 False
 """
@@ -29,7 +30,7 @@ from planners.hybrid import (
     safe_astar_is_optimal,
     safety_costs,
 )
-from planners.jps import JPSEngine
+from planners.jps import JPSEngine, reject_enter_cost
 from planners.movement import DEFAULT_MOVEMENT, MOVEMENTS
 from planners.problem import GridProblem
 from planners.security import PAPER_SAFETY_DISTANCE_CELLS, PAPER_SAFETY_FACTOR
@@ -136,6 +137,9 @@ class PlannerSpec:
     costs : callable, optional
         ``costs(grid, params)`` → :class:`planners.hybrid.SafetyCosts`: the per-cell penalty
         arrays the search runs with (the safety-aware planners).
+    uniform_cost : bool
+        Whether the planner assumes that every cell costs the same (jumps over cells): a
+        problem with a per-cell ``enter_cost`` is refused.
     """
 
     name: str
@@ -145,6 +149,7 @@ class PlannerSpec:
     optimal: bool | Callable[[Mapping[str, Any]], bool] = True
     not_optimal_when: Mapping[str, tuple[Any, ...]] = field(default_factory=dict)
     costs: Callable[..., SafetyCosts] | None = field(default=None, repr=False)
+    uniform_cost: bool = False
 
     @property
     def param_names(self) -> tuple[str, ...]:
@@ -174,6 +179,8 @@ class PlannerSpec:
 
     def make_engine(self, problem: GridProblem, params: Mapping[str, Any]) -> Any:
         """A fresh search engine for ``problem`` (``params`` as returned by :meth:`resolve`)."""
+        if self.uniform_cost:
+            reject_enter_cost(problem, f"planner {self.name!r}")
         return self.engine(problem, **{p.name: params[p.name] for p in self.params if p.engine})
 
 
@@ -217,6 +224,14 @@ POTENTIAL = ParamSpec(
     choices=("front-to-end", "balanced"),
 )
 _FIRST_MEETING = {"stop": ("first-meeting",)}
+SCAN = ParamSpec(
+    "scan",
+    str,
+    "block",
+    "how JPS finds jump points: 'block', 64 cells per step from bit-packed rows; 'cell', one "
+    "cell per step (the earlier kernel); the same jump points, so the same search",
+    choices=("block", "cell"),
+)
 
 # The safety matrix (§II.C) and the hybrid's components (§II.D); see planners.hybrid.
 SAFETY_PARAMS = (
@@ -306,15 +321,24 @@ PLANNERS: dict[str, PlannerSpec] = {
         PlannerSpec(
             "jps",
             "Jump Point Search (Harabor & Grastien 2011)",
-            (MOVEMENT, SMOOTH, KEEP_CLEARANCE),
+            (MOVEMENT, SCAN, SMOOTH, KEEP_CLEARANCE),
             JPSEngine,
+            uniform_cost=True,
+        ),
+        PlannerSpec(
+            "jps-plus",
+            "JPS+ (Harabor & Grastien 2014): jump distances precomputed once per map",
+            (MOVEMENT, SMOOTH, KEEP_CLEARANCE),
+            lambda problem: JPSEngine(problem, scan="plus"),
+            uniform_cost=True,
         ),
         PlannerSpec(
             "bidirectional-jps",
             "bidirectional JPS, OpenList1/OpenList2 alternating one jump point (paper §II.B)",
-            (MOVEMENT, STOP, SMOOTH, KEEP_CLEARANCE),
+            (MOVEMENT, STOP, SCAN, SMOOTH, KEEP_CLEARANCE),
             BidirectionalJPSEngine,
             not_optimal_when=_FIRST_MEETING,
+            uniform_cost=True,
         ),
         PlannerSpec(
             "safe-astar",
@@ -335,6 +359,7 @@ PLANNERS: dict[str, PlannerSpec] = {
                 *SAFETY_PARAMS,
                 replace(SMOOTH, default=True),
                 KEEP_CLEARANCE,
+                SCAN,
             ),
             hybrid_engine,
             optimal=hybrid_is_optimal,

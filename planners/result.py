@@ -45,9 +45,11 @@ class SearchResult:
     generated : int
         Nodes put on an open list or given a lower key there.
     time_s : float
-        Wall time of the search alone: expansions and path reconstruction, without argument
-        checks, compilation or the allocation of the map-sized arrays (done once per map size
-        and pooled). Not compared: two runs of one query are equal results.
+        Wall time of the search alone: expansions and the search's own path reconstruction
+        (its array of cells), without argument checks, compilation, per-map tables (bit rows,
+        JPS+ distances, the safety penalty), the allocation of the map-sized arrays (done
+        once per map size and pooled) or the building of this result (loop cutting, tuples).
+        Not compared: two runs of one query are equal results.
     expanded : numpy.ndarray of int, shape (n, 2), or None
         The cells ``(x, y)`` taken off an open list, in row-major order, when requested.
     smoothed : numpy.ndarray of float, shape (N, 2), or None

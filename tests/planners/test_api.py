@@ -37,6 +37,7 @@ def test_registry_names_are_the_public_api():
         "astar",
         "bidirectional-astar",
         "jps",
+        "jps-plus",
         "bidirectional-jps",
         "safe-astar",
         "improved-hybrid-astar",

@@ -95,9 +95,14 @@ def test_hook_arrays_are_checked(kwargs, message):
         make_problem(occ, s, g, "8", **kwargs)
 
 
-@pytest.mark.parametrize("name", ["jps", "bidirectional-jps"])
+@pytest.mark.parametrize("name", [n for n, spec in PLANNERS.items() if spec.uniform_cost])
 def test_jps_refuses_enter_cost_instead_of_ignoring_it(name):
     _, occ, s, g = random_case(0)
     problem = make_problem(occ, s, g, "8", enter_cost=np.ones(occ.shape))
-    with pytest.raises(PlannerConfigError, match="uniform cell costs"):
+    with pytest.raises(PlannerConfigError, match=f"planner '{name}' assumes uniform cell costs"):
         run(name, problem)
+
+
+def test_uniform_cost_is_declared_for_exactly_the_jump_planners():
+    declared = {n for n, spec in PLANNERS.items() if spec.uniform_cost}
+    assert declared == {"jps", "jps-plus", "bidirectional-jps"}

@@ -73,3 +73,23 @@ def test_jps_cells_join_its_jump_points(query):
         # The cell path visits the jump points in order.
         index = {cell: i for i, cell in enumerate(result.path)}
         assert [index[j] for j in result.waypoints] == sorted(index[j] for j in result.waypoints)
+
+
+@SETTINGS
+@given(queries())
+def test_block_scans_find_the_cell_scans_jump_points(query):
+    # Same jump points, so the same search: paths, costs, jump points and counts, for JPS,
+    # bidirectional JPS (both stopping rules) and the hybrid with its security matrix.
+    occ, start, goal, movement = query
+    for name, params in [
+        ("jps", {}),
+        ("bidirectional-jps", {"stop": "optimal"}),
+        ("bidirectional-jps", {"stop": "first-meeting"}),
+        ("improved-hybrid-astar", {"smooth": False}),
+    ]:
+        runs = [
+            planners.solve(name, occ, start, goal, movement=movement, scan=scan, **params)
+            for scan in ("cell", "block")
+        ]
+        cell, block = ((r.path, r.waypoints, r.cost, r.expansions, r.generated) for r in runs)
+        assert cell == block, name

@@ -1,0 +1,215 @@
+"""The scans of Jump Point Search: from a node, along one direction, to the next jump point.
+
+Three interchangeable ways to find the same jump points (the rules are in :mod:`planners.jps`):
+
+* ``"cell"`` — one cell per step, testing the cells beside the scan line.
+* ``"block"`` — straight scans read 64 cells per step from rows packed into 64-bit words
+  (:func:`planners._grid_tables.bit_lines`; a vertical scan reads the packed columns). For a
+  horizontal scan east from ``x`` on row ``y`` (strict ``"8"``), one word of events is::
+
+      ~row[y] | (row[y-1] & ~row[y-1] shifted by one) | (row[y+1] & ~row[y+1] shifted by one)
+
+  — a blocked cell, or a free cell beside the line whose predecessor beside the line is
+  blocked (a forced neighbour) — and the first set bit (``trailing_zeros``; ``leading_zeros``
+  going west) is where the cell scan would stop. A blocked cell there is a dead end. Diagonal
+  scans (and the vertical scans of ``"4"``) still step one cell at a time, but the two straight
+  scans they try at every cell are block scans. Results are identical to ``"cell"``'s.
+* ``"plus"`` — JPS+ (Harabor & Grastien 2014): a scan is one look-up in the per-map table of
+  :mod:`planners.jps_plus`, plus a test for the target; see :func:`jump_plus`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba.cpython.unsafe.numbers import leading_zeros, trailing_zeros
+
+from planners._heap import ONE
+from planners._jit import jit
+from planners.movement import MODEL_4, MODEL_8, MODEL_8_CUT
+
+SCAN_CELL, SCAN_BLOCK, SCAN_PLUS = 0, 1, 2
+SCAN_CODES = {"cell": SCAN_CELL, "block": SCAN_BLOCK, "plus": SCAN_PLUS}
+
+_SPARE = 64  # planners._grid_tables.SPARE_BITS: bit position of cell 0 in a packed line
+_LOW6 = np.uint64(63)
+_SIX = np.uint64(6)
+_ALL = ~np.uint64(0)
+
+
+@jit
+def offset(dx, dy, wp):
+    """The index offset of ``(dx, dy)`` as a ``uint64`` (two's complement)."""
+    return np.uint64(dy * wp + dx)
+
+
+@jit
+def direction_code(dx, dy):
+    """``(dx + 1) + 3 (dy + 1)``: the ``came`` code of a direction and its JPS+ table column."""
+    return dx + 1 + 3 * (dy + 1)
+
+
+@jit
+def forced_straight(free, model, c, d, o):
+    """Whether ``c``, entered by the straight step ``d``, has a forced neighbour (``o``: the
+    offset to the cells beside the line)."""
+    if model == MODEL_8_CUT:
+        return (not free[c + o] and free[c + o + d]) or (not free[c - o] and free[c - o + d])
+    return (free[c + o] and not free[c + o - d]) or (free[c - o] and not free[c - o - d])
+
+
+@jit
+def forced_diagonal_cut(free, c, h, v):
+    """Whether ``c``, entered diagonally by ``h + v`` (corner cutting), has a forced neighbour."""
+    return (free[c - h + v] and not free[c - h]) or (free[c + h - v] and not free[c - v])
+
+
+@jit
+def _straight_cells(free, wp, model, c, ddx, ddy, target):
+    """Cell by cell from ``c`` along a straight direction; the steps to the jump point, or 0."""
+    d = offset(ddx, ddy, wp)
+    o = offset(0, 1, wp) if ddy == 0 else ONE
+    k = 0
+    while True:
+        c += d
+        k += 1
+        if not free[c]:
+            return 0
+        if c == target:
+            return k
+        if forced_straight(free, model, c, d, o):
+            return k
+
+
+@jit
+def _neighbour_bits(lines, line, i, from_lower):
+    """Word ``i`` of packed ``line`` with each bit replaced by its neighbour's: the cell one
+    position lower (``from_lower``) or one higher."""
+    word = lines[line, i]
+    if from_lower:
+        return (word << ONE) | (lines[line, i - ONE] >> _LOW6)
+    return (word >> ONE) | (lines[line, i + ONE] << _LOW6)
+
+
+@jit
+def _events(lines, line, i, east, model):
+    """Word ``i`` of the events of a scan along packed ``line`` (to higher bits if ``east``):
+    a bit is set where that cell is blocked or has a forced neighbour on either side. Also
+    returns the line's own word (its free cells)."""
+    here, a, b = lines[line, i], lines[line - 1, i], lines[line + 1, i]
+    if model == MODEL_8_CUT:  # a blocked side cell whose successor along the scan is free
+        a_next = _neighbour_bits(lines, line - 1, i, not east)
+        b_next = _neighbour_bits(lines, line + 1, i, not east)
+        return ~here | (~a & a_next) | (~b & b_next), here
+    a_behind = _neighbour_bits(lines, line - 1, i, east)  # a free side cell, blocked behind
+    b_behind = _neighbour_bits(lines, line + 1, i, east)
+    return ~here | (a & ~a_behind) | (b & ~b_behind), here
+
+
+@jit
+def _scan_line(lines, line, x, step, model, target_at):
+    """A word (64 cells) at a time from ``x`` along packed ``line`` by ``step`` (±1): the steps
+    to the jump point, or 0. ``target_at`` is the target's position on this line, or -1.
+
+    Words are read aligned; the first one is masked to the cells beyond ``x``.
+    """
+    east = step > 0
+    first = np.uint64(x + step + _SPARE)  # bit position of the first cell scanned
+    i = first >> _SIX
+    mask = _ALL << (first & _LOW6) if east else _ALL >> (_LOW6 - (first & _LOW6))
+    t = np.uint64(target_at + _SPARE) if target_at >= 0 else np.uint64(0)
+    while True:
+        events, here = _events(lines, line, i, east, model)
+        events &= mask
+        if target_at >= 0 and (t >> _SIX) == i and (t >= first if east else t <= first):
+            events |= ONE << (t & _LOW6)
+        if events != 0:
+            if east:
+                bit = np.uint64(trailing_zeros(events))
+            else:
+                bit = _LOW6 - np.uint64(leading_zeros(events))
+            if (here >> bit) & ONE == 0:
+                return 0
+            return abs(np.int64((i << _SIX) + bit) - _SPARE - x)
+        mask = _ALL
+        i = i + ONE if east else i - ONE
+
+
+@jit
+def _straight(free, rows, cols, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty):
+    """A straight scan from ``c = (x, y)``, by cells or by blocks."""
+    if scan == SCAN_CELL:
+        return _straight_cells(free, wp, model, c, ddx, ddy, target)
+    if ddy == 0:
+        return _scan_line(rows, y, x, ddx, model, tx if ty == y else -1)
+    return _scan_line(cols, x, y, ddy, model, ty if tx == x else -1)
+
+
+@jit
+def _stepping(free, rows, cols, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty):
+    """A diagonal scan, or a ``"4"`` vertical one: one cell at a time, trying at every cell the
+    two straight scans that branch off it — along ``(ddx, 0)`` and ``(0, ddy)`` from a
+    diagonal, both horizontals from a vertical."""
+    diagonal = ddx != 0
+    h = offset(ddx, 0, wp)
+    v = offset(0, ddy, wp)
+    a_dx = ddx if diagonal else 1
+    b_dx, b_dy = (0, ddy) if diagonal else (-1, 0)
+    k = 0
+    while True:
+        if diagonal and model == MODEL_8 and not (free[c + h] and free[c + v]):
+            return 0
+        c += h + v
+        x += ddx
+        y += ddy
+        k += 1
+        if not free[c]:
+            return 0
+        if c == target:
+            return k
+        if diagonal and model == MODEL_8_CUT and forced_diagonal_cut(free, c, h, v):
+            return k
+        if _straight(free, rows, cols, wp, model, scan, c, x, y, a_dx, 0, target, tx, ty):
+            return k
+        if _straight(free, rows, cols, wp, model, scan, c, x, y, b_dx, b_dy, target, tx, ty):
+            return k
+
+
+@jit
+def jump_plus(model, x, y, ddx, ddy, tx, ty, dist):
+    """JPS+: the steps to the next jump point from a table entry, with the target's stop.
+
+    ``dist`` is the table's entry for the cell and direction: ``+k`` if a jump point lies
+    ``k`` steps on, ``-k`` if the scan meets a dead end after ``k`` legal steps. The online
+    scan would also stop at the target, or — on a diagonal (or a ``"4"`` vertical) — at the
+    cell in the target's row or column from which a straight scan reaches it. The table
+    cannot know the target, so the scan stops at that cell whenever it lies within reach; a
+    node more than the online search would make, never one less.
+    """
+    reach = dist if dist > 0 else -dist
+    rx, ry = (tx - x) * ddx, (ty - y) * ddy  # progress still to make toward the target
+    k = 0
+    if ddx != 0 and ddy != 0:
+        if rx > 0 and ry > 0:
+            k = min(rx, ry)
+    elif ddy == 0:
+        if ty == y and rx > 0:
+            k = rx
+    elif model == MODEL_4:
+        if ry > 0:
+            k = ry
+    elif tx == x and ry > 0:
+        k = ry
+    if 0 < k <= reach:
+        return k
+    return dist if dist > 0 else 0
+
+
+@jit
+def jump(free, rows, cols, table, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty):
+    """Steps from ``c = (x, y)`` along ``(ddx, ddy)`` to the next jump point, or 0 if none."""
+    if scan == SCAN_PLUS:
+        dist = table[c, direction_code(ddx, ddy)]
+        return jump_plus(model, x, y, ddx, ddy, tx, ty, dist)
+    if (ddx != 0 and ddy != 0) or (model == MODEL_4 and ddy != 0):
+        return _stepping(free, rows, cols, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty)
+    return _straight(free, rows, cols, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty)
