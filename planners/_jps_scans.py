@@ -23,6 +23,7 @@ from __future__ import annotations
 import numpy as np
 from numba.cpython.unsafe.numbers import leading_zeros, trailing_zeros
 
+from planners._grid_tables import bit_lines, cached
 from planners._heap import ONE
 from planners._jit import jit
 from planners.movement import MODEL_4, MODEL_8, MODEL_8_CUT
@@ -106,9 +107,39 @@ def _events(lines, line, i, east, model):
 
 
 @jit
-def _scan_line(lines, line, x, step, model, target_at):
-    """A word (64 cells) at a time from ``x`` along packed ``line`` by ``step`` (±1): the steps
-    to the jump point, or 0. ``target_at`` is the target's position on this line, or -1.
+def _fill_events(lines, model, out):
+    """``out[0]`` and ``out[1]``: the event words of every line of ``lines`` for scans toward
+    higher and lower bits (:func:`_events`); the border lines and spare words stay empty."""
+    for line in range(1, lines.shape[0] - 1):
+        for i in range(1, lines.shape[1] - 1):
+            out[0, line, i] = _events(lines, line, np.uint64(i), True, model)[0]
+            out[1, line, i] = _events(lines, line, np.uint64(i), False, model)[0]
+
+
+def event_lines(free: np.ndarray, width_p: int, model: int) -> tuple[np.ndarray, np.ndarray]:
+    """``(row_ev, col_ev)`` of a padded grid for a movement model code: for the rows (``[0]``
+    scans east, ``[1]`` west) and the columns (``[0]`` south, ``[1]`` north), the packed words
+    whose set bits are the cells that stop a straight scan (blocked, or with a forced
+    neighbour). Made once per padded grid and rule set, then cached with the grid."""
+    cut = model == MODEL_8_CUT  # "4" and "8" share the straight scans' rule
+
+    def make() -> tuple[np.ndarray, np.ndarray]:
+        out = []
+        for lines in bit_lines(free, width_p):
+            events = np.zeros((2, *lines.shape), dtype=np.uint64)
+            _fill_events(lines, model, events)
+            events.setflags(write=False)
+            out.append(events)
+        return out[0], out[1]
+
+    return cached(free, f"events-{width_p}-{cut}", make)  # type: ignore[return-value]
+
+
+@jit
+def _scan_events(events, d, line, x, step, target_at):
+    """A word (64 cells) at a time from ``x`` along ``line`` of the event words ``events[d]``
+    (for scans by ``step``, ±1): the number of steps to the first cell that stops the scan.
+    The target (at ``target_at`` on this line, or -1) stops it too.
 
     Words are read aligned; the first one is masked to the cells beyond ``x``.
     """
@@ -118,34 +149,35 @@ def _scan_line(lines, line, x, step, model, target_at):
     mask = _ALL << (first & _LOW6) if east else _ALL >> (_LOW6 - (first & _LOW6))
     t = np.uint64(target_at + _SPARE) if target_at >= 0 else np.uint64(0)
     while True:
-        events, here = _events(lines, line, i, east, model)
-        events &= mask
+        word = events[d, line, i] & mask
         if target_at >= 0 and (t >> _SIX) == i and (t >= first if east else t <= first):
-            events |= ONE << (t & _LOW6)
-        if events != 0:
+            word |= ONE << (t & _LOW6)
+        if word != 0:
             if east:
-                bit = np.uint64(trailing_zeros(events))
-            else:
-                bit = _LOW6 - np.uint64(leading_zeros(events))
-            if (here >> bit) & ONE == 0:
-                return 0
-            return abs(np.int64((i << _SIX) + bit) - _SPARE - x)
+                return np.int64((i << _SIX) + np.uint64(trailing_zeros(word))) - _SPARE - x
+            return x + _SPARE - np.int64((i << _SIX) + _LOW6 - np.uint64(leading_zeros(word)))
         mask = _ALL
         i = i + ONE if east else i - ONE
 
 
 @jit
-def _straight(free, rows, cols, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty):
+def _straight(free, row_ev, col_ev, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty):
     """A straight scan from ``c = (x, y)``, by cells or by blocks."""
     if scan == SCAN_CELL:
         return _straight_cells(free, wp, model, c, ddx, ddy, target)
+    d = offset(ddx, ddy, wp)
+    if not free[c + d]:  # a wall straight ahead: no need for the words
+        return 0
     if ddy == 0:
-        return _scan_line(rows, y, x, ddx, model, tx if ty == y else -1)
-    return _scan_line(cols, x, y, ddy, model, ty if tx == x else -1)
+        k = _scan_events(row_ev, (1 - ddx) >> 1, y, x, ddx, tx if ty == y else -1)
+    else:
+        k = _scan_events(col_ev, (1 - ddy) >> 1, x, y, ddy, ty if tx == x else -1)
+    # The scan stopped at a blocked cell (a dead end) or at a jump point.
+    return k if free[c + np.uint64(k) * d] else 0
 
 
 @jit
-def _stepping(free, rows, cols, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty):
+def _stepping(free, row_ev, col_ev, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty):
     """A diagonal scan, or a ``"4"`` vertical one: one cell at a time, trying at every cell the
     two straight scans that branch off it — along ``(ddx, 0)`` and ``(0, ddy)`` from a
     diagonal, both horizontals from a vertical."""
@@ -168,9 +200,9 @@ def _stepping(free, rows, cols, wp, model, scan, c, x, y, ddx, ddy, target, tx, 
             return k
         if diagonal and model == MODEL_8_CUT and forced_diagonal_cut(free, c, h, v):
             return k
-        if _straight(free, rows, cols, wp, model, scan, c, x, y, a_dx, 0, target, tx, ty):
+        if _straight(free, row_ev, col_ev, wp, model, scan, c, x, y, a_dx, 0, target, tx, ty):
             return k
-        if _straight(free, rows, cols, wp, model, scan, c, x, y, b_dx, b_dy, target, tx, ty):
+        if _straight(free, row_ev, col_ev, wp, model, scan, c, x, y, b_dx, b_dy, target, tx, ty):
             return k
 
 
@@ -205,11 +237,11 @@ def jump_plus(model, x, y, ddx, ddy, tx, ty, dist):
 
 
 @jit
-def jump(free, rows, cols, table, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty):
+def jump(free, row_ev, col_ev, table, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty):
     """Steps from ``c = (x, y)`` along ``(ddx, ddy)`` to the next jump point, or 0 if none."""
     if scan == SCAN_PLUS:
         dist = table[c, direction_code(ddx, ddy)]
         return jump_plus(model, x, y, ddx, ddy, tx, ty, dist)
     if (ddx != 0 and ddy != 0) or (model == MODEL_4 and ddy != 0):
-        return _stepping(free, rows, cols, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty)
-    return _straight(free, rows, cols, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty)
+        return _stepping(free, row_ev, col_ev, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty)
+    return _straight(free, row_ev, col_ev, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty)

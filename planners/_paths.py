@@ -9,20 +9,27 @@ from planners.movement import SQRT2
 
 
 @jit
-def _trace(parent, node, out):
+def _depth(st, node):
     n = 0
     while node >= 0:
-        out[n] = node
         n += 1
-        node = parent[node]
+        node = st[node].parent
     return n
 
 
-def chain(parent: np.ndarray, node: int) -> np.ndarray:
-    """The nodes from the root of ``parent``'s tree to ``node``, inclusive."""
-    out = np.empty(parent.size, dtype=np.int64)
-    n = _trace(parent, node, out)
-    return np.ascontiguousarray(out[:n][::-1])
+@jit
+def _trace(st, node, out):
+    for i in range(out.size - 1, -1, -1):
+        out[i] = node
+        node = st[node].parent
+
+
+def chain(state: np.ndarray, node: int) -> np.ndarray:
+    """The nodes from the root of the search tree in ``state`` (a side's node records) to
+    ``node``, inclusive. Sized first, then filled: a map-sized buffer costs more than the walk."""
+    out = np.empty(_depth(state, node), dtype=np.int64)
+    _trace(state, node, out)
+    return out
 
 
 @jit

@@ -165,7 +165,7 @@ class AStarEngine:
         """Padded indices of the cell path, ``None`` for the waypoints (the turning points of
         the path) and the cost; valid once the goal has been found."""
         t = self.problem.goal
-        return chain(self.side.parent, t), None, float(self.side.g[t])
+        return chain(self.side.state, t), None, float(self.side.state[t]["g"])
 
     def expanded(self) -> np.ndarray:
         """Padded indices of the nodes taken off the open list."""

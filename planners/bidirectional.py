@@ -158,8 +158,8 @@ class BidirectionalAStarEngine:
     def route(self) -> tuple[np.ndarray, None, float]:
         """The cell path through the meeting node, no explicit waypoints, and its cost."""
         meet = int(self.counters[MEET])
-        head = chain(self.forward.parent, meet)
-        tail = chain(self.backward.parent, meet)[::-1]
+        head = chain(self.forward.state, meet)
+        tail = chain(self.backward.state, meet)[::-1]
         return np.concatenate((head, tail[1:])), None, float(self.mu[0])
 
     def expanded(self) -> np.ndarray:

@@ -53,7 +53,7 @@ from planners.problem import GridProblem
 
 @jit
 def _bidirectional_jps_kernel(
-    free, rows, cols, table, wp, start, goal, model, scan, hmode, bias, first_meeting,
+    free, row_ev, col_ev, table, wp, start, goal, model, scan, hmode, bias, first_meeting,
     st_f, came_f, nodes_f, keys_f, gs_f, touched_f, nt_f,
     st_b, came_b, nodes_b, keys_b, gs_b, touched_b, nt_b,
     counters, mu_box, budget, out_dx, out_dy,
@@ -79,14 +79,14 @@ def _bidirectional_jps_kernel(
         if turn == 0:
             u, size_f = pop(nodes_f, keys_f, gs_f, st_f, size_f)
             size_f, gen, cand, node, hit = jps_expand(
-                free, rows, cols, table, wp, model, scan, hmode, tx, ty, goal_u, bias, st_f,
+                free, row_ev, col_ev, table, wp, model, scan, hmode, tx, ty, goal_u, bias, st_f,
                 came_f, nodes_f, keys_f, gs_f, touched_f, nt_f, size_f, u, st_b, first_meeting,
                 out_dx, out_dy,
             )  # fmt: skip
         else:
             u, size_b = pop(nodes_b, keys_b, gs_b, st_b, size_b)
             size_b, gen, cand, node, hit = jps_expand(
-                free, rows, cols, table, wp, model, scan, hmode, sx, sy, start_u, bias, st_b,
+                free, row_ev, col_ev, table, wp, model, scan, hmode, sx, sy, start_u, bias, st_b,
                 came_b, nodes_b, keys_b, gs_b, touched_b, nt_b, size_b, u, st_f, first_meeting,
                 out_dx, out_dy,
             )  # fmt: skip
@@ -129,18 +129,18 @@ class BidirectionalJPSEngine:
         """Run up to ``budget`` expansions (both directions); returns the status."""
         p, f, b, tab = self.problem, self.forward, self.backward, self.tables
         return _bidirectional_jps_kernel(
-            p.free, tab.rows, tab.cols, tab.table, p.padded_width, p.start, p.goal, p.moves.code,
-            tab.scan, p.moves.heuristic, p.priority_bias, self._first_meeting, f.state, f.came,
-            f.nodes, f.keys, f.gs, f.touched, f.n_touched, b.state, b.came, b.nodes, b.keys, b.gs,
-            b.touched, b.n_touched,
+            p.free, tab.row_ev, tab.col_ev, tab.table, p.padded_width, p.start, p.goal,
+            p.moves.code, tab.scan, p.moves.heuristic, p.priority_bias, self._first_meeting,
+            f.state, f.came, f.nodes, f.keys, f.gs, f.touched, f.n_touched,
+            b.state, b.came, b.nodes, b.keys, b.gs, b.touched, b.n_touched,
             self.counters, self.mu, budget, self._dirs[0], self._dirs[1],
         )  # fmt: skip
 
     def route(self) -> tuple[np.ndarray, np.ndarray, float]:
         """The cell path, the jump points on it (both halves) and the cost."""
         meet = int(self.counters[MEET])
-        tail = chain(self.backward.parent, meet)[::-1]
-        jumps = np.concatenate((chain(self.forward.parent, meet), tail[1:]))
+        tail = chain(self.backward.state, meet)[::-1]
+        jumps = np.concatenate((chain(self.forward.state, meet), tail[1:]))
         return interpolate(jumps, self.problem.padded_width), jumps, float(self.mu[0])
 
     def expanded(self) -> np.ndarray:

@@ -45,7 +45,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from planners._grid_tables import bit_lines
 from planners._heap import CLOSED, pop, push_or_decrease
 from planners._jit import jit
 from planners._jps_scans import (
@@ -53,6 +52,7 @@ from planners._jps_scans import (
     SCAN_CODES,
     SCAN_PLUS,
     direction_code,
+    event_lines,
     jump,
     offset,
 )
@@ -130,8 +130,8 @@ def _directions(free, wp, model, u, pdx, pdy, out_dx, out_dy):
 
 @jit
 def jps_expand(
-    free, rows, cols, table, wp, model, scan, hmode, tx, ty, target, bias, st, came, nodes, keys,
-    gs, touched, n_touched, size, u, other, first_meeting, out_dx, out_dy,
+    free, row_ev, col_ev, table, wp, model, scan, hmode, tx, ty, target, bias, st, came, nodes,
+    keys, gs, touched, n_touched, size, u, other, first_meeting, out_dx, out_dy,
 ):  # fmt: skip
     """Jump from ``u`` along each successor direction and relax the jump points found.
 
@@ -153,7 +153,7 @@ def jps_expand(
     n_dirs = _directions(free, wp, model, u, pdx, pdy, out_dx, out_dy)
     for i in range(n_dirs):
         ddx, ddy = out_dx[i], out_dy[i]
-        k = jump(free, rows, cols, table, wp, model, scan, u, ux, uy, ddx, ddy, target, tx, ty)
+        k = jump(free, row_ev, col_ev, table, wp, model, scan, u, ux, uy, ddx, ddy, target, tx, ty)
         if k == 0:
             continue
         j = u + offset(k * ddx, k * ddy, wp)
@@ -189,7 +189,7 @@ def jps_expand(
 
 @jit
 def _jps_kernel(
-    free, rows, cols, table, wp, goal, model, scan, hmode, bias, st, came, nodes, keys, gs,
+    free, row_ev, col_ev, table, wp, goal, model, scan, hmode, bias, st, came, nodes, keys, gs,
     touched, n_touched, counters, budget, no_other, out_dx, out_dy,
 ):  # fmt: skip
     size = counters[SIZE_F]
@@ -212,7 +212,7 @@ def _jps_kernel(
             status = FOUND
             break
         size, gen, _, _, _ = jps_expand(
-            free, rows, cols, table, wp, model, scan, hmode, tx, ty, target, bias, st, came,
+            free, row_ev, col_ev, table, wp, model, scan, hmode, tx, ty, target, bias, st, came,
             nodes, keys, gs, touched, n_touched, size, u, no_other, False, out_dx, out_dy,
         )  # fmt: skip
         generated += gen
@@ -232,9 +232,9 @@ def reject_enter_cost(problem: GridProblem, planner: str = "JPS") -> None:
 
 
 # Stand-ins for the tables a scan does not read (read-only, as the real ones: one compilation).
-_NO_LINES = np.zeros((0, 0), dtype=np.uint64)
+_NO_EVENTS = np.zeros((2, 0, 0), dtype=np.uint64)
 _NO_TABLE = np.zeros((0, 9), dtype=np.int32)
-_NO_LINES.setflags(write=False)
+_NO_EVENTS.setflags(write=False)
 _NO_TABLE.setflags(write=False)
 
 
@@ -243,8 +243,8 @@ class ScanTables:
     """What the scans of one search read besides ``free``: a scan code and its per-map tables."""
 
     scan: int
-    rows: np.ndarray = field(default_factory=lambda: _NO_LINES)
-    cols: np.ndarray = field(default_factory=lambda: _NO_LINES)
+    row_ev: np.ndarray = field(default_factory=lambda: _NO_EVENTS)
+    col_ev: np.ndarray = field(default_factory=lambda: _NO_EVENTS)
     table: np.ndarray = field(default_factory=lambda: _NO_TABLE)
 
 
@@ -253,8 +253,8 @@ def scan_tables(problem: GridProblem, scan: str) -> ScanTables:
     made on first use and cached with the map (see :mod:`planners._grid_tables`)."""
     code = SCAN_CODES[scan]
     if code == SCAN_BLOCK:
-        rows, cols = bit_lines(problem.free, problem.padded_width)
-        return ScanTables(code, rows, cols)
+        events = event_lines(problem.free, problem.padded_width, problem.moves.code)
+        return ScanTables(code, *events)
     if code == SCAN_PLUS:
         return ScanTables(
             code, table=jump_table(problem.free, problem.padded_width, problem.moves.code)
@@ -286,17 +286,18 @@ class JPSEngine:
         """Run up to ``budget`` expansions (jump points taken off the open list)."""
         p, side, tab = self.problem, self.side, self.tables
         return _jps_kernel(
-            p.free, tab.rows, tab.cols, tab.table, p.padded_width, p.goal, p.moves.code, tab.scan,
-            p.moves.heuristic, p.priority_bias, side.state, side.came, side.nodes, side.keys,
-            side.gs, side.touched, side.n_touched, self.counters, budget, NO_OTHER,
+            p.free, tab.row_ev, tab.col_ev, tab.table, p.padded_width, p.goal, p.moves.code,
+            tab.scan, p.moves.heuristic, p.priority_bias, side.state, side.came, side.nodes,
+            side.keys, side.gs, side.touched, side.n_touched, self.counters, budget, NO_OTHER,
             self._dirs[0], self._dirs[1],
         )  # fmt: skip
 
     def route(self) -> tuple[np.ndarray, np.ndarray, float]:
         """The cell path, the jump points on it and the cost; valid once the goal is found."""
         t = self.problem.goal
-        jumps = chain(self.side.parent, t)
-        return interpolate(jumps, self.problem.padded_width), jumps, float(self.side.g[t])
+        jumps = chain(self.side.state, t)
+        cost = float(self.side.state[t]["g"])
+        return interpolate(jumps, self.problem.padded_width), jumps, cost
 
     def expanded(self) -> np.ndarray:
         """Padded indices of the jump points taken off the open list."""

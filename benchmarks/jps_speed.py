@@ -1,0 +1,323 @@
+"""JPS speed: the cell-wise scan, the block scan and JPS+ side by side, with A*'s expansions.
+
+For every map, its long queries — the longest scenarios of its Moving AI ``.scen`` file, or for
+the ROS and Open-RMF maps the longest of seeded random pairs of cells in the largest connected
+region — are solved by ``jps`` with ``scan="cell"`` (the cell-wise kernel), ``jps`` (block
+scans), ``jps-plus`` and ``astar``, taking turns query by query and repeat by repeat (each
+repeat in a rotated order), so that machine load hits them alike. A query's time is the best of
+its repeats of ``SearchResult.time_s`` — the search alone: no argument checks, no result
+building, no per-map tables — and a map's figure is the median over its queries. Every query's
+costs must agree across the four planners.
+
+The per-map tables are built before any query and never timed; their build times are reported
+beside (a fresh copy of the map's padded grid, so the cache is not what is timed).
+
+On the hotel levels the report also counts, per query, the nodes *every* A* with this
+heuristic must expand whatever its tie-breaking — those with ``g* + h < C*`` — from the
+test suite's independent Dijkstra (``tests.planners.reference``): the floor that better
+tie-breaking can approach but not pass.
+
+``--baseline DIR`` also runs ``astar`` on the same queries with the ``planners`` package found
+in ``DIR`` (for instance the code before a change: ``git archive <commit> planners maps | tar
+-x -C DIR``), in a subprocess, and reports its expansions beside ours.
+
+The fixed cost of a ``planners.solve`` call is measured on a tiny map beside pyastar2d's call.
+
+Run with ``python -m benchmarks.jps_speed`` from the repository root.
+"""
+
+from __future__ import annotations
+
+import argparse
+import gc
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Sequence
+
+import numpy as np
+from scipy import ndimage
+
+import maps
+import planners
+from maps.grid import GridMap
+from planners._jps_scans import event_lines
+from planners.jps_plus import jump_table
+from planners.movement import MODEL_8, SQRT2
+from planners.problem import make_problem
+from tests.planners.reference import distances
+
+MAPS = (
+    "rmf-hotel-L1",
+    "rmf-hotel-L2",
+    "rmf-hotel-L3",
+    "aws-hospital",
+    "aws-bookstore",
+    "lak303d",
+    "den312d",
+    "ht_mansion_n",
+    "arena",
+    "maze512-1-0",
+    "8room_000",
+    "random512-10-0",
+)
+CONFIGS = (
+    ("jps cell", "jps", {"scan": "cell"}),
+    ("jps block", "jps", {"scan": "block"}),
+    ("jps-plus", "jps-plus", {}),
+    ("astar", "astar", {}),
+)
+FLOOR_MAPS = ("rmf-hotel-L1", "rmf-hotel-L2", "rmf-hotel-L3")
+CANDIDATES_PER_QUERY = 10  # random pairs drawn per long query kept, on maps without scenarios
+COST_TOLERANCE = 1e-9
+Query = tuple[tuple[int, int], tuple[int, int]]
+
+
+def long_queries(name: str, grid: GridMap, n: int, seed: int) -> list[Query]:
+    """The ``n`` longest queries of map ``name``: from its scenario file, or random pairs."""
+    entry = maps.entry(name)
+    if entry.scenario_path is not None and entry.scenario_path.suffix == ".scen":
+        scenarios = maps.load_scenarios(entry.scenario_path, grid)
+        order = sorted(range(len(scenarios)), key=lambda i: -scenarios[i].optimal_length)
+        return [(scenarios[i].start, scenarios[i].goal) for i in order[:n]]
+    # Without corner cutting a diagonal needs both side cells free: 4-connected regions.
+    labels, _ = ndimage.label(~grid.occupancy)
+    largest = np.argmax(np.bincount(labels.ravel())[1:]) + 1
+    cells = np.argwhere(labels == largest)[:, ::-1]
+    rng = np.random.default_rng(seed)
+    pairs = cells[rng.integers(len(cells), size=(n * CANDIDATES_PER_QUERY, 2))]
+    candidates = [(tuple(map(int, a)), tuple(map(int, b))) for a, b in pairs]
+    costs = [planners.solve("jps-plus", grid, s, g).cost for s, g in candidates]
+    order = sorted(range(len(candidates)), key=lambda i: -costs[i])
+    return [candidates[i] for i in order[:n]]
+
+
+def table_build_ms(grid: GridMap) -> tuple[float, float]:
+    """Milliseconds to build the block scans' event words and the JPS+ table (``"8"``) of a
+    fresh padded grid."""
+    problem = make_problem(grid, *_any_free_pair(grid), "8")
+    free = problem.free.copy()
+    free.setflags(write=False)
+    t0 = time.perf_counter()
+    event_lines(free, problem.padded_width, MODEL_8)
+    t1 = time.perf_counter()
+    jump_table(free, problem.padded_width, MODEL_8)
+    t2 = time.perf_counter()
+    return (t1 - t0) * 1e3, (t2 - t1) * 1e3
+
+
+def must_expand(grid: GridMap, start: tuple[int, int], goal: tuple[int, int]) -> int:
+    """Nodes with ``g* + h < C*`` (octile ``h``): every A* expands them, ties or not."""
+    g_star = distances(grid.occupancy, "8", start)
+    h, w = grid.occupancy.shape
+    dx = np.abs(np.arange(w)[None, :] - goal[0])
+    dy = np.abs(np.arange(h)[:, None] - goal[1])
+    octile = np.maximum(dx, dy) + (SQRT2 - 1.0) * np.minimum(dx, dy)
+    best = g_star[goal[1], goal[0]]
+    return int(np.count_nonzero(g_star + octile < best - 1e-9 * (1.0 + best)))
+
+
+def _any_free_pair(grid: GridMap) -> Query:
+    y, x = (int(v) for v in np.argwhere(~grid.occupancy)[0])
+    return (x, y), (x, y)
+
+
+def time_queries(grid: GridMap, queries: Sequence[Query], repeat: int) -> dict[str, list]:
+    """Per configuration: ``(best time_s, expansions, cost)`` of every query."""
+    for _, planner, params in CONFIGS:  # the per-map tables, before any clock
+        planners.solve(planner, grid, *queries[0], **params)
+    out: dict[str, list] = {label: [] for label, _, _ in CONFIGS}
+    for s, g in queries:
+        best = dict.fromkeys(out, float("inf"))
+        last = {}
+        for rep in range(repeat):
+            for k in range(len(CONFIGS)):
+                label, planner, params = CONFIGS[(k + rep) % len(CONFIGS)]
+                gc.disable()
+                try:
+                    result = planners.solve(planner, grid, s, g, **params)
+                finally:
+                    gc.enable()
+                best[label] = min(best[label], result.time_s)
+                last[label] = result
+        for label in out:
+            out[label].append((best[label], last[label].expansions, last[label].cost))
+    return out
+
+
+_BASELINE_SCRIPT = """
+import json, sys
+import maps, planners
+out = {}
+for name, queries in json.load(sys.stdin).items():
+    grid = maps.load(name)
+    rows = [planners.solve("astar", grid, tuple(s), tuple(g)) for s, g in queries]
+    out[name] = [[r.expansions, r.cost] for r in rows]
+print(json.dumps(out))
+"""
+
+
+def baseline_astar(directory: str, queries: dict[str, list[Query]]) -> dict[str, list]:
+    """``[expansions, cost]`` of the ``astar`` of the ``planners`` package in ``directory``."""
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "PYTHONPATH": os.path.abspath(directory), "NUMBA_CACHE_DIR": cache}
+        done = subprocess.run(
+            [sys.executable, "-c", _BASELINE_SCRIPT],
+            input=json.dumps(queries),
+            capture_output=True,
+            text=True,
+            cwd=directory,
+            env=env,
+            check=True,
+        )
+    return json.loads(done.stdout)
+
+
+def fixed_cost(calls: int) -> list[str]:
+    """The per-call cost of ``planners.solve`` on a tiny map, beside pyastar2d's call."""
+    grid = np.zeros((8, 8), dtype=bool)
+    weights = np.ones((8, 8), dtype=np.float32)
+    runs = {"planners.solve('astar')": [], "its time_s": [], "pyastar2d.astar_path": []}
+    try:
+        import pyastar2d
+    except ImportError:
+        pyastar2d = None
+    for _ in range(calls):
+        gc.disable()
+        try:
+            t0 = time.perf_counter()
+            result = planners.solve("astar", grid, (0, 0), (7, 7))
+            t1 = time.perf_counter()
+            if pyastar2d is not None:
+                pyastar2d.astar_path(weights, (0, 0), (7, 7), allow_diagonal=True)
+            t2 = time.perf_counter()
+        finally:
+            gc.enable()
+        runs["planners.solve('astar')"].append(t1 - t0)
+        runs["its time_s"].append(result.time_s)
+        if pyastar2d is not None:
+            runs["pyastar2d.astar_path"].append(t2 - t1)
+    lines = ["| call (8 × 8 empty map, corner to corner) | median µs |", "|---|---:|"]
+    for label, values in runs.items():
+        if values:
+            lines.append(f"| {label} | {statistics.median(values) * 1e6:.1f} |")
+    return lines
+
+
+def _ratio(a: Sequence[float], b: Sequence[float]) -> float:
+    return statistics.median(a) / statistics.median(b)
+
+
+def report(name: str, grid: GridMap, results: dict[str, list], build: tuple[float, float],
+           base: list | None, floor: list[int] | None) -> tuple[str, dict[str, float]]:  # fmt: skip
+    """One table row for a map, and the figures the targets are checked on."""
+    t = {label: [r[0] for r in rows] for label, rows in results.items()}
+    costs = np.array([[r[2] for r in rows] for rows in results.values()])
+    agree = bool(np.all(np.abs(costs - costs[-1]) <= COST_TOLERANCE * (1 + costs[-1])))
+    astar_exp = statistics.median(r[1] for r in results["astar"])
+    figures = {
+        "block_vs_cell": _ratio(t["jps cell"], t["jps block"]),
+        "plus_vs_block": _ratio(t["jps block"], t["jps-plus"]),
+        "astar_expansions": astar_exp,
+    }
+    base_cells = "— | —"
+    if base is not None:
+        base_exp = statistics.median(e for e, _ in base)
+        same = all(abs(c - r[2]) <= COST_TOLERANCE * (1 + c) for (_, c), r in
+                   zip(base, results["astar"], strict=True))  # fmt: skip
+        agree = agree and same
+        figures["astar_reduction"] = base_exp / astar_exp
+        base_cells = f"{base_exp:.0f} | {base_exp / astar_exp:.2f}"
+    floor_cell = f"{statistics.median(floor):.0f}" if floor else "—"
+    h, w = grid.occupancy.shape
+    row = (
+        f"| {name} | {w}×{h} | {len(t['astar'])} | "
+        + " | ".join(f"{statistics.median(t[label]) * 1e3:.4f}" for label, _, _ in CONFIGS)
+        + f" | {figures['block_vs_cell']:.1f} | {figures['plus_vs_block']:.2f} | "
+        f"{build[0]:.1f} / {build[1]:.1f} | {astar_exp:.0f} | {base_cells} | {floor_cell} | "
+        f"{'yes' if agree else 'NO'} |"
+    )
+    return row, figures
+
+
+def targets(figures: dict[str, dict[str, float]]) -> list[str]:
+    """The issue's targets, each with its measured value."""
+    lines = []
+
+    def check(label: str, value: float, met: bool) -> None:
+        lines.append(f"- {'met' if met else 'NOT met'}: {label} (measured {value:.2f})")
+
+    if "rmf-hotel-L1" in figures:
+        v = figures["rmf-hotel-L1"]["block_vs_cell"]
+        check("jps ≥ 40× faster than the cell scan on rmf-hotel-L1", v, v >= 40)
+    slowest = min(figures, key=lambda m: figures[m]["block_vs_cell"])
+    check(f"jps no slower than the cell scan anywhere (least: {slowest})",
+          figures[slowest]["block_vs_cell"], figures[slowest]["block_vs_cell"] >= 1)  # fmt: skip
+    for name in ("8room_000", "rmf-hotel-L1", "rmf-hotel-L2", "rmf-hotel-L3"):
+        if name in figures:
+            v = figures[name]["plus_vs_block"]
+            check(f"jps-plus ≥ 1.4× faster than jps on {name}", v, v >= 1.4)
+    for name in ("rmf-hotel-L1", "rmf-hotel-L2", "rmf-hotel-L3"):
+        if name in figures and "astar_reduction" in figures[name]:
+            v = figures[name]["astar_reduction"]
+            check(f"astar expansions on {name} down ≥ 2× (baseline / ours)", v, v >= 2)
+    return lines
+
+
+def positive_int(text: str) -> int:
+    """An argparse type: a whole number of at least 1."""
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{value} must be at least 1")
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The benchmark's options."""
+    parser = argparse.ArgumentParser(prog="python -m benchmarks.jps_speed")
+    parser.add_argument("--maps", nargs="+", default=list(MAPS), choices=maps.catalog_names())
+    parser.add_argument("--queries", type=positive_int, default=30, help="long queries per map")
+    parser.add_argument("--repeat", type=positive_int, default=3, help="timed runs per query")
+    parser.add_argument("--seed", type=int, default=17, help="seed of the random queries")
+    parser.add_argument("--baseline", help="directory with an older planners package (A* only)")
+    parser.add_argument("--calls", type=positive_int, default=2000, help="tiny-map calls")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the benchmark and print its report (markdown)."""
+    args = build_parser().parse_args(argv)
+    compile_s = planners.warm_up(["jps", "jps-plus", "astar"])
+    grids = {name: maps.load(name) for name in args.maps}
+    queries = {n: long_queries(n, g, args.queries, args.seed) for n, g in grids.items()}
+    base = baseline_astar(args.baseline, queries) if args.baseline else {}
+    rows, figures = [], {}
+    for name, grid in grids.items():
+        print(f"timing {name} ...", file=sys.stderr, flush=True)
+        build = table_build_ms(grid)
+        results = time_queries(grid, queries[name], args.repeat)
+        floor = [must_expand(grid, s, g) for s, g in queries[name]] if name in FLOOR_MAPS else None
+        row, figures[name] = report(name, grid, results, build, base.get(name), floor)
+        rows.append(row)
+    head = " | ".join(f"{label} ms" for label, _, _ in CONFIGS)
+    print(f"Kernels warmed up (compiled or loaded) in {compile_s:.2f} s, not timed below.")
+    print(f"Median over the queries of the best of {args.repeat} runs of SearchResult.time_s.")
+    print()
+    print(f"| map | size | queries | {head} | block / cell | plus / block | "
+          "tables ms (events / JPS+) | astar expansions | baseline astar expansions | "
+          "baseline / ours | must expand (f < C*) | costs agree |")  # fmt: skip
+    print("|---|---|---:|" + "---:|" * (len(CONFIGS) + 7) + "---|")
+    print("\n".join(rows))
+    print()
+    print("\n".join(targets(figures)))
+    print()
+    print("\n".join(fixed_cost(args.calls)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
