@@ -10,14 +10,16 @@ Order (the tie-breaking rule of every planner): smaller key first; on equal keys
 a total order on distinct nodes, so the expansion order depends only on the keys, never on
 the heap's internal layout: runs are identical in every process.
 
-Keys and ``g`` enter the heap rounded to a multiple of :data:`TIE_QUANTUM` (2⁻²⁴ cell), so
-that ties are ties. A length is a sum of 1s and √2s, and the same length summed in another
-order differs in its last bits: without the rounding, two nodes on equally short paths
-compare by that rounding noise, not by ``g``, and on open maps — where most nodes tie on
-``f`` — A* then explored the whole plateau of equal ``f`` instead of following the deepest
-node (twice the expansions on the Open-RMF hotel at 0.05 m). Rounding cannot reorder nodes
-whose keys really differ: distinct path costs ``a + b√2`` differ by more than ``1 / (3 b)``,
-far above the quantum for any map that fits in memory.
+With ``exact_ties`` (the unidirectional searches), keys and ``g`` enter the heap rounded to
+a multiple of :data:`TIE_QUANTUM` (2⁻²⁴ cell), so that ties are ties. A length is a sum of 1s
+and √2s, and the same length summed in another order differs in its last bits: without the
+rounding, two nodes on equally short paths compare by that noise, not by ``g``, and on open
+maps — where most nodes tie on ``f`` — A* explored much of the plateau of equal ``f``
+instead of following the deepest node. Rounding cannot reorder nodes whose keys really
+differ: distinct path costs ``a + b√2`` differ by more than about ``1 / (3 b)``, far above the
+quantum for any map that fits in memory. The bidirectional searches keep their keys as they
+are: with exact ties each direction dives along its own optimal path and the two meet later
+(bidirectional A* then expanded up to three times as many nodes on the paper's maps).
 
 Indices are unsigned (``np.uint64``) throughout the kernels: numba then skips its
 negative-index wrap-around code on every array access, which made the searches 15–25 % faster.
@@ -89,13 +91,14 @@ def tie_rounded(value):
 
 
 @jit
-def push_or_decrease(nodes, keys, gs, st, size, node, key, g):
+def push_or_decrease(nodes, keys, gs, st, size, node, key, g, exact_ties):
     """Insert ``node`` (a ``uint64``) or lower its key to ``key``; returns the new size.
 
-    ``key`` and ``g`` are stored rounded (:func:`tie_rounded`), for the order only; the node's
-    own ``g`` stays exact.
+    With ``exact_ties``, ``key`` and ``g`` are stored rounded (:func:`tie_rounded`), for the
+    order only; the node's own ``g`` stays exact.
     """
-    key, g = tie_rounded(key), tie_rounded(g)
+    if exact_ties:
+        key, g = tie_rounded(key), tie_rounded(g)
     slot = st[node].pos
     if slot < 0:
         i = np.uint64(size)

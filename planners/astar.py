@@ -92,7 +92,7 @@ def astar_expand(
             key -= w_from * heuristic(hmode, vx, vy, ox, oy)
         if has_bias:
             key += bias[v]
-        size = push_or_decrease(nodes, keys, gs, st, size, v, key, ng)
+        size = push_or_decrease(nodes, keys, gs, st, size, v, key, ng, not bidirectional)
         generated += 1
         if bidirectional and ng + other[v].g < meet_cost:
             meet_cost = ng + other[v].g

@@ -179,7 +179,7 @@ def jps_expand(
         key = ng + heuristic(hmode, jx, jy, tx, ty)
         if has_bias:
             key += bias[j]
-        size = push_or_decrease(nodes, keys, gs, st, size, j, key, ng)
+        size = push_or_decrease(nodes, keys, gs, st, size, j, key, ng, not bidirectional)
         generated += 1
         if bidirectional and ng + other[j].g < meet_cost:
             meet_cost = ng + other[j].g

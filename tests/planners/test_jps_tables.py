@@ -54,7 +54,7 @@ def test_jps_plus_table_is_the_online_scan(movement, seed):
     table = jump_table(problem.free, wp, model)
     free = problem.free
     no_target = np.uint64(free.size + wp)  # a cell no scan reaches
-    empty = np.zeros((0, 0), dtype=np.uint64)
+    empty = np.zeros((2, 0, 0), dtype=np.uint64)  # the block scans' words, unused here
     for c in np.flatnonzero(free):
         y, x = divmod(int(c), wp)
         for dx, dy in _EIGHT if model != MODEL_4 else [d for d in _EIGHT if 0 in d]:
