@@ -35,6 +35,8 @@ _SPARE = 64  # planners._grid_tables.SPARE_BITS: bit position of cell 0 in a pac
 _LOW6 = np.uint64(63)
 _SIX = np.uint64(6)
 _ALL = ~np.uint64(0)
+_NO_LIMIT = 2**62
+CELL_PREFIX = 1  # cells a block scan tests one by one before it reads words
 
 
 @jit
@@ -65,20 +67,20 @@ def forced_diagonal_cut(free, c, h, v):
 
 
 @jit
-def _straight_cells(free, wp, model, c, ddx, ddy, target):
-    """Cell by cell from ``c`` along a straight direction; the steps to the jump point, or 0."""
+def _straight_cells(free, wp, model, c, ddx, ddy, target, limit):
+    """Cell by cell from ``c`` along a straight direction: the steps to the jump point, 0 for
+    a dead end, or -1 if the first ``limit`` cells hold neither."""
     d = offset(ddx, ddy, wp)
     o = offset(0, 1, wp) if ddy == 0 else ONE
-    k = 0
-    while True:
+    for k in range(1, limit + 1):
         c += d
-        k += 1
         if not free[c]:
             return 0
         if c == target:
             return k
         if forced_straight(free, model, c, d, o):
             return k
+    return -1
 
 
 @jit
@@ -164,16 +166,18 @@ def _scan_events(events, d, line, x, step, target_at):
 def _straight(free, row_ev, col_ev, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty):
     """A straight scan from ``c = (x, y)``, by cells or by blocks."""
     if scan == SCAN_CELL:
-        return _straight_cells(free, wp, model, c, ddx, ddy, target)
-    d = offset(ddx, ddy, wp)
-    if not free[c + d]:  # a wall straight ahead: no need for the words
-        return 0
+        return _straight_cells(free, wp, model, c, ddx, ddy, target, _NO_LIMIT)
+    # Most scans near walls stop within a few cells: those are cheaper cell by cell, whose
+    # cells are in cache already, than by a word of the event lines.
+    k = _straight_cells(free, wp, model, c, ddx, ddy, target, CELL_PREFIX)
+    if k >= 0:
+        return k
     if ddy == 0:
         k = _scan_events(row_ev, (1 - ddx) >> 1, y, x, ddx, tx if ty == y else -1)
     else:
         k = _scan_events(col_ev, (1 - ddy) >> 1, x, y, ddy, ty if tx == x else -1)
     # The scan stopped at a blocked cell (a dead end) or at a jump point.
-    return k if free[c + np.uint64(k) * d] else 0
+    return k if free[c + np.uint64(k) * offset(ddx, ddy, wp)] else 0
 
 
 @jit
