@@ -3,17 +3,20 @@
 Three interchangeable ways to find the same jump points (the rules are in :mod:`planners.jps`):
 
 * ``"cell"`` — one cell per step, testing the cells beside the scan line.
-* ``"block"`` — straight scans read 64 cells per step from rows packed into 64-bit words
-  (:func:`planners._grid_tables.bit_lines`; a vertical scan reads the packed columns). For a
-  horizontal scan east from ``x`` on row ``y`` (strict ``"8"``), one word of events is::
+* ``"block"`` — straight scans read 64 cells per step. The rows (and, for vertical scans, the
+  columns) are packed into 64-bit words (:func:`planners._grid_tables.bit_lines`), and for
+  each line and scan direction the words of its *events* are made once per map
+  (:func:`event_lines`): for a scan east along row ``y`` (strict ``"8"``)::
 
       ~row[y] | (row[y-1] & ~row[y-1] shifted by one) | (row[y+1] & ~row[y+1] shifted by one)
 
   — a blocked cell, or a free cell beside the line whose predecessor beside the line is
-  blocked (a forced neighbour) — and the first set bit (``trailing_zeros``; ``leading_zeros``
-  going west) is where the cell scan would stop. A blocked cell there is a dead end. Diagonal
-  scans (and the vertical scans of ``"4"``) still step one cell at a time, but the two straight
-  scans they try at every cell are block scans. Results are identical to ``"cell"``'s.
+  blocked (a forced neighbour). A scan tests its first cell directly (most scans near walls
+  stop there), then reads event words: the first set bit beyond the start
+  (``trailing_zeros``; ``leading_zeros`` going west) is where the cell scan would stop, a
+  dead end if that cell is blocked. Diagonal scans (and the vertical scans of ``"4"``) still
+  step one cell at a time, but the two straight scans they try at every cell are block scans.
+  The jump points, and so the searches, are identical to ``"cell"``'s.
 * ``"plus"`` — JPS+ (Harabor & Grastien 2014): a scan is one look-up in the per-map table of
   :mod:`planners.jps_plus`, plus a test for the target; see :func:`jump_plus`.
 """
