@@ -282,7 +282,9 @@ def test_kill_second_writer_and_resume_keep_every_unit_once(reference, experimen
         while len(killed.committed_keys()) < 2 and time.monotonic() < deadline:
             assert first.poll() is None, "the run ended before it could be killed"
             time.sleep(0.05)
-        # a second writer, with or without --resume, is refused and names the first
+        # Stopped, the first writer is alive and holds the folder however long the second
+        # takes to start: a second writer, with or without --resume, is refused and names it.
+        os.killpg(first.pid, signal.SIGSTOP)
         for extra in ([], ["--resume"]):
             second = subprocess.run(
                 [*command, *extra], capture_output=True, text=True, timeout=120, check=False
