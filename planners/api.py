@@ -19,7 +19,7 @@ from planners.movement import MOVEMENTS
 from planners.problem import Cell, make_problem, occupancy_of
 from planners.result import BUDGET_EXHAUSTED, SOLVED, SearchResult
 from planners.result import NO_PATH as NO_PATH_STATUS
-from planners.smoothing import smooth_cells
+from planners.smoothers import SMOOTHERS, smooth_path
 
 logger = logging.getLogger(__name__)
 
@@ -161,17 +161,16 @@ class Search:
             here = cells_of(engine.expanded(), problem.padded_width)
             expanded = np.concatenate([*self._earlier_expanded, here])
             expanded.setflags(write=False)
-        smoothed, repairs, smoothing_time_s = None, 0, 0.0
+        smoothed, repairs, tight, smoothing_time_s = None, 0, 0, 0.0
         if self.params.get("smooth") and status == SOLVED:
+            smoothing_args = self._smoothing_args()
+            _ensure_smoother_compiled(smoothing_args)
             t1 = time.perf_counter()
-            smoothing = smooth_cells(
-                occupancy_of(self._grid),
-                cells,
-                corner_cutting=self.params["movement"] == "8-corner-cutting",
-                keep_clearance=self.params["keep_clearance"],
+            smoothing = smooth_path(
+                self.params["smoother"], occupancy_of(self._grid), cells, **smoothing_args
             )
             smoothing_time_s = time.perf_counter() - t1
-            smoothed, repairs = smoothing.points, smoothing.repairs
+            smoothed, repairs, tight = smoothing.points, smoothing.repairs, smoothing.tight_turns
             smoothed.setflags(write=False)
         counters = engine.counters
         return SearchResult(
@@ -191,9 +190,22 @@ class Search:
             expanded=expanded,
             smoothed=smoothed,
             smoothing_repairs=repairs,
+            smoothing_tight_turns=tight,
             smoothing_time_s=smoothing_time_s,
             safety_fallback=self.safety_fallback,
         )
+
+    def _smoothing_args(self) -> dict[str, Any]:
+        """The smoother's keyword arguments from the planner's parameters (radius in cells)."""
+        resolution = self._grid.resolution_m if isinstance(self._grid, GridMap) else 1.0
+        metres = self.params["min_turn_radius_m"]
+        radius = metres / resolution if metres > 0 else self.params["min_turn_radius"]
+        return {
+            "corner_cutting": self.params["movement"] == "8-corner-cutting",
+            "keep_clearance": self.params["keep_clearance"],
+            "min_turn_radius": radius,
+            "resolution_m": resolution,
+        }
 
 
 def solve(
@@ -296,6 +308,17 @@ def _ensure_compiled(name: str) -> None:
         cells_of(engine.expanded(), problem.padded_width)
         del engine  # returns its arrays to the pool, which resets them (compiled too)
     _warm.add(name)
+
+
+def _ensure_smoother_compiled(args: dict[str, Any]) -> None:
+    """Run each smoother once on a tiny grid (per corner rule) before any smoothing is timed."""
+    key = f"smoothers, corner cutting {args['corner_cutting']}"
+    if key in _warm:
+        return
+    grid = np.zeros((3, 3), dtype=bool)
+    for smoother in SMOOTHERS:
+        smooth_path(smoother, grid, [(0, 0), (1, 0), (2, 1), (2, 2)], **args)
+    _warm.add(key)
 
 
 def _as_tuples(cells: np.ndarray) -> tuple[Cell, ...]:

@@ -1,7 +1,10 @@
-"""Exact clearance: the distance from points to the nearest blocked cell of a grid.
+"""Exact clearance: the distance from points and segments to the nearest blocked cell of a grid.
 
 Points are in cell units (cell ``(x, y)`` is the square ``[x, x + 1] × [y, y + 1]``); cells off
-the map count as blocked, so the map's edge is an obstacle too.
+the map count as blocked, so the map's edge is an obstacle too. A segment's clearance is the
+least distance between it and any blocked square, computed exactly (no sampling): for a segment
+and a square that do not meet, the least distance is attained at an endpoint of the segment or
+at a corner of the square.
 """
 
 from __future__ import annotations
@@ -10,6 +13,8 @@ import math
 
 import numpy as np
 from numba import njit
+
+from planners.traversal import clip_interval
 
 
 @njit(cache=True)
@@ -47,6 +52,136 @@ def clearances(occupancy, points):
             r += 1
         out[i] = best
     return out
+
+
+@njit(cache=True)
+def _point_segment_distance(px, py, x0, y0, dx, dy):
+    length2 = dx * dx + dy * dy
+    t = 0.0 if length2 == 0.0 else min(max(((px - x0) * dx + (py - y0) * dy) / length2, 0.0), 1.0)
+    return math.hypot(x0 + t * dx - px, y0 + t * dy - py)
+
+
+@njit(cache=True)
+def _segment_square_distance(x0, y0, dx, dy, cx, cy):
+    """Exact distance between the segment ``p0 + t·(dx, dy)`` and the closed square of a cell."""
+    t_in, t_out = clip_interval(x0, y0, dx, dy, cx, cy)
+    if t_in <= t_out:
+        return 0.0
+    d = min(_square_distance(x0, y0, cx, cy), _square_distance(x0 + dx, y0 + dy, cx, cy))
+    for kx in (cx, cx + 1.0):
+        for ky in (cy, cy + 1.0):
+            d = min(d, _point_segment_distance(kx, ky, x0, y0, dx, dy))
+    return d
+
+
+@njit(cache=True)
+def segment_clearance(occupancy, x0, y0, x1, y1, limit, stop=-1.0):
+    """``min(limit, d)``, ``d`` the exact distance from the segment to the nearest blocked square.
+
+    Only the cells within ``limit`` of the segment are visited, column by column from
+    ``(x0, y0)``'s side (as :func:`planners.traversal.segment_is_free` does), so a check "is the
+    clearance at least ``c``" costs the segment's length times ``2c + 3`` cells. With
+    ``stop``, the search ends as soon as a square nearer than ``stop`` is found (and returns
+    that square's distance): enough to reject a line.
+    """
+    h, w = occupancy.shape
+    best = limit
+    dx, dy = x1 - x0, y1 - y0
+    c_lo = math.floor(min(x0, x1) - limit) - 1
+    c_hi = math.floor(max(x0, x1) + limit)
+    forward = x0 <= x1
+    for i in range(c_hi - c_lo + 1):
+        cx = c_lo + i if forward else c_hi - i
+        # the segment's y-extent over the x-window of points that can be within `best` of column cx
+        if dx == 0.0:
+            ya, yb = y0, y1
+        else:
+            ta = min(max((cx - best - x0) / dx, 0.0), 1.0)
+            tb = min(max((cx + 1.0 + best - x0) / dx, 0.0), 1.0)
+            ya, yb = y0 + ta * dy, y0 + tb * dy
+        r_lo = math.floor(min(ya, yb) - best) - 1
+        r_hi = math.floor(max(ya, yb) + best)
+        for cy in range(r_lo, r_hi + 1):
+            if cx < 0 or cy < 0 or cx >= w or cy >= h or occupancy[cy, cx]:
+                d = _segment_square_distance(x0, y0, dx, dy, float(cx), float(cy))
+                if d < best:
+                    best = d
+                    if best < stop:
+                        return best
+    return best
+
+
+@njit(cache=True)
+def _outside_parts(x0, y0, dx, dy, start_cell, goal_cell):
+    """The parameter intervals of ``p0 + t·(dx, dy)``, ``t ∈ [0, 1]``, outside the closed squares
+    of the start and goal cells: an array of up to three ``(t_a, t_b)`` rows."""
+    cuts = np.empty((2, 2))
+    n = 0
+    for cell in (start_cell, goal_cell):
+        t_in, t_out = clip_interval(x0, y0, dx, dy, float(cell[0]), float(cell[1]))
+        if t_in <= t_out:
+            cuts[n, 0], cuts[n, 1] = t_in, t_out
+            n += 1
+    if n == 2 and cuts[1, 0] < cuts[0, 0]:
+        first = cuts[0].copy()
+        cuts[0] = cuts[1]
+        cuts[1] = first
+    out = np.empty((3, 2))
+    m, t = 0, 0.0
+    for i in range(n):
+        if cuts[i, 0] > t:
+            out[m, 0], out[m, 1] = t, cuts[i, 0]
+            m += 1
+        t = max(t, cuts[i, 1])
+    if t < 1.0:
+        out[m, 0], out[m, 1] = t, 1.0
+        m += 1
+    return out[:m]
+
+
+@njit(cache=True)
+def outside_clearance(occupancy, x0, y0, x1, y1, start_cell, goal_cell, limit, stop=-1.0):
+    """:func:`segment_clearance` of the parts of the segment outside the start and goal cells
+    (``limit`` when the segment lies wholly inside them)."""
+    dx, dy = x1 - x0, y1 - y0
+    best = limit
+    parts = _outside_parts(x0, y0, dx, dy, start_cell, goal_cell)
+    for i in range(parts.shape[0]):
+        ta, tb = parts[i, 0], parts[i, 1]
+        d = segment_clearance(
+            occupancy, x0 + ta * dx, y0 + ta * dy, x0 + tb * dx, y0 + tb * dy, best, stop
+        )
+        if d < best:
+            best = d
+            if best < stop:
+                return best
+    return best
+
+
+@njit(cache=True)
+def polyline_clearance(occupancy, points, start_cell, goal_cell):
+    """Exact least clearance of a polyline away from the start and goal cells (``inf`` if it
+    never leaves them).
+
+    Until a first clearance is known, a part's search radius is the clearance of its midpoint
+    plus half its length, so the nearest obstacle is always within reach; after that, only what
+    is nearer than the best so far is looked for.
+    """
+    best = math.inf
+    mid = np.empty((1, 2))
+    for i in range(points.shape[0] - 1):
+        x0, y0 = points[i, 0], points[i, 1]
+        dx, dy = points[i + 1, 0] - x0, points[i + 1, 1] - y0
+        parts = _outside_parts(x0, y0, dx, dy, start_cell, goal_cell)
+        for k in range(parts.shape[0]):
+            ax, ay = x0 + parts[k, 0] * dx, y0 + parts[k, 0] * dy
+            bx, by = x0 + parts[k, 1] * dx, y0 + parts[k, 1] * dy
+            reach = best
+            if best == math.inf:
+                mid[0, 0], mid[0, 1] = 0.5 * (ax + bx), 0.5 * (ay + by)
+                reach = clearances(occupancy, mid)[0] + 0.5 * math.hypot(bx - ax, by - ay) + 1e-9
+            best = min(best, segment_clearance(occupancy, ax, ay, bx, by, reach))
+    return best
 
 
 def outside_end_cells(samples: np.ndarray, start_cell, goal_cell) -> np.ndarray:

@@ -2,8 +2,8 @@
 
 Not to be confused with Dolgov et al.'s kinematic Hybrid A* over ``(x, y, θ)``: this is a *grid*
 planner — bidirectional Jump Point Search whose candidate nodes carry the penalty of the
-security weight square matrix (:mod:`planners.security`), followed by cubic-spline smoothing
-of the turns (:mod:`planners.smoothing`). Its steps, as the paper lists them:
+security weight square matrix (:mod:`planners.security`), followed by the smoothing of the
+turns (:mod:`planners.smoothers`). Its steps, as the paper lists them:
 
 1. OpenList1 and OpenList2 for the forward and backward searches; 2. a safety distance (1 cell
    in the paper); 3. and 5. a candidate jump point enters the open list "if it meets the
@@ -38,9 +38,11 @@ only if that leaves no path does the search fall back to the penalty alone.
 
 Every component can be switched off (``bidirectional``, ``jps``, ``safety``, ``smooth``), so
 each ablation between plain A* and the full method is one configuration of
-``improved-hybrid-astar``. The smoothing is the paper's spline made safe: collision-checked
-exactly and, with ``keep_clearance`` (the default), never closer to an obstacle than the cell
-path it smooths; ``keep_clearance=False`` repairs collisions only.
+``improved-hybrid-astar``. The smoothing step has both readings too: ``smoother="paper"`` is
+the paper's cubic spline through the turning points (made collision-free by inserting knots and,
+with ``keep_clearance``, never closer to an obstacle than the cell path); the default
+``smoother="shortcut-arcs"`` is an any-angle shortcut with circular corners, which keeps every
+promise the spline breaks (no loops, no added turning, a bounded curvature; :mod:`planners.arcs`).
 """
 
 from __future__ import annotations

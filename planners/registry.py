@@ -6,8 +6,9 @@ Examples
 ['dijkstra', 'astar', 'bidirectional-astar', 'jps', 'bidirectional-jps', 'safe-astar',
  'improved-hybrid-astar']
 >>> spec = PLANNERS["bidirectional-jps"]
->>> spec.resolve({"stop": "first-meeting"})
-{'movement': '8', 'stop': 'first-meeting', 'smooth': False, 'keep_clearance': True}
+>>> spec.resolve({"stop": "first-meeting"})  # doctest: +NORMALIZE_WHITESPACE
+{'movement': '8', 'stop': 'first-meeting', 'smooth': False, 'keep_clearance': True,
+ 'smoother': 'shortcut-arcs', 'min_turn_radius': 0.5, 'min_turn_radius_m': 0.0}
 >>> spec.is_optimal(spec.resolve({"stop": "first-meeting"}))
 False
 """
@@ -33,6 +34,7 @@ from planners.jps import JPSEngine
 from planners.movement import DEFAULT_MOVEMENT, MOVEMENTS
 from planners.problem import GridProblem
 from planners.security import PAPER_SAFETY_DISTANCE_CELLS, PAPER_SAFETY_FACTOR
+from planners.smoothers import DEFAULT_MIN_TURN_RADIUS_CELLS, DEFAULT_SMOOTHER, SMOOTHERS
 
 _TRUE = ("true", "yes", "on", "1")
 _FALSE = ("false", "no", "off", "0")
@@ -189,16 +191,47 @@ SMOOTH = ParamSpec(
     "smooth",
     bool,
     False,
-    "smooth the path's turns with a collision-checked cubic spline (result.smoothed)",
+    "smooth the path with the chosen smoother (result.smoothed)",
     engine=False,
 )
 KEEP_CLEARANCE = ParamSpec(
     "keep_clearance",
     bool,
     True,
-    "with smooth: also repair the spline where it comes closer to an obstacle than the cell "
-    "path does (false: repair collisions only)",
+    "with smooth: never let the curve come closer to an obstacle than the cell path does "
+    "(false: avoid collisions only; smoothers shortcut-arcs and paper)",
     engine=False,
+)
+# How smooth=true smooths (planners.smoothers); every planner with SMOOTH takes these.
+SMOOTHER_PARAMS = (
+    ParamSpec(
+        "smoother",
+        str,
+        DEFAULT_SMOOTHER,
+        "with smooth: 'shortcut-arcs' (any-angle shortcut with circular corners), 'paper' (the "
+        "paper's cubic spline through the turning points) or 'nav2-simple' (Nav2's simple "
+        "smoother)",
+        choices=SMOOTHERS,
+        engine=False,
+    ),
+    ParamSpec(
+        "min_turn_radius",
+        float,
+        DEFAULT_MIN_TURN_RADIUS_CELLS,
+        "with smooth: the smallest turning radius in cells (shortcut-arcs keeps it where the "
+        "free space allows; every smoother's tight turns are counted)",
+        bounds=(1e-6, None),
+        engine=False,
+    ),
+    ParamSpec(
+        "min_turn_radius_m",
+        float,
+        0.0,
+        "if > 0: the smallest turning radius in metres, converted with the map's resolution; "
+        "overrides min_turn_radius",
+        bounds=(0.0, None),
+        engine=False,
+    ),
 )
 STOP = ParamSpec(
     "stop",
@@ -281,8 +314,17 @@ HYBRID_SWITCHES = (
 STOP_PAPER = replace(STOP, default="first-meeting")
 
 
+def _with_smoother(spec: PlannerSpec) -> PlannerSpec:
+    """``spec`` with :data:`SMOOTHER_PARAMS` after ``keep_clearance``, if it smooths at all."""
+    names = spec.param_names
+    if "keep_clearance" not in names:
+        return spec
+    at = names.index("keep_clearance") + 1
+    return replace(spec, params=(*spec.params[:at], *SMOOTHER_PARAMS, *spec.params[at:]))
+
+
 PLANNERS: dict[str, PlannerSpec] = {
-    spec.name: spec
+    spec.name: _with_smoother(spec)
     for spec in (
         PlannerSpec(
             "dijkstra",

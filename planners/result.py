@@ -51,11 +51,16 @@ class SearchResult:
     expanded : numpy.ndarray of int, shape (n, 2), or None
         The cells ``(x, y)`` taken off an open list, in row-major order, when requested.
     smoothed : numpy.ndarray of float, shape (N, 2), or None
-        With ``smooth=True``: the collision-free spline through the path's turns, as ``(x, y)``
+        With ``smooth=True``: the curve of the chosen ``smoother``, as ``(x, y)``
         points in cell units (cell ``(x, y)`` spans ``[x, x + 1) × [y, y + 1)``), from the start
         cell's centre to the goal cell's centre; ``None`` when smoothing is off.
     smoothing_repairs : int
-        Knots inserted and pieces straightened to keep ``smoothed`` collision-free.
+        The smoother's repairs (:class:`planners.smoothers.Smoothed`): for ``"shortcut-arcs"``
+        radius reductions, sharpened arcs and kept cell ranges; for ``"paper"`` knots inserted
+        and pieces straightened; for ``"nav2-simple"`` segments stopped early.
+    smoothing_tight_turns : int
+        Places where ``smoothed`` turns tighter than the ``min_turn_radius`` parameter (runs of
+        points whose Menger curvature exceeds its inverse, on the curve sampled at 0.1 cell).
     smoothing_time_s : float
         Wall time of the smoothing, not included in ``time_s``.
     safety_fallback : bool
@@ -79,6 +84,7 @@ class SearchResult:
     expanded: np.ndarray | None = field(default=None, compare=False, repr=False)
     smoothed: np.ndarray | None = field(default=None, compare=False, repr=False)
     smoothing_repairs: int = 0
+    smoothing_tight_turns: int = 0
     smoothing_time_s: float = field(default=0.0, compare=False)
     safety_fallback: bool = False
 
@@ -110,6 +116,7 @@ class SearchResult:
             "time_s": self.time_s,
             "smoothed": None if self.smoothed is None else self.smoothed.tolist(),
             "smoothing_repairs": self.smoothing_repairs,
+            "smoothing_tight_turns": self.smoothing_tight_turns,
             "smoothing_time_s": self.smoothing_time_s,
             "safety_fallback": self.safety_fallback,
         }

@@ -29,7 +29,7 @@ _TOUCH_EPS = 1e-12
 
 
 @njit(cache=True)
-def _clip_interval(x0, y0, dx, dy, cx, cy):
+def clip_interval(x0, y0, dx, dy, cx, cy):
     """The parameter interval ``[t_in, t_out]`` of ``p0 + t·(dx, dy)``, ``t ∈ [0, 1]``, inside the
     closed square of cell ``(cx, cy)``; ``t_in > t_out`` when they do not meet."""
     t_in, t_out = 0.0, 1.0
@@ -69,7 +69,10 @@ def segment_is_free(occupancy, x0, y0, x1, y1, corner_cutting):
             return False
     c_lo = math.ceil(min(x0, x1)) - 1
     c_hi = math.floor(max(x0, x1))
-    for cx in range(c_lo, c_hi + 1):
+    # columns in order from (x0, y0): a blocked cell near the first endpoint is found first
+    forward = x0 <= x1
+    for i in range(c_hi - c_lo + 1):
+        cx = c_lo + i if forward else c_hi - i
         # the segment's y-extent within the closed column [cx, cx + 1]
         if dx == 0.0:
             ya, yb = y0, y1
@@ -80,7 +83,7 @@ def segment_is_free(occupancy, x0, y0, x1, y1, corner_cutting):
         r_lo = math.ceil(min(ya, yb)) - 2
         r_hi = math.floor(max(ya, yb)) + 1
         for cy in range(r_lo, r_hi + 1):
-            t_in, t_out = _clip_interval(x0, y0, dx, dy, float(cx), float(cy))
+            t_in, t_out = clip_interval(x0, y0, dx, dy, float(cx), float(cy))
             if corner_cutting:
                 meets = t_out - t_in > _TOUCH_EPS
             else:

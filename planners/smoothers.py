@@ -1,0 +1,129 @@
+"""The smoothers by name: one call that turns a cell path into a smoothed curve.
+
+=================  ==========================================================================
+``"shortcut-arcs"`` the default: any-angle shortcut with circular corners
+                    (:mod:`planners.arcs`); exactly collision-free, never less clearance,
+                    never more turning than the cell path, radius bound with counted exceptions
+``"paper"``         the paper's literal step: a natural cubic spline through the turning points
+                    (:mod:`planners.smoothing`), repaired by inserting knots
+``"nav2-simple"``   Nav2's simple smoother (:mod:`planners.nav2_simple`): points checked, lines
+                    between them not
+=================  ==========================================================================
+
+Every smoother's curve is measured alike for :attr:`Smoothed.tight_turns`: the runs of
+consecutive points where the Menger curvature (of the curve sampled no more than
+:data:`SAMPLE_STEP_CELLS` apart) exceeds ``1 / min_turn_radius``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from planners.arcs import DEFAULT_MIN_TURN_RADIUS_CELLS, smooth_shortcut_arcs
+from planners.nav2_simple import smooth_nav2_simple
+from planners.polyline import menger_curvatures, resample
+from planners.smoothing import smooth_cells
+
+SMOOTHERS = ("shortcut-arcs", "paper", "nav2-simple")
+DEFAULT_SMOOTHER = "shortcut-arcs"
+SAMPLE_STEP_CELLS = 0.1
+# Relative slack on the curvature bound: an arc of exactly the minimum radius is not tight.
+_CURVATURE_SLACK = 1e-6
+
+
+@dataclass(frozen=True)
+class Smoothed:
+    """A smoothed path and what it took.
+
+    Attributes
+    ----------
+    points : ndarray of float, shape (N, 2)
+        The curve in cell units, from the start cell's centre to the goal cell's centre.
+    repairs : int
+        The smoother's own repairs: knots inserted and pieces straightened (``"paper"``), radius
+        reductions, sharpened arcs and kept cell ranges (``"shortcut-arcs"``), segments stopped
+        early on a collision or the iteration limit (``"nav2-simple"``).
+    tight_turns : int
+        Runs of points where the curve turns tighter than ``min_turn_radius`` (measured).
+    """
+
+    points: np.ndarray
+    repairs: int
+    tight_turns: int
+
+
+def smooth_path(
+    smoother: str,
+    occupancy: np.ndarray,
+    cells,
+    *,
+    corner_cutting: bool = False,
+    keep_clearance: bool = True,
+    min_turn_radius: float = DEFAULT_MIN_TURN_RADIUS_CELLS,
+    resolution_m: float = 1.0,
+) -> Smoothed:
+    """Smooth a valid cell path with the smoother called ``smoother``.
+
+    Parameters
+    ----------
+    smoother : str
+        One of :data:`SMOOTHERS`.
+    occupancy : ndarray of bool, shape (H, W)
+        ``True`` = blocked.
+    cells : array_like of int, shape (N, 2)
+        The path as ``(x, y)`` cells, start first.
+    corner_cutting : bool
+        The movement model's corner rule (``"shortcut-arcs"`` and ``"paper"``).
+    keep_clearance : bool
+        Never come closer to an obstacle than the cell path (``"shortcut-arcs"``, ``"paper"``;
+        Nav2's smoother has no such rule).
+    min_turn_radius : float
+        In cells: the radius bound of ``"shortcut-arcs"``, and the bound ``tight_turns`` counts.
+    resolution_m : float
+        Metres per cell (Nav2's tolerance is in metres).
+
+    Examples
+    --------
+    >>> occ = np.zeros((3, 3), dtype=bool)
+    >>> s = smooth_path("shortcut-arcs", occ, [(0, 0), (1, 0), (2, 0), (2, 1), (2, 2)])
+    >>> s.points[0].tolist(), s.points[-1].tolist(), s.tight_turns
+    ([0.5, 0.5], [2.5, 2.5], 0)
+    """
+    if smoother == "shortcut-arcs":
+        arcs = smooth_shortcut_arcs(
+            occupancy,
+            cells,
+            corner_cutting=corner_cutting,
+            keep_clearance=keep_clearance,
+            min_turn_radius=min_turn_radius,
+            step=SAMPLE_STEP_CELLS,
+        )
+        points, repairs = arcs.points, arcs.repairs
+    elif smoother == "paper":
+        spline = smooth_cells(
+            occupancy,
+            cells,
+            corner_cutting=corner_cutting,
+            keep_clearance=keep_clearance,
+            step=SAMPLE_STEP_CELLS,
+        )
+        points, repairs = spline.points, spline.repairs
+    elif smoother == "nav2-simple":
+        nav2 = smooth_nav2_simple(occupancy, cells, resolution_m=resolution_m)
+        points, repairs = nav2.points, nav2.stopped_early
+    else:
+        raise ValueError(f"unknown smoother {smoother!r}; valid smoothers: {', '.join(SMOOTHERS)}")
+    return Smoothed(points, int(repairs), tight_turns(points, min_turn_radius))
+
+
+def tight_turns(points, min_turn_radius: float) -> int:
+    """Runs of consecutive vertices of ``points`` (resampled no more than
+    :data:`SAMPLE_STEP_CELLS` apart) whose Menger curvature exceeds ``1 / min_turn_radius``."""
+    if not (math.isfinite(min_turn_radius) and min_turn_radius > 0):
+        raise ValueError(f"min_turn_radius must be a positive number, got {min_turn_radius!r}")
+    curvature = menger_curvatures(resample(points, SAMPLE_STEP_CELLS))
+    tight = curvature > (1.0 + _CURVATURE_SLACK) / min_turn_radius
+    return int(np.count_nonzero(tight[1:] & ~tight[:-1]) + (tight[:1].sum() if tight.size else 0))
