@@ -25,7 +25,7 @@ An arc turns through exactly its corner's angle and the straight parts turn not 
 curve's total turning equals the shortcut's; sampled, it can only be less (an inscribed polygon
 again). The curvature is ``1 / R`` on the arcs and 0 on the lines: the curve is G¹ (tangent
 continuous), with curvature steps at the tangent points; it is not a spline, so no C² claim is
-made. A final pass checks that the sampled curve does not cross itself; where it does (only
+made. A final pass checks that the curve does not cross itself; where it does (only
 possible where the path runs back close to itself), the arcs involved become sharp corners, and
 if the shortcut's lines themselves cross, the cells between their ends are kept as vertices.
 
@@ -334,58 +334,73 @@ def _line_points(occ, ax, ay, bx, by, step, shortest, corner_cutting):
 
 
 @njit(cache=True)
-def _assemble(occ, vertices, radii, step, corner_cutting):
-    """The sampled curve: lines joining the corners' polygons (tangent points left out, being
-    on the lines). For each point, the corner whose polygon leads to it (-1: a line does) and
-    the shortcut line it was laid on or after."""
+def _outline(vertices, radii, step):
+    """The curve's corner points: the start, each corner's polygon vertices (its tangent points
+    left out, being on the lines) or the corner itself, and the goal; the lines between them are
+    straight. For each point: the corner whose polygon it belongs to (-1: none), the shortcut
+    line it lies on or after, and its polygon's side length (0 outside polygons)."""
     m = vertices.shape[0]
-    chunks = [vertices[0:1].copy()]
-    arc_of = [-1]
-    line_of = [0]
-    end = vertices[0].copy()
-    end_side = 0.0
+    out = np.empty((m + int(np.sum(radii > 0.0)) * (8 + int(math.pi * radii.max() / step)), 2))
+    owner = np.empty(out.shape[0], dtype=np.int64)
+    line = np.empty(out.shape[0], dtype=np.int64)
+    side = np.zeros(out.shape[0])
+    out[0], owner[0], line[0] = vertices[0], -1, 0
+    count = 1
     for k in range(1, m):
-        side = 0.0
+        length = 0.0
         if k < m - 1 and radii[k] > 0.0:
             polygon = _arc_points(vertices, k, radii[k], step)
-            side = 2.0 * math.hypot(polygon[1, 0] - polygon[0, 0], polygon[1, 1] - polygon[0, 1])
+            length = 2.0 * math.hypot(polygon[1, 0] - polygon[0, 0], polygon[1, 1] - polygon[0, 1])
             polygon = polygon[1 : polygon.shape[0] - 1]
+            who = k
         else:
             polygon = vertices[k : k + 1]
-        first = polygon[0]
-        if math.hypot(first[0] - end[0], first[1] - end[1]) <= _SAME_POINT:
-            # points that meet (or meet an end) differ by rounding: one point, not a sliver of
-            # a piece with a random heading; the end itself wins
+            who = -1
+        if count + polygon.shape[0] > out.shape[0]:  # room for long arcs
+            grown = np.empty((2 * (count + polygon.shape[0]), 2))
+            grown[:count] = out[:count]
+            out = grown
+            owner = np.concatenate((owner[:count], np.empty(grown.shape[0] - count, np.int64)))
+            line = np.concatenate((line[:count], np.empty(grown.shape[0] - count, np.int64)))
+            side = np.concatenate((side[:count], np.zeros(grown.shape[0] - count)))
+        first = 0
+        if math.hypot(polygon[0, 0] - out[count - 1, 0], polygon[0, 1] - out[count - 1, 1]) <= (
+            _SAME_POINT
+        ):
+            # points that meet (or meet an end) differ by rounding: one point, not a sliver of a
+            # piece with a random heading; the end itself wins
             if k == m - 1:
-                chunks[len(chunks) - 1][chunks[len(chunks) - 1].shape[0] - 1] = first
+                out[count - 1] = polygon[0]
+            first = 1
+        for i in range(first, polygon.shape[0]):
+            out[count], owner[count], line[count], side[count] = polygon[i], who, k - 1, length
+            count += 1
+        if who >= 0:
+            line[count - 1] = k  # the polygon ends on the next line
+    return out[:count], owner[:count], line[:count], side[:count]
+
+
+@njit(cache=True)
+def _subdivide(occ, outline, owner, side, step, corner_cutting):
+    """The sampled curve: the outline with its lines cut into equal parts (polygon sides are
+    short already)."""
+    pieces = [outline[0:1].copy()]
+    for p in range(outline.shape[0] - 1):
+        a, b = outline[p], outline[p + 1]
+        if owner[p] >= 0 and owner[p] == owner[p + 1]:
+            pieces.append(outline[p + 1 : p + 2].copy())
         else:
-            shortest = max(side, end_side)
-            line = _line_points(
-                occ, end[0], end[1], first[0], first[1], step, shortest, corner_cutting
-            )
-            chunks.append(line)
-            arc_of.append(-1)
-            line_of.append(k - 1)
-        if polygon.shape[0] > 1:
-            chunks.append(polygon[1:].copy())
-            arc_of.append(k)
-            line_of.append(k)
-        end = polygon[polygon.shape[0] - 1].copy()
-        end_side = side
+            shortest = max(side[p], side[p + 1])
+            pieces.append(_line_points(occ, a[0], a[1], b[0], b[1], step, shortest, corner_cutting))
     total = 0
-    for c in chunks:
+    for c in pieces:
         total += c.shape[0]
     points = np.empty((total, 2))
-    arc_owner = np.empty(total, dtype=np.int64)
-    line_owner = np.empty(total, dtype=np.int64)
     at = 0
-    for q in range(len(chunks)):
-        size = chunks[q].shape[0]
-        points[at : at + size] = chunks[q]
-        arc_owner[at : at + size] = arc_of[q]
-        line_owner[at : at + size] = line_of[q]
-        at += size
-    return points, arc_owner, line_owner
+    for c in pieces:
+        points[at : at + c.shape[0]] = c
+        at += c.shape[0]
+    return points
 
 
 @njit(cache=True)
@@ -418,35 +433,38 @@ def _segments_meet(p, i, j):
 
 @njit(cache=True)
 def _buckets(points, i, x0, y0, w, size):
-    """The hashed buckets of the unit cells that the box of piece ``i`` covers."""
-    ca = int(math.floor(min(points[i, 0], points[i + 1, 0])) - x0)
-    cb = int(math.floor(max(points[i, 0], points[i + 1, 0])) - x0)
-    ra = int(math.floor(min(points[i, 1], points[i + 1, 1])) - y0)
-    rb = int(math.floor(max(points[i, 1], points[i + 1, 1])) - y0)
-    out = np.empty((rb - ra + 1) * (cb - ca + 1), dtype=np.int64)
-    k = 0
-    for r in range(ra, rb + 1):
-        for c in range(ca, cb + 1):
-            out[k] = (r * w + c) % size
-            k += 1
+    """The hashed buckets of the unit cells that piece ``i`` passes through (column by column,
+    with a hair of margin, so that two pieces that share a point always share a bucket)."""
+    ax, ay, bx, by = points[i, 0], points[i, 1], points[i + 1, 0], points[i + 1, 1]
+    dx, dy = bx - ax, by - ay
+    c_lo = math.floor(min(ax, bx) - 1e-9)
+    c_hi = math.floor(max(ax, bx) + 1e-9)
+    out = []
+    for cx in range(c_lo, c_hi + 1):
+        if dx == 0.0:
+            ya, yb = ay, by
+        else:
+            ta = min(max((cx - ax) / dx, 0.0), 1.0)
+            tb = min(max((cx + 1.0 - ax) / dx, 0.0), 1.0)
+            ya, yb = ay + ta * dy, ay + tb * dy
+        for cy in range(math.floor(min(ya, yb) - 1e-9), math.floor(max(ya, yb) + 1e-9) + 1):
+            out.append(((cy - y0) * w + (cx - x0)) % size)
     return out
 
 
 @njit(cache=True)
-def first_crossing(points, line):
+def first_crossing(points):
     """A pair ``(i, j)``, ``j > i + 1``, of pieces of the polyline that meet (the one with the
     smallest ``i``, then ``j``), or ``(-1, -1)`` if it is simple.
 
-    Pieces are put in buckets by the unit cells their boxes cover (hashed into about twice as
-    many buckets as pieces), and only pieces sharing a bucket are compared; ``line[i] >= 0``
-    marks piece ``i`` as part of straight line ``line[i]``, and two parts of one straight line
-    never cross.
+    Pieces are put in buckets by the unit cells they pass through (hashed into about twice as
+    many buckets as pieces), and only pieces sharing a bucket are compared.
     """
     n = points.shape[0] - 1
     if n < 3:
         return -1, -1
-    x0, y0 = math.floor(points[:, 0].min()), math.floor(points[:, 1].min())
-    w = int(math.floor(points[:, 0].max()) - x0) + 1
+    x0, y0 = math.floor(points[:, 0].min()) - 1, math.floor(points[:, 1].min()) - 1
+    w = int(math.floor(points[:, 0].max()) - x0) + 2
     size = 2 * n + 1
     start = np.zeros(size + 1, dtype=np.int64)
     for i in range(n):
@@ -465,11 +483,7 @@ def first_crossing(points, line):
         for u in range(start[b], start[b + 1]):
             for v in range(u + 1, start[b + 1]):
                 i, j = min(members[u], members[v]), max(members[u], members[v])
-                if (
-                    j > i + 1
-                    and (line[i] < 0 or line[i] != line[j])
-                    and _segments_meet(points, i, j)
-                ):
+                if j > i + 1 and _segments_meet(points, i, j):
                     if best_i < 0 or i < best_i or (i == best_i and j < best_j):
                         best_i, best_j = i, j
     return best_i, best_j
@@ -498,9 +512,8 @@ def _smooth(occ, cells, corner_cutting, keep_clearance, min_radius, step):
             )
             repairs += shrinks
         while True:
-            points, arc_owner, line_owner = _assemble(occ, vertices, radii, step, corner_cutting)
-            straight = np.where(arc_owner[1:] < 0, line_owner[1:], -1)
-            i, j = first_crossing(points, straight)
+            outline, arc_owner, line_owner, side = _outline(vertices, radii, step)
+            i, j = first_crossing(outline)
             if i < 0:
                 break
             # make the arcs at the crossing sharp; if both pieces are lines, keep the cells
@@ -526,6 +539,7 @@ def _smooth(occ, cells, corner_cutting, keep_clearance, min_radius, step):
         if not grew:
             break  # the cell path itself crosses: nothing left to keep
         repairs += 1
+    points = _subdivide(occ, outline, arc_owner, side, step, corner_cutting)
     exceptions = 0
     for k in range(1, m - 1):
         if _largest_radius(vertices, k, step) > 0.0 and radii[k] < min_radius:

@@ -17,7 +17,7 @@ from hypothesis import strategies as st
 
 import maps
 from planners import solve
-from planners.arcs import smooth_shortcut_arcs
+from planners.arcs import first_crossing, smooth_shortcut_arcs
 from planners.clearance import clearances, outside_end_cells, polyline_clearance
 from planners.polyline import menger_curvatures, resample
 from planners.smoothers import tight_turns
@@ -311,3 +311,24 @@ def test_exact_polyline_clearance_agrees_with_dense_sampling(seed, density):
     # the exact value is a minimum; 0.002-cell sampling can miss it by at most a step (where
     # the minimum lies on the border of an end cell, which the samples approach only to a step)
     assert sampled - 0.0021 <= exact <= sampled + 1e-12
+
+
+# Random polylines of a few pieces, often crossing, sometimes touching at grid points.
+@settings(max_examples=300, deadline=None)
+@given(
+    points=st.lists(
+        st.tuples(st.integers(0, 12).map(lambda v: v / 2), st.integers(0, 12).map(lambda v: v / 2)),
+        min_size=2,
+        max_size=9,
+    )
+)
+def test_the_crossing_search_agrees_with_brute_force(points):
+    pts = np.asarray(points, dtype=float)
+    steps = np.hypot(*np.diff(pts, axis=0).T)
+    if (steps == 0).any():
+        return  # a repeated point is no polyline piece
+    i, j = first_crossing(pts)
+    assert (i >= 0) == crossings(pts)
+    if i >= 0:
+        # pieces i and j are the first and last of these three: they are the ones that meet
+        assert j > i + 1 and crossings(pts[[i, i + 1, j, j + 1]])

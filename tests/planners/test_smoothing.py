@@ -1,4 +1,5 @@
-"""Cubic-spline smoothing: endpoints kept, exact collision-freedom, repairs counted."""
+"""The paper's cubic-spline smoothing (endpoints kept, exact collision-freedom, repairs counted)
+and the ``smoother`` parameter that chooses among the smoothers."""
 
 from __future__ import annotations
 
@@ -11,7 +12,11 @@ from hypothesis import strategies as st
 from scipy.interpolate import CubicSpline
 
 import maps
-from planners import solve
+from planners import PLANNERS, solve
+from planners.arcs import smooth_shortcut_arcs
+from planners.errors import PlannerConfigError
+from planners.nav2_simple import smooth_nav2_simple
+from planners.smoothers import tight_turns
 from planners.smoothing import smooth_cells, turning_indices
 from planners.traversal import colliding_segments
 from study.metrics import path_metrics
@@ -137,3 +142,65 @@ def test_smoothing_shipped_maps(name):
         s = smooth_cells(grid.occupancy, result.path)
         check_smoothed(grid.occupancy, result.path, s, False)
         assert math.isfinite(s.points.sum())
+
+
+# -- the smoother parameter ----------------------------------------------------------------------
+def test_the_paper_smoother_is_todays_spline_unchanged():
+    grid = maps.load("paper-50x50")
+    result = solve("improved-hybrid-astar", grid, (2, 47), (45, 3), smoother="paper")
+    spline = smooth_cells(grid.occupancy, result.path, keep_clearance=True)
+    assert np.array_equal(result.smoothed, spline.points)
+    assert result.smoothing_repairs == spline.repairs
+    raw = solve(
+        "improved-hybrid-astar", grid, (2, 47), (45, 3), smoother="paper", keep_clearance=False
+    )
+    assert np.array_equal(raw.smoothed, smooth_cells(grid.occupancy, raw.path).points)
+
+
+def test_the_default_smoother_is_shortcut_arcs_for_every_planner():
+    grid = maps.load("paper-20x20")
+    q = maps.entry("paper-20x20").queries(grid)[0]
+    for planner, params in (("improved-hybrid-astar", {}), ("astar", {"smooth": True})):
+        result = solve(planner, grid, q.start, q.goal, **params)
+        assert result.params["smoother"] == "shortcut-arcs"
+        expected = smooth_shortcut_arcs(grid.occupancy, result.path)
+        assert np.array_equal(result.smoothed, expected.points)
+        assert result.smoothing_repairs == expected.repairs
+        assert result.smoothing_tight_turns == tight_turns(expected.points, 0.5)
+
+
+def test_nav2_simple_is_a_smoother_of_every_grid_planner():
+    grid = maps.load("paper-20x20")
+    q = maps.entry("paper-20x20").queries(grid)[0]
+    for planner in PLANNERS:
+        result = solve(planner, grid, q.start, q.goal, smooth=True, smoother="nav2-simple")
+        expected = smooth_nav2_simple(grid.occupancy, result.path, resolution_m=grid.resolution_m)
+        assert np.array_equal(result.smoothed, expected.points)
+        assert result.smoothing_repairs == expected.stopped_early
+
+
+def test_a_turning_radius_in_metres_uses_the_resolution():
+    # A one-cell corridor with a right-angle turn: half a cell fits, two cells (0.1 m) do not.
+    occ = np.ones((6, 6), bool)
+    occ[1, 1:5] = False
+    occ[1:5, 4] = False
+    grid = maps.GridMap(occ, resolution_m=0.05)
+    default = solve("astar", grid, (1, 1), (4, 4), smooth=True)
+    in_cells = solve("astar", grid, (1, 1), (4, 4), smooth=True, min_turn_radius=2.0)
+    in_metres = solve("astar", grid, (1, 1), (4, 4), smooth=True, min_turn_radius_m=0.1)
+    assert default.smoothing_tight_turns == 0
+    assert in_cells.smoothing_tight_turns == in_metres.smoothing_tight_turns == 1
+    assert np.array_equal(in_cells.smoothed, in_metres.smoothed)
+    with pytest.raises(PlannerConfigError, match="smoother"):
+        solve("astar", grid, (1, 1), (2, 1), smooth=True, smoother="bezier")
+    with pytest.raises(PlannerConfigError, match="min_turn_radius"):
+        solve("astar", grid, (1, 1), (2, 1), smooth=True, min_turn_radius=0)
+
+
+def test_tight_turns_counts_each_sharp_place_once():
+    # a cell path with two right angles, 0.1 apart after resampling: two tight turns
+    staircase = [(0.5, 0.5), (3.5, 0.5), (3.5, 3.5), (6.5, 3.5)]
+    assert tight_turns(staircase, 0.5) == 2
+    assert tight_turns([(0.5, 0.5), (6.5, 0.5)], 0.5) == 0
+    with pytest.raises(ValueError, match="min_turn_radius"):
+        tight_turns(staircase, 0.0)
