@@ -6,7 +6,8 @@ Each path is smoothed by
 
 * nothing (the cell centres),
 * ``paper`` — the paper's cubic spline with its repairs (:func:`planners.smoothing.smooth_cells`),
-* ``shortcut-arcs`` — the shortcut with circular corners (:func:`planners.arcs.smooth_shortcut_arcs`),
+* ``shortcut-arcs`` — the shortcut with circular corners
+  (:func:`planners.arcs.smooth_shortcut_arcs`),
 * ``nav2-simple`` — Nav2's simple smoother (:func:`planners.nav2_simple.smooth_nav2_simple`),
 * ``ompl`` — OMPL's ``og.PathSimplifier``: ``partialShortcutPath`` (OMPL 1.x's
   ``shortcutPath``, same parameters and defaults) then ``smoothBSpline``, on a

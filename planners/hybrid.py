@@ -38,11 +38,13 @@ only if that leaves no path does the search fall back to the penalty alone.
 
 Every component can be switched off (``bidirectional``, ``jps``, ``safety``, ``smooth``), so
 each ablation between plain A* and the full method is one configuration of
-``improved-hybrid-astar``. The smoothing step has both readings too: ``smoother="paper"`` is
-the paper's cubic spline through the turning points (made collision-free by inserting knots and,
-with ``keep_clearance``, never closer to an obstacle than the cell path); the default
-``smoother="shortcut-arcs"`` is an any-angle shortcut with circular corners, which keeps every
-promise the spline breaks (no loops, no added turning, a bounded curvature; :mod:`planners.arcs`).
+``improved-hybrid-astar``. The smoothing step has both readings too: ``smoother="paper"``, this
+planner's default because its defaults are the paper's method, is the paper's cubic spline
+through the turning points (made collision-free by inserting knots and, with
+``keep_clearance``, never closer to an obstacle than the cell path); ``smoother="shortcut-arcs"``
+(every other planner's default) is an any-angle shortcut with circular corners, which keeps
+every promise the spline breaks (no loops, no added turning, a bounded curvature;
+:mod:`planners.arcs`).
 """
 
 from __future__ import annotations

@@ -315,12 +315,14 @@ STOP_PAPER = replace(STOP, default="first-meeting")
 
 
 def _with_smoother(spec: PlannerSpec) -> PlannerSpec:
-    """``spec`` with :data:`SMOOTHER_PARAMS` after ``keep_clearance``, if it smooths at all."""
+    """``spec`` with those of :data:`SMOOTHER_PARAMS` that it lacks after ``keep_clearance``, if
+    it smooths at all (a planner may declare one itself, with its own default)."""
     names = spec.param_names
     if "keep_clearance" not in names:
         return spec
     at = names.index("keep_clearance") + 1
-    return replace(spec, params=(*spec.params[:at], *SMOOTHER_PARAMS, *spec.params[at:]))
+    extra = tuple(p for p in SMOOTHER_PARAMS if p.name not in names)
+    return replace(spec, params=(*spec.params[:at], *extra, *spec.params[at:]))
 
 
 PLANNERS: dict[str, PlannerSpec] = {
@@ -377,6 +379,8 @@ PLANNERS: dict[str, PlannerSpec] = {
                 *SAFETY_PARAMS,
                 replace(SMOOTH, default=True),
                 KEEP_CLEARANCE,
+                # The paper's method smooths as the paper does; smoother="shortcut-arcs" is ours.
+                replace(SMOOTHER_PARAMS[0], default="paper"),
             ),
             hybrid_engine,
             optimal=hybrid_is_optimal,

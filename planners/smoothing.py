@@ -1,5 +1,9 @@
 """Cubic-spline smoothing of a grid path's corners (the paper's section II.B, last part).
 
+This is the paper's literal reading, ``smoother="paper"`` (:mod:`planners.smoothers`); the
+default smoother is :mod:`planners.arcs`, which keeps the promises this one breaks (its repairs
+can make the curve loop, turn more than the cell path and bend tighter than any robot can).
+
 A natural cubic spline (``scipy.interpolate.CubicSpline``, parametrised by cumulative chord
 length) is fitted through the centres of the path's turning points, start and goal included and
 fixed, and sampled at most ``step`` cells apart. The paper stops there; a spline through turning

@@ -246,8 +246,7 @@ def test_every_promise_on_shipped_moving_ai_maps(name, count):
 
 def test_the_paper_query_keeps_the_bound_and_turns_less_than_its_cells():
     grid = maps.load("paper-50x50")
-    result = solve("improved-hybrid-astar", grid, (2, 47), (45, 3))
-    assert result.params["smoother"] == "shortcut-arcs"
+    result = solve("improved-hybrid-astar", grid, (2, 47), (45, 3), smoother="shortcut-arcs")
     s = check_promises(grid.occupancy, result.path)
     assert np.array_equal(result.smoothed, s.points)
     assert result.smoothing_tight_turns == 0 == s.radius_exceptions

@@ -7,7 +7,16 @@ import importlib
 
 import pytest
 
-MODULES = ["planners", "planners.api", "planners.registry", "planners.validation"]
+MODULES = [
+    "planners",
+    "planners.api",
+    "planners.registry",
+    "planners.validation",
+    "planners.arcs",
+    "planners.nav2_simple",
+    "planners.smoothers",
+    "planners.polyline",
+]
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -147,7 +147,7 @@ def test_smoothing_shipped_maps(name):
 # -- the smoother parameter ----------------------------------------------------------------------
 def test_the_paper_smoother_is_todays_spline_unchanged():
     grid = maps.load("paper-50x50")
-    result = solve("improved-hybrid-astar", grid, (2, 47), (45, 3), smoother="paper")
+    result = solve("astar", grid, (2, 47), (45, 3), smooth=True, smoother="paper")
     spline = smooth_cells(grid.occupancy, result.path, keep_clearance=True)
     assert np.array_equal(result.smoothed, spline.points)
     assert result.smoothing_repairs == spline.repairs
@@ -157,11 +157,18 @@ def test_the_paper_smoother_is_todays_spline_unchanged():
     assert np.array_equal(raw.smoothed, smooth_cells(grid.occupancy, raw.path).points)
 
 
-def test_the_default_smoother_is_shortcut_arcs_for_every_planner():
+def test_the_default_smoother_is_shortcut_arcs_except_for_the_papers_method():
     grid = maps.load("paper-20x20")
     q = maps.entry("paper-20x20").queries(grid)[0]
-    for planner, params in (("improved-hybrid-astar", {}), ("astar", {"smooth": True})):
-        result = solve(planner, grid, q.start, q.goal, **params)
+    hybrid = solve("improved-hybrid-astar", grid, q.start, q.goal)
+    assert hybrid.params["smoother"] == "paper"
+    assert np.array_equal(
+        hybrid.smoothed, smooth_cells(grid.occupancy, hybrid.path, keep_clearance=True).points
+    )
+    for planner in PLANNERS:
+        if planner == "improved-hybrid-astar":
+            continue
+        result = solve(planner, grid, q.start, q.goal, smooth=True)
         assert result.params["smoother"] == "shortcut-arcs"
         expected = smooth_shortcut_arcs(grid.occupancy, result.path)
         assert np.array_equal(result.smoothed, expected.points)
