@@ -19,7 +19,7 @@ from planners.movement import MOVEMENTS
 from planners.problem import Cell, make_problem, occupancy_of
 from planners.result import BUDGET_EXHAUSTED, SOLVED, SearchResult
 from planners.result import NO_PATH as NO_PATH_STATUS
-from planners.smoothers import SMOOTHERS, smooth_path
+from planners.smoothers import SMOOTHERS, smooth_path, tight_turns
 
 logger = logging.getLogger(__name__)
 
@@ -170,7 +170,8 @@ class Search:
                 self.params["smoother"], occupancy_of(self._grid), cells, **smoothing_args
             )
             smoothing_time_s = time.perf_counter() - t1
-            smoothed, repairs, tight = smoothing.points, smoothing.repairs, smoothing.tight_turns
+            smoothed, repairs = smoothing.points, smoothing.repairs
+            tight = tight_turns(smoothed, smoothing_args["min_turn_radius"])
             smoothed.setflags(write=False)
         counters = engine.counters
         return SearchResult(

@@ -10,9 +10,9 @@
                     between them not
 =================  ==========================================================================
 
-Every smoother's curve is measured alike for :attr:`Smoothed.tight_turns`: the runs of
-consecutive points where the Menger curvature (of the curve sampled no more than
-:data:`SAMPLE_STEP_CELLS` apart) exceeds ``1 / min_turn_radius``.
+Every smoother's curve is measured alike by :func:`tight_turns`: the runs of consecutive points
+where the Menger curvature (of the curve sampled no more than :data:`SAMPLE_STEP_CELLS` apart)
+exceeds ``1 / min_turn_radius``.
 """
 
 from __future__ import annotations
@@ -46,13 +46,10 @@ class Smoothed:
         The smoother's own repairs: knots inserted and pieces straightened (``"paper"``), radius
         reductions, sharpened arcs and kept cell ranges (``"shortcut-arcs"``), segments stopped
         early on a collision or the iteration limit (``"nav2-simple"``).
-    tight_turns : int
-        Runs of points where the curve turns tighter than ``min_turn_radius`` (measured).
     """
 
     points: np.ndarray
     repairs: int
-    tight_turns: int
 
 
 def smooth_path(
@@ -81,7 +78,7 @@ def smooth_path(
         Never come closer to an obstacle than the cell path (``"shortcut-arcs"``, ``"paper"``;
         Nav2's smoother has no such rule).
     min_turn_radius : float
-        In cells: the radius bound of ``"shortcut-arcs"``, and the bound ``tight_turns`` counts.
+        In cells: the radius bound of ``"shortcut-arcs"``.
     resolution_m : float
         Metres per cell (Nav2's tolerance is in metres).
 
@@ -89,7 +86,7 @@ def smooth_path(
     --------
     >>> occ = np.zeros((3, 3), dtype=bool)
     >>> s = smooth_path("shortcut-arcs", occ, [(0, 0), (1, 0), (2, 0), (2, 1), (2, 2)])
-    >>> s.points[0].tolist(), s.points[-1].tolist(), s.tight_turns
+    >>> s.points[0].tolist(), s.points[-1].tolist(), tight_turns(s.points, 0.5)
     ([0.5, 0.5], [2.5, 2.5], 0)
     """
     if smoother == "shortcut-arcs":
@@ -116,7 +113,7 @@ def smooth_path(
         points, repairs = nav2.points, nav2.stopped_early
     else:
         raise ValueError(f"unknown smoother {smoother!r}; valid smoothers: {', '.join(SMOOTHERS)}")
-    return Smoothed(points, int(repairs), tight_turns(points, min_turn_radius))
+    return Smoothed(points, int(repairs))
 
 
 def tight_turns(points, min_turn_radius: float) -> int:
