@@ -22,7 +22,9 @@ whether it is exactly collision-free (:func:`planners.traversal.colliding_segmen
 
 Timing: each smoother's own function, its exact checks included, nothing else (OMPL's path is
 built from the cells before the clock starts). All kernels are run once before any timing. The
-smoothers take turns within each of ``--repeat`` rounds, and the table gives the median. OMPL's
+smoothers take turns within each of ``--repeat`` rounds, and the table gives the median and the
+fastest round (the machine's load average is printed: on a shared machine the median moves with
+it). OMPL's
 shortcutting is random: its RNG is seeded once (``--seed``), and the shape columns are those of
 the first round.
 
@@ -32,6 +34,7 @@ Run with ``python -m benchmarks.smoothers`` from the repository root.
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import sys
 import time
@@ -180,6 +183,7 @@ def run(repeat: int, seed: int) -> list[dict]:
                     "clearance": m.min_clearance_cells,
                     "free": not colliding_segments(query.grid.occupancy, points, False).any(),
                     "ms": 1e3 * statistics.median(times[name]),
+                    "best_ms": 1e3 * min(times[name]),
                 }
             )
     return rows
@@ -189,14 +193,14 @@ def table(rows: list[dict]) -> str:
     """The rows as a Markdown table."""
     lines = [
         "| query (cells) | smoother | length | total turning (rad) | max curvature (1/cell) | "
-        "min clearance (cells) | exactly free | median ms |",
-        "|---|---|---:|---:|---:|---:|---|---:|",
+        "min clearance (cells) | exactly free | median ms | fastest ms |",
+        "|---|---|---:|---:|---:|---:|---|---:|---:|",
     ]
     for r in rows:
         lines.append(
             f"| {r['query']} ({r['cells']}) | {r['smoother']} | {r['length']:.2f} | "
             f"{r['turning']:.2f} | {r['curvature']:.2f} | {r['clearance']:.2f} | "
-            f"{'yes' if r['free'] else 'no'} | {r['ms']:.3f} |"
+            f"{'yes' if r['free'] else 'no'} | {r['ms']:.3f} | {r['best_ms']:.3f} |"
         )
     return "\n".join(lines)
 
@@ -209,7 +213,10 @@ def targets(rows: list[dict]) -> str:
             r for r in rows if r["query"].startswith(prefix) and r["smoother"] == "shortcut-arcs"
         ]
         verdict = "met" if row["ms"] <= limit else "NOT met"
-        out.append(f"- {row['query']}: {row['ms']:.3f} ms (target ≤ {limit} ms): {verdict}")
+        out.append(
+            f"- {row['query']}: median {row['ms']:.3f} ms, fastest {row['best_ms']:.3f} ms "
+            f"(target ≤ {limit} ms): {verdict} by the median"
+        )
     return "\n".join(out)
 
 
@@ -221,10 +228,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.repeat < 1:
         parser.error(f"--repeat must be at least 1, got {args.repeat}")
+    load_before = os.getloadavg()[0]
     rows = run(args.repeat, args.seed)
     print(
-        f"Curves measured on the common step ({SAMPLE_STEP_CELLS} cell); times are medians of "
-        f"{args.repeat} interleaved rounds, each smoother's own call with its exact checks."
+        f"Curves measured on the common step ({SAMPLE_STEP_CELLS} cell); times are the median "
+        f"and the fastest of {args.repeat} interleaved rounds, each smoother's own call with its "
+        f"exact checks. Machine load (1-minute average) {load_before:.1f} before the run, "
+        f"{os.getloadavg()[0]:.1f} after, on {os.cpu_count()} CPUs."
     )
     print()
     print(table(rows))

@@ -112,31 +112,30 @@ def segment_clearance(occupancy, x0, y0, x1, y1, limit, stop=-1.0):
 
 
 @njit(cache=True)
+def _end_cuts(x0, y0, dx, dy, start_cell, goal_cell):
+    """The parameter intervals of ``p0 + t·(dx, dy)`` inside the closed squares of the start and
+    goal cells, in order of entry (an empty interval has ``t_in > t_out``)."""
+    a_in, a_out = clip_interval(x0, y0, dx, dy, float(start_cell[0]), float(start_cell[1]))
+    b_in, b_out = clip_interval(x0, y0, dx, dy, float(goal_cell[0]), float(goal_cell[1]))
+    if b_in <= b_out and (a_in > a_out or b_in < a_in):
+        return b_in, b_out, a_in, a_out
+    return a_in, a_out, b_in, b_out
+
+
+@njit(cache=True)
 def _outside_parts(x0, y0, dx, dy, start_cell, goal_cell):
     """The parameter intervals of ``p0 + t·(dx, dy)``, ``t ∈ [0, 1]``, outside the closed squares
-    of the start and goal cells: an array of up to three ``(t_a, t_b)`` rows."""
-    cuts = np.empty((2, 2))
-    n = 0
-    for cell in (start_cell, goal_cell):
-        t_in, t_out = clip_interval(x0, y0, dx, dy, float(cell[0]), float(cell[1]))
-        if t_in <= t_out:
-            cuts[n, 0], cuts[n, 1] = t_in, t_out
-            n += 1
-    if n == 2 and cuts[1, 0] < cuts[0, 0]:
-        first = cuts[0].copy()
-        cuts[0] = cuts[1]
-        cuts[1] = first
-    out = np.empty((3, 2))
-    m, t = 0, 0.0
-    for i in range(n):
-        if cuts[i, 0] > t:
-            out[m, 0], out[m, 1] = t, cuts[i, 0]
-            m += 1
-        t = max(t, cuts[i, 1])
-    if t < 1.0:
-        out[m, 0], out[m, 1] = t, 1.0
-        m += 1
-    return out[:m]
+    of the start and goal cells: three ``(t_a, t_b)`` pairs, flat, an unused one with
+    ``t_a >= t_b`` (scalars, not an array: this runs once per line checked)."""
+    c0, c1, c2, c3 = _end_cuts(x0, y0, dx, dy, start_cell, goal_cell)
+    if c0 > c1:  # meets neither end cell (the cuts are ordered: a valid one comes first)
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 1.0
+    t = c1
+    q_lo, q_hi = t, t
+    if c2 <= c3:
+        q_lo, q_hi = t, c2
+        t = max(t, c3)
+    return 0.0, c0, q_lo, q_hi, t, 1.0
 
 
 @njit(cache=True)
@@ -145,9 +144,10 @@ def outside_clearance(occupancy, x0, y0, x1, y1, start_cell, goal_cell, limit, s
     (``limit`` when the segment lies wholly inside them)."""
     dx, dy = x1 - x0, y1 - y0
     best = limit
-    parts = _outside_parts(x0, y0, dx, dy, start_cell, goal_cell)
-    for i in range(parts.shape[0]):
-        ta, tb = parts[i, 0], parts[i, 1]
+    a0, b0, a1, b1, a2, b2 = _outside_parts(x0, y0, dx, dy, start_cell, goal_cell)
+    for ta, tb in ((a0, b0), (a1, b1), (a2, b2)):
+        if ta >= tb:
+            continue
         d = segment_clearance(
             occupancy, x0 + ta * dx, y0 + ta * dy, x0 + tb * dx, y0 + tb * dy, best, stop
         )
@@ -172,10 +172,12 @@ def polyline_clearance(occupancy, points, start_cell, goal_cell):
     for i in range(points.shape[0] - 1):
         x0, y0 = points[i, 0], points[i, 1]
         dx, dy = points[i + 1, 0] - x0, points[i + 1, 1] - y0
-        parts = _outside_parts(x0, y0, dx, dy, start_cell, goal_cell)
-        for k in range(parts.shape[0]):
-            ax, ay = x0 + parts[k, 0] * dx, y0 + parts[k, 0] * dy
-            bx, by = x0 + parts[k, 1] * dx, y0 + parts[k, 1] * dy
+        a0, b0, a1, b1, a2, b2 = _outside_parts(x0, y0, dx, dy, start_cell, goal_cell)
+        for ta, tb in ((a0, b0), (a1, b1), (a2, b2)):
+            if ta >= tb:
+                continue
+            ax, ay = x0 + ta * dx, y0 + ta * dy
+            bx, by = x0 + tb * dx, y0 + tb * dy
             reach = best
             if best == math.inf:
                 mid[0, 0], mid[0, 1] = 0.5 * (ax + bx), 0.5 * (ay + by)
