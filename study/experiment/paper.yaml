@@ -29,19 +29,22 @@ queries:
   random: {count: 20, seed: 1, min_distance_fraction: 0.33}
 planners:
   astar: {planner: astar}
-  improved-hybrid-astar: {planner: improved-hybrid-astar}
+  # The paper's method as it writes it, its cubic spline included (the planner's own default
+  # smoother is our shortcut-arcs, which keeps the clearance and never curls).
+  improved-hybrid-astar: {planner: improved-hybrid-astar, smoother: paper}
+  hybrid-shortcut-arcs: {planner: improved-hybrid-astar, smoother: shortcut-arcs}
   # Ablations: the paper's method with one component switched off.
-  hybrid-no-safety: {planner: improved-hybrid-astar, safety: false}
-  hybrid-no-jps: {planner: improved-hybrid-astar, jps: false}
-  hybrid-no-bidirectional: {planner: improved-hybrid-astar, bidirectional: false}
+  hybrid-no-safety: {planner: improved-hybrid-astar, safety: false, smoother: paper}
+  hybrid-no-jps: {planner: improved-hybrid-astar, jps: false, smoother: paper}
+  hybrid-no-bidirectional: {planner: improved-hybrid-astar, bidirectional: false, smoother: paper}
   hybrid-no-smoothing: {planner: improved-hybrid-astar, smooth: false}
   # Single components, with the paper's first-meeting stop where there is a meeting.
   bidirectional-jps-first-meeting: {planner: bidirectional-jps, stop: first-meeting}
   bidirectional-astar-first-meeting: {planner: bidirectional-astar, stop: first-meeting}
   jps: {planner: jps}
   # The other readings of the paper's ambiguous rules.
-  hybrid-optimal-stop: {planner: improved-hybrid-astar, stop: optimal}
-  hybrid-safety-reject: {planner: improved-hybrid-astar, safety_rule: reject}
+  hybrid-optimal-stop: {planner: improved-hybrid-astar, stop: optimal, smoother: paper}
+  hybrid-safety-reject: {planner: improved-hybrid-astar, safety_rule: reject, smoother: paper}
   safe-astar-paper: {planner: safe-astar, penalty: paper}
   safe-astar-cost: {planner: safe-astar, penalty: cost}
   # OMPL's planners, on the same exact grid validity checker and motion validator.

@@ -21,7 +21,7 @@ from study.experiment import (
 from study.units import derive_seed
 
 # Units, planner configurations per unit and runs of each shipped experiment.
-SHIPPED = {"paper": (63, 22, 5), "movingai": (160, 10, 3), "indoor": (70, 9, 3)}
+SHIPPED = {"paper": (63, 23, 5), "movingai": (160, 10, 3), "indoor": (70, 9, 3)}
 
 # A small valid experiment, one top-level key a line, to which each test makes a few changes.
 BASE = {
@@ -140,7 +140,7 @@ def test_paper_experiment(shipped_units):
     configs = {c.name: (c.planner, c.param_dict) for c in units[0].planners}
     assert configs["hybrid-no-jps"] == (
         "improved-hybrid-astar",
-        {"jps": False, "safety_distance": 1, "d": 5.0, "penalty": "paper"},
+        {"jps": False, "smoother": "paper", "safety_distance": 1, "d": 5.0, "penalty": "paper"},
     )
     assert configs["bidirectional-jps-first-meeting"][1]["stop"] == "first-meeting"
     assert configs["safe-astar-cost"][1]["penalty"] == "cost"
