@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import shlex
 import sys
 from pathlib import Path
 
 from study.commands._args import positive_int
-from study.engines import DaskEngine, EngineError, LocalEngine
+from study.engines import DaskEngine, EngineError, LocalEngine, SchedulerLost
 from study.errors import UsageError
 from study.experiment import ExperimentError, load_experiment, shipped_experiments
 from study.progress import Progress, format_duration
@@ -112,6 +113,13 @@ def run(args: argparse.Namespace) -> int:
             progress=lambda units, runs: Progress(units, runs),
             units=units,
         )
+    except SchedulerLost as lost:
+        print(
+            f"study run: {lost}; the committed units are kept; continue on it (or a new "
+            f"cluster's scheduler) with: {_resume_command(args, out)}",
+            file=sys.stderr,
+        )
+        return 1
     finally:
         engine.close()
     print(
@@ -122,6 +130,20 @@ def run(args: argparse.Namespace) -> int:
     for failure in summary.failures:
         print(f"  failed: {failure['benchmark']}: {failure['error']}", file=sys.stderr)
     return 1 if summary.failures else 0
+
+
+def _resume_command(args: argparse.Namespace, out: Path) -> str:
+    """The ``study run`` command that continues this run in ``out``."""
+    words = ["study", "run", args.experiment, "--out", str(out)]
+    for option, value in (
+        ("--planners", args.planners),
+        ("--max-queries", args.max_queries),
+        ("--runs", args.runs),
+        ("--scheduler", args.scheduler),
+    ):
+        if value is not None:
+            words += [option, str(value)]
+    return shlex.join([*words, "--resume"])
 
 
 USER_ERRORS = (ExperimentError, EngineError, UsageError)

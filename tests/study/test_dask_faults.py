@@ -1,0 +1,441 @@
+"""The Dask engine against a real cluster on loopback, and the faults it must survive.
+
+Each cluster is what the README starts: ``dask scheduler`` and ``dask worker ADDR --nthreads 1
+--nworkers 2``, here bound to 127.0.0.1. Every process a test starts is stopped by its id in a
+``finally``; every wait is bounded. Results are checked unit by unit — the database and the
+Parquet table — against an uninterrupted run of the local engine.
+
+The hung and the hogging planners exist only in the tests (:mod:`tests.fault_planners`); every
+process here is started with :func:`tests.fault_planners.environment`, which registers them.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import logging
+import os
+import re
+import shlex
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+from collections.abc import Iterator, Mapping
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from study.cli import main
+from study.engines import DaskEngine, LocalEngine, UnitFailure, run_in_process
+from study.experiment import load_experiment
+from study.runner import plan, run_study
+from study.storage import ResultStore
+from study.units import PlannerConfig, Unit
+from tests import fault_planners
+from tests.study.test_runner import comparable
+
+DASK = Path(sys.executable).with_name("dask")
+# Bounds on every wait, in seconds.
+START_S = 90
+RUN_S = 240
+
+EXPERIMENT = """\
+name: cluster
+seed: 5
+runs: 2
+time_limit_s: 0.1
+maps: [paper-10x10, paper-20x20]
+queries:
+  map: true
+  random: {count: 1, seed: 1, min_distance_cells: 4}
+planners:
+  astar: {planner: astar}
+  hybrid: {planner: improved-hybrid-astar}
+  jps: {planner: jps}
+"""
+# One unit per paper map: the 10 x 10 one hangs, the 20 x 20 one allocates without bound, the
+# 50 x 50 one is normal (tests/fault_planners.py).
+FAULTS = """\
+name: faults
+seed: 5
+runs: 1
+time_limit_s: 0.5
+memory_limit_mb: 200
+maps: [paper-10x10, paper-20x20, paper-50x50]
+queries:
+  map: true
+planners:
+  astar: {planner: astar}
+  hang: {planner: test-hang}
+  hog: {planner: test-hog}
+"""
+HUNG_DEADLINE_S = 3.0
+
+
+def faults_deadline(unit: Unit) -> float:
+    """A short deadline for the hung unit, a generous one for the others."""
+    return HUNG_DEADLINE_S if unit.map == "paper-10x10" else 120.0
+
+
+class Cluster:
+    """A ``dask scheduler`` and a ``dask worker`` with two worker processes, on loopback."""
+
+    def __init__(self, folder: Path) -> None:
+        self.folder = folder
+        self.processes: list[subprocess.Popen] = []
+        # The scheduler never runs a planner; the workers' unit processes need the test ones.
+        self.scheduler = self._start("scheduler", os.environ, "scheduler", *self._scheduler_args())
+        self.address = self._read_address()
+        self.workers = self._start(
+            "worker",
+            fault_planners.environment(),
+            "worker",
+            self.address,
+            "--nthreads",
+            "1",
+            "--nworkers",
+            "2",
+            "--host",
+            "127.0.0.1",
+            "--no-dashboard",
+            "--local-directory",
+            str(folder / "work"),
+        )
+        self.worker_pids()  # waits for both
+
+    def _scheduler_args(self) -> tuple[str, ...]:
+        self._scheduler_file = self.folder / "scheduler.json"
+        return (
+            "--host",
+            "127.0.0.1",
+            "--port",
+            "0",
+            "--no-dashboard",
+            "--scheduler-file",
+            str(self._scheduler_file),
+        )
+
+    def _start(self, log: str, env: Mapping[str, str], *args: str) -> subprocess.Popen:
+        with open(self.folder / f"{log}.log", "ab") as out:
+            process = subprocess.Popen(
+                [str(DASK), *args],
+                stdout=out,
+                stderr=subprocess.STDOUT,
+                env=env,
+                start_new_session=True,  # its own process group: stopped with its children
+            )
+        self.processes.append(process)
+        return process
+
+    def _read_address(self) -> str:
+        deadline = time.monotonic() + START_S
+        while time.monotonic() < deadline:
+            assert self.scheduler.poll() is None, "dask scheduler exited at start"
+            with contextlib.suppress(FileNotFoundError, json.JSONDecodeError, KeyError):
+                return json.loads(self._scheduler_file.read_text())["address"]
+            time.sleep(0.1)
+        raise AssertionError("dask scheduler did not start")
+
+    def worker_pids(self, count: int = 2) -> dict[str, int]:
+        """The worker processes' ids by worker address, once ``count`` of them are up."""
+        from distributed import Client
+
+        with Client(self.address, timeout="20s") as client:
+            client.wait_for_workers(count, timeout=START_S)
+            return client.run(os.getpid)
+
+    def stop(self) -> None:
+        """Stop every process started here (and the unit processes under them)."""
+        for process in reversed(self.processes):
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(process.pid, signal.SIGKILL)
+            process.wait(timeout=30)
+
+
+@contextlib.contextmanager
+def cluster(folder: Path) -> Iterator[Cluster]:
+    folder.mkdir(parents=True, exist_ok=True)
+    started = None
+    try:
+        started = Cluster(folder)
+        yield started
+    finally:
+        if started is not None:
+            started.stop()
+
+
+def unit_processes(parents: set[int]) -> list[int]:
+    """Process ids of unit processes still alive under ``parents`` (Linux ``/proc``)."""
+    found = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            with contextlib.suppress(OSError):
+                status = (entry / "status").read_text()
+                ppid = int(re.search(r"^PPid:\s+(\d+)", status, re.M).group(1))
+                if ppid in parents and b"_unit_main" in (entry / "cmdline").read_bytes():
+                    found.append(int(entry.name))
+    return found
+
+
+@pytest.fixture(scope="module")
+def shared_cluster(tmp_path_factory):
+    with cluster(tmp_path_factory.mktemp("cluster")) as started:
+        yield started
+
+
+@pytest.fixture(scope="module")
+def experiment_file(tmp_path_factory) -> Path:
+    path = tmp_path_factory.mktemp("experiment") / "cluster.yaml"
+    path.write_text(EXPERIMENT)
+    return path
+
+
+@pytest.fixture(scope="module")
+def reference(experiment_file, tmp_path_factory) -> ResultStore:
+    """The experiment run without interruption by the local engine."""
+    out = tmp_path_factory.mktemp("reference") / "out"
+    assert main(["run", str(experiment_file), "--out", str(out), "--workers", "2"]) == 0
+    return ResultStore(out)
+
+
+def assert_same_units(out: Path, reference: ResultStore, keys: set[str] | None = None) -> None:
+    """``out`` holds exactly the reference's units (or ``keys`` of them), each once, with the
+    same runs in the database and the same rows in Parquet."""
+    keys = reference.committed_keys() if keys is None else keys
+    with sqlite3.connect(ResultStore(out).database) as con:
+        counts = dict(
+            con.execute(
+                "SELECT e.unit_key, COUNT(r.id) FROM experiments e "
+                "JOIN runs r ON r.experimentid = e.id GROUP BY e.id"
+            ).fetchall()
+        )
+        experiments = [row[0] for row in con.execute("SELECT unit_key FROM experiments")]
+    with sqlite3.connect(reference.database) as con:
+        expected = dict(
+            con.execute(
+                "SELECT e.unit_key, COUNT(r.id) FROM experiments e "
+                "JOIN runs r ON r.experimentid = e.id GROUP BY e.id"
+            ).fetchall()
+        )
+    assert sorted(experiments) == sorted(keys), "each unit once in the database"
+    assert counts == {key: expected[key] for key in keys}
+    ours = pd.read_parquet(out / "runs.parquet")
+    theirs = reference.read_runs()
+    assert sorted(set(ours["unit_key"])) == sorted(keys)
+    for key in sorted(keys):
+        pd.testing.assert_frame_equal(
+            comparable(ours[ours["unit_key"] == key]),
+            comparable(theirs[theirs["unit_key"] == key]),
+            obj=f"unit {key}",
+        )
+
+
+def start_driver(experiment_file: Path, out: Path, *options: str, **popen) -> subprocess.Popen:
+    command = [sys.executable, "-m", "study.cli", "run", str(experiment_file), "--out", str(out)]
+    return subprocess.Popen(
+        [*command, *options],
+        env=fault_planners.environment(),
+        stdout=subprocess.DEVNULL,
+        **{"stderr": subprocess.DEVNULL, **popen},
+    )
+
+
+def wait_for_commits(out: Path, count: int, driver: subprocess.Popen) -> set[str]:
+    store = ResultStore(out)
+    deadline = time.monotonic() + RUN_S
+    while len(store.committed_keys()) < count:
+        assert driver.poll() is None, "the run ended before the fault"
+        assert time.monotonic() < deadline, f"no {count} commits within {RUN_S} s"
+        time.sleep(0.05)
+    return store.committed_keys()
+
+
+def test_a_killed_worker_process_costs_only_its_units(
+    shared_cluster, experiment_file, reference, tmp_path
+):
+    out = tmp_path / "out"
+    driver = start_driver(experiment_file, out, "--scheduler", shared_cluster.address)
+    try:
+        wait_for_commits(out, 2, driver)
+        victim = next(iter(shared_cluster.worker_pids().values()))
+        os.kill(victim, signal.SIGKILL)
+        assert driver.wait(timeout=RUN_S) == 0
+    finally:
+        driver.kill()
+        driver.wait()
+    assert_same_units(out, reference)
+    assert victim not in shared_cluster.worker_pids().values()  # the nanny started a new one
+
+
+def test_a_killed_driver_resumes_on_the_same_cluster(
+    shared_cluster, experiment_file, reference, tmp_path
+):
+    out = tmp_path / "out"
+    driver = start_driver(experiment_file, out, "--scheduler", shared_cluster.address)
+    try:
+        wait_for_commits(out, 2, driver)
+        driver.send_signal(signal.SIGKILL)
+        driver.wait(timeout=30)
+    finally:
+        driver.kill()
+        driver.wait()
+    before = ResultStore(out).committed_keys()
+    assert 2 <= len(before) < len(reference.committed_keys())
+    options = ["--scheduler", shared_cluster.address, "--resume"]
+    assert main(["run", str(experiment_file), "--out", str(out), *options]) == 0
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert manifest["counts"]["units_already_done"] == len(before)
+    assert_same_units(out, reference)
+
+
+def test_a_lost_scheduler_is_one_line_and_the_run_resumes_on_a_new_cluster(
+    experiment_file, reference, tmp_path, capsys
+):
+    out = tmp_path / "out"
+    with cluster(tmp_path / "first") as first:
+        driver = start_driver(
+            experiment_file, out, "--scheduler", first.address, stderr=subprocess.PIPE, text=True
+        )
+        try:
+            wait_for_commits(out, 2, driver)
+            first.scheduler.send_signal(signal.SIGKILL)
+            lost = time.monotonic()
+            _, stderr = driver.communicate(timeout=60)
+            reported_s = time.monotonic() - lost
+        finally:
+            driver.kill()
+            driver.wait()
+    print(f"scheduler loss reported {reported_s:.2f} s after the SIGKILL")
+    assert driver.returncode == 1
+    assert reported_s < 10
+    assert "Traceback" not in stderr
+    (line,) = [line for line in stderr.splitlines() if "scheduler" in line]
+    assert line.startswith(f"study run: the Dask scheduler at {first.address} is unreachable")
+    resume = line.split("with: ", 1)[1]
+    assert resume.endswith("--resume") and f"--out {out}" in resume
+    committed = ResultStore(out).committed_keys()
+    assert 2 <= len(committed) < len(reference.committed_keys())
+    with cluster(tmp_path / "second") as second:
+        args = shlex.split(resume)[1:]  # the printed command, pointed at the new scheduler
+        args[args.index("--scheduler") + 1] = second.address
+        assert main(args) == 0
+    assert_same_units(out, reference)
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert manifest["counts"]["units_already_done"] == len(committed)
+
+
+@pytest.fixture(scope="module")
+def faults_file(tmp_path_factory) -> Path:
+    path = tmp_path_factory.mktemp("faults") / "faults.yaml"
+    path.write_text(FAULTS)
+    return path
+
+
+@pytest.fixture(scope="module")
+def faults_local(faults_file, tmp_path_factory):
+    """The fault experiment on the local engine, uninterrupted."""
+    out = tmp_path_factory.mktemp("faults-local") / "out"
+    engine = LocalEngine(2, deadline=faults_deadline)
+    with pytest.MonkeyPatch.context() as patch:  # the unit processes need the test planners
+        patch.setenv("PYTHONPATH", fault_planners.environment()["PYTHONPATH"])
+        summary = run_study(load_experiment(faults_file), out, engine)
+    return summary, ResultStore(out)
+
+
+def assert_faults_recorded(summary, out: Path, experiment_file: Path) -> None:
+    """The hung and hogging units failed with their reasons; the normal one is committed."""
+    units = {unit.map: unit for unit in plan(load_experiment(experiment_file))}
+    errors = {failure["benchmark"]: failure["error"] for failure in summary.failures}
+    assert set(errors) == {"faults/paper-10x10/paper", "faults/paper-20x20/paper"}
+    assert errors["faults/paper-10x10/paper"] == (
+        f"no result within {HUNG_DEADLINE_S:.0f} s; unit process stopped"
+    )
+    assert re.fullmatch(
+        r"memory limit 200 MB exceeded \(the unit's process grew by 2\d\d MB\); "
+        r"unit process stopped",
+        errors["faults/paper-20x20/paper"],
+    )
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert not manifest["complete"] and manifest["failures"] == summary.failures
+    assert ResultStore(out).committed_keys() == {units["paper-50x50"].key()}
+
+
+def test_hung_and_hogging_units_fail_alone_on_the_local_engine(faults_local, faults_file):
+    summary, store = faults_local
+    assert_faults_recorded(summary, store.root, faults_file)
+    assert summary.units_committed == 1
+    table = pd.read_parquet(store.root / "runs.parquet")
+    assert list(table["planner_config"]) == ["astar", "hang", "hog"]
+    assert not unit_processes({os.getpid()})
+
+
+def test_hung_and_hogging_units_fail_alone_on_dask(
+    shared_cluster, faults_file, faults_local, tmp_path, caplog
+):
+    _, local = faults_local
+    out = tmp_path / "out"
+    workers = shared_cluster.worker_pids()
+    engine = DaskEngine(shared_cluster.address, deadline=faults_deadline)
+    try:
+        with caplog.at_level(logging.WARNING, logger="study.runner"):
+            summary = run_study(load_experiment(faults_file), out, engine)
+    finally:
+        engine.close()
+    assert_faults_recorded(summary, out, faults_file)
+    retried = [r.getMessage() for r in caplog.records if "retrying" in r.getMessage()]
+    assert len(retried) == 2  # each failing unit once, then recorded
+    assert_same_units(out, local)
+    # The hung unit's process was stopped, the hog's did not take its worker down.
+    assert shared_cluster.worker_pids() == workers
+    assert not unit_processes(set(workers.values()))
+
+
+def test_a_hung_unit_on_a_dask_worker_is_stopped_at_its_deadline(shared_cluster):
+    from distributed import Client
+
+    hung = Unit(
+        "faults", "paper-10x10", "paper", (0, 9), (9, 0), (PlannerConfig("hang", "test-hang"),), 1
+    )
+    with Client(shared_cluster.address, timeout="20s") as client:
+        started = time.monotonic()
+        failure = client.submit(run_in_process, hung, HUNG_DEADLINE_S, pure=False).result(
+            timeout=60
+        )
+        took = time.monotonic() - started
+    print(f"hung unit: failure returned {took:.2f} s after submission (deadline 3 s)")
+    assert isinstance(failure, UnitFailure)
+    assert HUNG_DEADLINE_S <= took < HUNG_DEADLINE_S + 3
+
+
+def test_ompl_max_mem_stops_only_a_planner_that_polls(tmp_path):
+    """What OMPL's ``maxMem`` enforces: a termination condition, seen only by a planner that
+    polls it, which then stops as for a time-out. The engines' own limit is tested above."""
+    script = (
+        "from study.benchmark import run_unit\n"
+        "from study.units import PlannerConfig, Unit\n"
+        "unit = Unit('t', 'paper-50x50', 'paper', (2, 47), (45, 3),\n"
+        "            (PlannerConfig('hog', 'test-hog-polling'),), seed=1, time_limit_s=20.0,\n"
+        "            memory_limit_mb=200.0)\n"
+        "(row,) = run_unit(unit).rows\n"
+        "print(row['status'], row['ompl_time_s'], row['memory_mb'])\n"
+    )
+    proc = subprocess.run(
+        [sys.executable, "-c", script],
+        env=fault_planners.environment(),
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    status, took, memory = proc.stdout.split()[-3:]
+    print(
+        f"polling hog under maxMem 200 MB: status {status} after {float(took):.2f} s, "
+        f"OMPL memory {float(memory):.0f} MB"
+    )
+    # Stopped long before its 20 s time limit, as a time-out, above the limit (the column is
+    # the process's whole resident memory, the limit counts from the Benchmark's start).
+    assert status == "timeout" and float(took) < 10 and float(memory) > 200
