@@ -232,20 +232,41 @@ class UnitProcess:
         return UnitFailure(self.unit.key(), reason)
 
 
-def run_in_process(unit: Unit, deadline_s: float) -> UnitOutcome | UnitFailure:
+def run_in_process(
+    unit: Unit, deadline_s: float, *, cancelled: Callable[[], bool] = lambda: False
+) -> UnitOutcome | UnitFailure:
     """Run ``unit`` in a watched process of its own and wait for it (the Dask engine's task).
 
     The caller — a Dask worker's thread — never runs OMPL itself, so a hung or runaway unit
     cannot hang it or take it down: the unit's process is stopped and the failure returned.
+    ``cancelled`` is asked at every poll; once it says so, the process is stopped too.
     """
     with tempfile.TemporaryDirectory(prefix="study-unit-") as scratch:
         job = UnitProcess(unit, Path(scratch), deadline_s)
         try:
             while (outcome := job.check()) is None:
+                if cancelled():
+                    return UnitFailure(unit.key(), "cancelled; unit process stopped")
                 wait([job.sentinel], timeout=POLL_S)
             return outcome
         finally:
             job.stop()
+
+
+def _dask_task(unit: Unit, deadline_s: float) -> UnitOutcome | UnitFailure:
+    """What a Dask worker runs for a unit: :func:`run_in_process`, stopped when the task is
+    cancelled — its driver cancelled it, died or lost the scheduler — so that the unit does
+    not hold the worker until its end."""
+    from distributed import get_worker
+
+    worker = get_worker()
+    key = worker.get_current_task()
+
+    def cancelled() -> bool:
+        task = worker.state.tasks.get(key)
+        return task is None or task.state == "cancelled"
+
+    return run_in_process(unit, deadline_s, cancelled=cancelled)
 
 
 class LocalEngine:
@@ -328,7 +349,8 @@ class DaskEngine:
     holds the GIL, so threads in one worker would only slow each other's timed runs. Each task
     runs its unit in a fresh watched process (:func:`run_in_process`), as the local engine
     does: the same deadline, the same memory limit, the same seeding, and a Dask worker that a
-    hung or runaway unit can neither hang nor take down.
+    hung or runaway unit can neither hang nor take down. A cancelled task (the driver stopped,
+    died or lost the scheduler) stops its unit's process.
 
     Parameters
     ----------
@@ -377,7 +399,7 @@ class DaskEngine:
         self._check_connected()
         futures = {
             self._client.submit(
-                run_in_process,
+                _dask_task,
                 unit,
                 self._deadline(unit),
                 pure=False,

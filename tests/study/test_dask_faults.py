@@ -23,18 +23,20 @@ import subprocess
 import sys
 import time
 from collections.abc import Iterator, Mapping
+from dataclasses import replace
 from pathlib import Path
 
 import pandas as pd
 import pytest
 
 from study.cli import main
-from study.engines import DaskEngine, LocalEngine, UnitFailure, run_in_process
+from study.engines import DaskEngine, LocalEngine, UnitFailure, _dask_task
 from study.experiment import load_experiment
 from study.runner import plan, run_study
 from study.storage import ResultStore
 from study.units import PlannerConfig, Unit
 from tests import fault_planners
+from tests.study import test_runner
 from tests.study.test_runner import comparable
 
 DASK = Path(sys.executable).with_name("dask")
@@ -42,20 +44,8 @@ DASK = Path(sys.executable).with_name("dask")
 START_S = 90
 RUN_S = 240
 
-EXPERIMENT = """\
-name: cluster
-seed: 5
-runs: 2
-time_limit_s: 0.1
-maps: [paper-10x10, paper-20x20]
-queries:
-  map: true
-  random: {count: 1, seed: 1, min_distance_cells: 4}
-planners:
-  astar: {planner: astar}
-  hybrid: {planner: improved-hybrid-astar}
-  jps: {planner: jps}
-"""
+# Four units (two maps, their own query and one random one), RRT-Connect among the planners.
+EXPERIMENT = test_runner.EXPERIMENT.replace("count: 2", "count: 1")
 # One unit per paper map: the 10 x 10 one hangs, the 20 x 20 one allocates without bound, the
 # 50 x 50 one is normal (tests/fault_planners.py).
 FAULTS = """\
@@ -186,11 +176,15 @@ def shared_cluster(tmp_path_factory):
         yield started
 
 
+def write_experiment(folder: Path, text: str) -> Path:
+    path = folder / "experiment.yaml"
+    path.write_text(text)
+    return path
+
+
 @pytest.fixture(scope="module")
 def experiment_file(tmp_path_factory) -> Path:
-    path = tmp_path_factory.mktemp("experiment") / "cluster.yaml"
-    path.write_text(EXPERIMENT)
-    return path
+    return write_experiment(tmp_path_factory.mktemp("experiment"), EXPERIMENT)
 
 
 @pytest.fixture(scope="module")
@@ -201,25 +195,23 @@ def reference(experiment_file, tmp_path_factory) -> ResultStore:
     return ResultStore(out)
 
 
+def runs_per_unit(store: ResultStore) -> dict[str, int]:
+    """How many runs the database holds for each unit."""
+    with sqlite3.connect(store.database) as con:
+        query = (
+            "SELECT e.unit_key, COUNT(r.id) FROM experiments e "
+            "JOIN runs r ON r.experimentid = e.id GROUP BY e.id"
+        )
+        return dict(con.execute(query).fetchall())
+
+
 def assert_same_units(out: Path, reference: ResultStore, keys: set[str] | None = None) -> None:
     """``out`` holds exactly the reference's units (or ``keys`` of them), each once, with the
     same runs in the database and the same rows in Parquet."""
     keys = reference.committed_keys() if keys is None else keys
     with sqlite3.connect(ResultStore(out).database) as con:
-        counts = dict(
-            con.execute(
-                "SELECT e.unit_key, COUNT(r.id) FROM experiments e "
-                "JOIN runs r ON r.experimentid = e.id GROUP BY e.id"
-            ).fetchall()
-        )
         experiments = [row[0] for row in con.execute("SELECT unit_key FROM experiments")]
-    with sqlite3.connect(reference.database) as con:
-        expected = dict(
-            con.execute(
-                "SELECT e.unit_key, COUNT(r.id) FROM experiments e "
-                "JOIN runs r ON r.experimentid = e.id GROUP BY e.id"
-            ).fetchall()
-        )
+    counts, expected = runs_per_unit(ResultStore(out)), runs_per_unit(reference)
     assert sorted(experiments) == sorted(keys), "each unit once in the database"
     assert counts == {key: expected[key] for key in keys}
     ours = pd.read_parquet(out / "runs.parquet")
@@ -233,39 +225,41 @@ def assert_same_units(out: Path, reference: ResultStore, keys: set[str] | None =
         )
 
 
-def start_driver(experiment_file: Path, out: Path, *options: str, **popen) -> subprocess.Popen:
+@contextlib.contextmanager
+def driver_after_two_commits(
+    experiment_file: Path, out: Path, *options: str, **popen
+) -> Iterator[subprocess.Popen]:
+    """A ``study run`` process, once two units are committed; killed on the way out."""
     command = [sys.executable, "-m", "study.cli", "run", str(experiment_file), "--out", str(out)]
-    return subprocess.Popen(
+    driver = subprocess.Popen(
         [*command, *options],
         env=fault_planners.environment(),
         stdout=subprocess.DEVNULL,
         **{"stderr": subprocess.DEVNULL, **popen},
     )
-
-
-def wait_for_commits(out: Path, count: int, driver: subprocess.Popen) -> set[str]:
-    store = ResultStore(out)
-    deadline = time.monotonic() + RUN_S
-    while len(store.committed_keys()) < count:
-        assert driver.poll() is None, "the run ended before the fault"
-        assert time.monotonic() < deadline, f"no {count} commits within {RUN_S} s"
-        time.sleep(0.05)
-    return store.committed_keys()
+    try:
+        store = ResultStore(out)
+        deadline = time.monotonic() + RUN_S
+        while len(store.committed_keys()) < 2:
+            assert driver.poll() is None, "the run ended before the fault"
+            assert time.monotonic() < deadline, f"no two commits within {RUN_S} s"
+            time.sleep(0.05)
+        yield driver
+    finally:
+        driver.kill()
+        driver.wait()
 
 
 def test_a_killed_worker_process_costs_only_its_units(
     shared_cluster, experiment_file, reference, tmp_path
 ):
     out = tmp_path / "out"
-    driver = start_driver(experiment_file, out, "--scheduler", shared_cluster.address)
-    try:
-        wait_for_commits(out, 2, driver)
+    with driver_after_two_commits(
+        experiment_file, out, "--scheduler", shared_cluster.address
+    ) as driver:
         victim = next(iter(shared_cluster.worker_pids().values()))
         os.kill(victim, signal.SIGKILL)
         assert driver.wait(timeout=RUN_S) == 0
-    finally:
-        driver.kill()
-        driver.wait()
     assert_same_units(out, reference)
     assert victim not in shared_cluster.worker_pids().values()  # the nanny started a new one
 
@@ -274,14 +268,11 @@ def test_a_killed_driver_resumes_on_the_same_cluster(
     shared_cluster, experiment_file, reference, tmp_path
 ):
     out = tmp_path / "out"
-    driver = start_driver(experiment_file, out, "--scheduler", shared_cluster.address)
-    try:
-        wait_for_commits(out, 2, driver)
+    with driver_after_two_commits(
+        experiment_file, out, "--scheduler", shared_cluster.address
+    ) as driver:
         driver.send_signal(signal.SIGKILL)
         driver.wait(timeout=30)
-    finally:
-        driver.kill()
-        driver.wait()
     before = ResultStore(out).committed_keys()
     assert 2 <= len(before) < len(reference.committed_keys())
     options = ["--scheduler", shared_cluster.address, "--resume"]
@@ -296,18 +287,14 @@ def test_a_lost_scheduler_is_one_line_and_the_run_resumes_on_a_new_cluster(
 ):
     out = tmp_path / "out"
     with cluster(tmp_path / "first") as first:
-        driver = start_driver(
-            experiment_file, out, "--scheduler", first.address, stderr=subprocess.PIPE, text=True
-        )
-        try:
-            wait_for_commits(out, 2, driver)
+        options = ("--scheduler", first.address)
+        with driver_after_two_commits(
+            experiment_file, out, *options, stderr=subprocess.PIPE, text=True
+        ) as driver:
             first.scheduler.send_signal(signal.SIGKILL)
             lost = time.monotonic()
             _, stderr = driver.communicate(timeout=60)
             reported_s = time.monotonic() - lost
-        finally:
-            driver.kill()
-            driver.wait()
     print(f"scheduler loss reported {reported_s:.2f} s after the SIGKILL")
     assert driver.returncode == 1
     assert reported_s < 10
@@ -329,9 +316,7 @@ def test_a_lost_scheduler_is_one_line_and_the_run_resumes_on_a_new_cluster(
 
 @pytest.fixture(scope="module")
 def faults_file(tmp_path_factory) -> Path:
-    path = tmp_path_factory.mktemp("faults") / "faults.yaml"
-    path.write_text(FAULTS)
-    return path
+    return write_experiment(tmp_path_factory.mktemp("faults"), FAULTS)
 
 
 @pytest.fixture(scope="module")
@@ -393,21 +378,38 @@ def test_hung_and_hogging_units_fail_alone_on_dask(
     assert not unit_processes(set(workers.values()))
 
 
-def test_a_hung_unit_on_a_dask_worker_is_stopped_at_its_deadline(shared_cluster):
+def test_a_hung_unit_on_a_dask_worker_is_stopped_at_its_deadline_or_when_cancelled(
+    shared_cluster,
+):
     from distributed import Client
 
     hung = Unit(
         "faults", "paper-10x10", "paper", (0, 9), (9, 0), (PlannerConfig("hang", "test-hang"),), 1
     )
+    workers = set(shared_cluster.worker_pids().values())
+    normal = replace(hung, planners=(PlannerConfig("astar", "astar"),))
     with Client(shared_cluster.address, timeout="20s") as client:
+        # Not timed: a worker's first unit (imports, first process start).
+        warm = [client.submit(_dask_task, normal, 60.0, pure=False) for _ in range(2)]
+        assert all(isinstance(outcome.rows, list) for outcome in client.gather(warm))
         started = time.monotonic()
-        failure = client.submit(run_in_process, hung, HUNG_DEADLINE_S, pure=False).result(
-            timeout=60
-        )
+        failure = client.submit(_dask_task, hung, HUNG_DEADLINE_S, pure=False).result(timeout=60)
         took = time.monotonic() - started
-    print(f"hung unit: failure returned {took:.2f} s after submission (deadline 3 s)")
-    assert isinstance(failure, UnitFailure)
-    assert HUNG_DEADLINE_S <= took < HUNG_DEADLINE_S + 3
+        print(f"hung unit: failure returned {took:.2f} s after submission (deadline 3 s)")
+        assert failure == UnitFailure(hung.key(), "no result within 3 s; unit process stopped")
+        assert HUNG_DEADLINE_S <= took < HUNG_DEADLINE_S + 3
+        # A cancelled task (a driver that stopped or died) stops its unit long before that.
+        future = client.submit(_dask_task, hung, 300.0, pure=False)
+        deadline = time.monotonic() + 60
+        while not unit_processes(workers):
+            assert time.monotonic() < deadline, "the unit process did not start"
+            time.sleep(0.05)
+        future.cancel()
+        cancelled = time.monotonic()
+        while unit_processes(workers):
+            assert time.monotonic() < cancelled + 5, "a cancelled unit still runs"
+            time.sleep(0.05)
+        print(f"cancelled unit: process gone {time.monotonic() - cancelled:.2f} s after cancel")
 
 
 def test_ompl_max_mem_stops_only_a_planner_that_polls(tmp_path):

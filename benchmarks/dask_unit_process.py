@@ -1,0 +1,90 @@
+"""What a process of its own costs a unit on a Dask cluster, and what restarting a worker costs.
+
+The Dask engine runs every unit in a fresh watched process inside its task
+(``study.engines.run_in_process``), so that a hung or runaway unit cannot hang or take down its
+worker. The alternative keeps units in the worker process (``study.engines.execute``, what the
+engine did before) and restarts a worker whose unit overruns (``Client.restart_workers``).
+This script times, on a two-process ``LocalCluster`` (one thread each, as the README starts
+workers):
+
+* a narrowing of the ``paper`` experiment — by default the README's example, planners
+  ``astar,improved-hybrid-astar,jps``, 4 queries per map, 4 runs (12 small units, 144 runs);
+  ``--planners all --max-queries 1 --runs 1`` gives its three full units (22 configurations,
+  OMPL's planners among them) — both ways, interleaved, after an untimed round of each (so
+  the workers have imported everything once);
+* ``Client.restart_workers`` of one worker, until it is back.
+
+Run with ``python -m benchmarks.dask_unit_process [--repeat N] [--planners A,B|all]
+[--max-queries N] [--runs N]`` from the repository root.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+from distributed import Client, LocalCluster
+
+from study.engines import execute, run_in_process, unit_deadline_s
+from study.experiment import load_experiment
+from study.runner import Narrowing, plan
+
+
+def _round(client: Client, units, isolated: bool) -> float:
+    expected = sum(u.runs * len(u.planners) for u in units)
+    t0 = time.perf_counter()
+    if isolated:
+        futures = [client.submit(run_in_process, u, unit_deadline_s(u), pure=False) for u in units]
+    else:
+        futures = [client.submit(execute, u, pure=False) for u in units]
+    outcomes = client.gather(futures)
+    took = time.perf_counter() - t0
+    runs = sum(len(o.rows) for o in outcomes)
+    if runs != expected:
+        raise RuntimeError(f"expected {expected} runs, got {runs}: {outcomes}")
+    return took
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--planners", default="astar,improved-hybrid-astar,jps")
+    parser.add_argument("--max-queries", type=int, default=4)
+    parser.add_argument("--runs", type=int, default=4)
+    args = parser.parse_args(argv)
+    names = None if args.planners == "all" else tuple(args.planners.split(","))
+    narrowing = Narrowing(names, max_queries=args.max_queries, runs=args.runs)
+    units = plan(load_experiment("paper"), narrowing)
+    times: dict[bool, list[float]] = {False: [], True: []}
+    with (
+        LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as cluster,
+        Client(cluster) as client,
+    ):
+        for isolated in (False, True):
+            _round(client, units, isolated)  # untimed: imports, kernels
+        for _ in range(args.repeat):
+            for isolated in (False, True):
+                times[isolated].append(_round(client, units, isolated))
+        restarts = []
+        for _ in range(args.repeat):
+            worker = sorted(client.scheduler_info()["workers"])[0]
+            t0 = time.perf_counter()
+            client.restart_workers([worker], timeout=120)
+            client.wait_for_workers(2, timeout=120)
+            restarts.append(time.perf_counter() - t0)
+    inside, own = (statistics.median(times[k]) for k in (False, True))
+    runs = sum(u.runs * len(u.planners) for u in units)
+    print(f"{len(units)} units, {runs} runs, 2 worker processes, medians of {args.repeat}:")
+    print(f"  units in the worker process:   {inside:6.2f} s  {times[False]}")
+    print(f"  each unit in its own process:  {own:6.2f} s  {times[True]}")
+    print(
+        f"  ratio own / in worker: {own / inside:.2f}; per unit: {(own - inside) * 2 / 12:+.2f} s"
+    )
+    print(f"  restart_workers of one worker: {statistics.median(restarts):6.2f} s  {restarts}")
+
+
+if __name__ == "__main__":
+    main()
