@@ -283,7 +283,7 @@ def test_a_killed_driver_resumes_on_the_same_cluster(
 
 
 def test_a_lost_scheduler_is_one_line_and_the_run_resumes_on_a_new_cluster(
-    experiment_file, reference, tmp_path, capsys
+    shared_cluster, experiment_file, reference, tmp_path
 ):
     out = tmp_path / "out"
     with cluster(tmp_path / "first") as first:
@@ -305,10 +305,9 @@ def test_a_lost_scheduler_is_one_line_and_the_run_resumes_on_a_new_cluster(
     assert resume.endswith("--resume") and f"--out {out}" in resume
     committed = ResultStore(out).committed_keys()
     assert 2 <= len(committed) < len(reference.committed_keys())
-    with cluster(tmp_path / "second") as second:
-        args = shlex.split(resume)[1:]  # the printed command, pointed at the new scheduler
-        args[args.index("--scheduler") + 1] = second.address
-        assert main(args) == 0
+    args = shlex.split(resume)[1:]  # the printed command, pointed at another cluster
+    args[args.index("--scheduler") + 1] = shared_cluster.address
+    assert main(args) == 0
     assert_same_units(out, reference)
     manifest = json.loads((out / "manifest.json").read_text())
     assert manifest["counts"]["units_already_done"] == len(committed)
