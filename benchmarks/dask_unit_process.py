@@ -46,6 +46,10 @@ def _round(client: Client, units, isolated: bool) -> float:
     return took
 
 
+def _list(seconds: list[float]) -> str:
+    return ", ".join(f"{s:.2f}" for s in seconds)
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
@@ -78,12 +82,15 @@ def main(argv: list[str] | None = None) -> None:
     inside, own = (statistics.median(times[k]) for k in (False, True))
     runs = sum(u.runs * len(u.planners) for u in units)
     print(f"{len(units)} units, {runs} runs, 2 worker processes, medians of {args.repeat}:")
-    print(f"  units in the worker process:   {inside:6.2f} s  {times[False]}")
-    print(f"  each unit in its own process:  {own:6.2f} s  {times[True]}")
+    print(f"  units in the worker process:   {inside:6.2f} s  ({_list(times[False])})")
+    print(f"  each unit in its own process:  {own:6.2f} s  ({_list(times[True])})")
     print(
-        f"  ratio own / in worker: {own / inside:.2f}; per unit: {(own - inside) * 2 / 12:+.2f} s"
+        f"  ratio own / in worker: {own / inside:.2f}; per unit and worker: "
+        f"{(own - inside) * 2 / len(units):+.2f} s"
     )
-    print(f"  restart_workers of one worker: {statistics.median(restarts):6.2f} s  {restarts}")
+    print(
+        f"  restart_workers of one worker: {statistics.median(restarts):6.2f} s ({_list(restarts)})"
+    )
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """Planners that misbehave on purpose, registered for the fault tests only.
 
-Importing this module adds three names to OMPL's baselines (``planners.ompl.BASELINES``, the
+:func:`register` adds three names to OMPL's baselines (``planners.ompl.BASELINES``, the
 dictionary every experiment and unit looks planners up in), so that an experiment file can
 name them like any planner — no library code knows about them:
 
@@ -17,11 +17,12 @@ name them like any planner — no library code knows about them:
 On other maps the first two give up at once (``TIMEOUT``, no path), so that one experiment
 has a hung unit, a hogging unit and normal units side by side.
 
-A unit runs in its own process, so that process must import this module too. The folder
+A unit runs in its own process, so that process must register them too. The folder
 :data:`SITE_DIR` holds a ``sitecustomize.py`` that does; Python imports ``sitecustomize``
 from ``PYTHONPATH`` at start-up (the ``site`` module), so :func:`environment` — the
 environment with that folder and the repository on ``PYTHONPATH`` — gives every process
 started with it (a driver, ``dask worker``, and the unit processes they start) these planners.
+In the test process itself they are registered only while the fault tests run.
 
 The hogs touch every page they allocate (resident memory, which is what OMPL measures), in
 chunks of :data:`CHUNK_MB` with a pause between, and stop allocating at :data:`CAP_MB` so that
@@ -93,13 +94,23 @@ class HoggingPlanner(ob.Planner):
         return ob.PlannerStatus(ob.PlannerStatus.TIMEOUT)
 
 
-BASELINES["test-hang"] = Baseline("test-hang", "a hung planner (tests only)", HangingPlanner)
-BASELINES["test-hog"] = Baseline("test-hog", "allocates without bound (tests only)", HoggingPlanner)
-BASELINES["test-hog-polling"] = Baseline(
-    "test-hog-polling",
-    "allocates until OMPL's termination condition (tests only)",
-    lambda si: HoggingPlanner(si, "test-hog-polling", polls=True),
-)
+FAULT_BASELINES = {
+    baseline.name: baseline
+    for baseline in (
+        Baseline("test-hang", "a hung planner (tests only)", HangingPlanner),
+        Baseline("test-hog", "allocates without bound (tests only)", HoggingPlanner),
+        Baseline(
+            "test-hog-polling",
+            "allocates until OMPL's termination condition (tests only)",
+            lambda si: HoggingPlanner(si, "test-hog-polling", polls=True),
+        ),
+    )
+}
+
+
+def register() -> None:
+    """Add the fault planners to OMPL's baselines in this process."""
+    BASELINES.update(FAULT_BASELINES)
 
 
 def environment() -> dict[str, str]:

@@ -3,4 +3,6 @@
 It registers the tests' misbehaving planners in every process of a fault test.
 """
 
-import tests.fault_planners  # noqa: F401
+from tests.fault_planners import register
+
+register()

@@ -5,8 +5,9 @@ Each cluster is what the README starts: ``dask scheduler`` and ``dask worker ADD
 ``finally``; every wait is bounded. Results are checked unit by unit — the database and the
 Parquet table — against an uninterrupted run of the local engine.
 
-The hung and the hogging planners exist only in the tests (:mod:`tests.fault_planners`); every
-process here is started with :func:`tests.fault_planners.environment`, which registers them.
+The hung and the hogging planners exist only in the tests (:mod:`tests.fault_planners`): every
+process here is started with :func:`tests.fault_planners.environment`, which registers them,
+and this process registers them while these tests run.
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+from planners.ompl import BASELINES
 from study.cli import main
 from study.engines import DaskEngine, LocalEngine, UnitFailure, _dask_task
 from study.experiment import load_experiment
@@ -68,6 +70,15 @@ HUNG_DEADLINE_S = 3.0
 def faults_deadline(unit: Unit) -> float:
     """A short deadline for the hung unit, a generous one for the others."""
     return HUNG_DEADLINE_S if unit.map == "paper-10x10" else 120.0
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _fault_planners_registered():
+    """The fault planners in this process for these tests only (the others list BASELINES)."""
+    with pytest.MonkeyPatch.context() as patch:
+        for name, baseline in fault_planners.FAULT_BASELINES.items():
+            patch.setitem(BASELINES, name, baseline)
+        yield
 
 
 class Cluster:
