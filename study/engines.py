@@ -14,7 +14,7 @@ watcher polls the process every :data:`POLL_S` seconds and stops it with ``SIGKI
   never returns, deaf to OMPL's termination condition, holds only its own process;
 * when its resident memory has grown by more than the unit's ``memory_limit_mb`` since it
   started the unit: OMPL's own ``maxMem`` is only a termination condition, which a planner that
-  does not poll it never sees (the README's Dask section has the experiment).
+  does not poll it never sees (``tests/study/test_dask_faults.py`` shows both).
 
 Either way, and when the process dies (a crash, the kernel's out-of-memory killer), only that
 unit fails: the watcher reports it as a :class:`UnitFailure` naming the reason, the runner
@@ -179,6 +179,9 @@ class UnitProcess:
                 stdin=subprocess.DEVNULL,
                 pass_fds=(alive,),
             )
+        except OSError:
+            os.close(self.sentinel)
+            raise
         finally:
             os.close(alive)
         self._deadline = time.monotonic() + deadline_s
