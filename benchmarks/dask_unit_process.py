@@ -30,6 +30,9 @@ from study.engines import execute, run_in_process, unit_deadline_s
 from study.experiment import load_experiment
 from study.runner import Narrowing, plan
 
+# Seconds a worker restart may take before it counts as stuck.
+RESTART_S = 120
+
 
 def _round(client: Client, units, isolated: bool) -> float:
     expected = sum(u.runs * len(u.planners) for u in units)
@@ -72,12 +75,15 @@ def main(argv: list[str] | None = None) -> None:
         for _ in range(args.repeat):
             for isolated in (False, True):
                 times[isolated].append(_round(client, units, isolated))
-        restarts = []
+        restarts, stuck = [], 0
         for _ in range(args.repeat):
             worker = sorted(client.scheduler_info()["workers"])[0]
             t0 = time.perf_counter()
-            client.restart_workers([worker], timeout=120)
-            client.wait_for_workers(2, timeout=120)
+            try:
+                client.restart_workers([worker], timeout=RESTART_S)
+            except TimeoutError:  # measured too: the nanny gave up on a worker's shutdown
+                stuck += 1
+            client.wait_for_workers(2, timeout=RESTART_S)
             restarts.append(time.perf_counter() - t0)
     inside, own = (statistics.median(times[k]) for k in (False, True))
     runs = sum(u.runs * len(u.planners) for u in units)
