@@ -12,7 +12,8 @@ Each path is smoothed by
 * ``ompl`` — OMPL's ``og.PathSimplifier``: ``partialShortcutPath`` (OMPL 1.x's
   ``shortcutPath``, same parameters and defaults) then ``smoothBSpline``, on a
   ``SpaceInformation`` with the exact grid motion validator (:func:`planners.ompl.make_setup`);
-  the B-spline is kept only if ``PathGeometric.check()`` passes (OMPL-NOTES item K), otherwise
+  the B-spline is kept only if ``PathGeometric.check()`` passes (OMPL 2.0.1's standalone
+  ``smoothBSpline`` can leave states inside obstacles), otherwise
   the shortcut path is the result.
 
 Every curve is measured alike, on the curve resampled so that no two points are more than

@@ -9,7 +9,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
 from ompl import base as ob
@@ -17,13 +17,18 @@ from ompl import geometric as og
 
 from planners.baselines import BASELINES
 
+# Planners that are not classes of ompl.geometric, by registry name: a planner written in
+# Python (the tests' misbehaving ones) is registered here and, as data, in BASELINES.
+FACTORIES: dict[str, Callable[[ob.SpaceInformation], ob.Planner]] = {}
+
 
 def make_baseline(name: str, si: ob.SpaceInformation, params: Mapping[str, Any]) -> ob.Planner:
     """A new OMPL planner for the baseline ``name`` with ``params`` (checked and converted by
     :meth:`planners.baselines.BaselineSpec.resolve`)."""
     spec = BASELINES[name]
     values = spec.resolve(params)
-    planner = getattr(og, spec.ompl_class)(si)
+    factory = FACTORIES.get(name) or getattr(og, spec.ompl_class)
+    planner = factory(si)
     if values.get("range"):
         planner.setRange(values["range"])
     return planner
