@@ -10,17 +10,24 @@ sample its time, so its repeats are one observation measured several times; coun
 independent samples would multiply ``n`` and shrink every p-value and interval for nothing.
 
 Comparisons follow asv: two planners differ only if the test says so (Holm-adjusted Wilcoxon
-p below ``alpha``) *and* the median per-query ratio is beyond a noise threshold. Conventions:
+p below ``alpha``) *and* the ratio is beyond a noise threshold, and both come from one test, so
+they cannot point two ways. Conventions:
 
-* Bootstrap intervals are **percentile** intervals (`scipy.stats.bootstrap`,
-  ``method="percentile"``) of the median, resampling queries, seeded. BCa is not used: its
-  jackknife acceleration is unreliable for a non-smooth statistic such as the median and comes
-  out undefined (NaN, with a warning) when many values tie, as path lengths of optimal planners
-  do. A single query has no interval (NaN); equal values give a point interval.
+* The interval of a **median** is the distribution-free order-statistic interval
+  (`scipy.stats.quantile_test`): its coverage is at least the nominal one for any
+  distribution, where a percentile bootstrap of a median of 3 covers about 75 %. Below
+  `MIN_QUERIES_FOR_INTERVAL` queries no such interval exists; the summary then gives the range
+  and says so (``ci_kind``).
 * The **ratio** of a pair is ``b / a`` per query, with ``0 / 0 = 1`` and ``x / 0 = inf`` for
-  ``x > 0`` (metrics such as turning or unsafe samples are often zero). Its interval is
-  bootstrapped on the share ``b / (a + b)``, a monotone map of the ratio that stays finite, and
-  mapped back, so infinite ratios cannot break the quantiles.
+  ``x > 0`` (metrics such as turning or unsafe samples are often zero). A pair is tested by the
+  Wilcoxon signed-rank test on the log-ratios, and its ratio is ``exp`` of their
+  Hodges–Lehmann estimate, with that estimate's interval: the estimate of that very test, so a
+  significant test and the ratio always agree in direction (a median of per-query ratios next
+  to a test of raw differences can disagree).
+* Each **pair** is compared on the queries both of its planners solved, whatever other
+  planners failed; failures are compared on their own (`compare_success`). A pair whose
+  non-zero differences are too few for the test to reach ``alpha`` after Holm's factor is
+  "inconclusive" (`decidable`), never "no difference".
 * The **effect size** is the paired Cliff's δ,
   ``(#{q : b_q > a_q} - #{q : b_q < a_q}) / n`` over the ``n`` paired queries (ties count as
   neither): the probability that ``b`` is larger on a random query minus the probability that
@@ -29,7 +36,12 @@ p below ``alpha``) *and* the median per-query ratio is beyond a noise threshold.
   ``multipletests``, which would add a dependency and runs a full ``gc.collect()`` per call.
 * **Wilcoxon** uses scipy's defaults (``zero_method="wilcox"``: zero differences are dropped);
   a pair whose differences are all zero has ``p = 1``, as has a Friedman test on which every
-  query ties across all planners.
+  query ties across all planners. The Friedman test, across all compared planners, uses the
+  queries every one of them solved.
+* **Success** is counted per query and run. Runs of one query are clustered — a
+  deterministic planner's repeats all end alike — so its Wilson interval uses the effective
+  number of trials ``runs / (1 + (m - 1) ρ)`` (Kish's design effect, ``ρ`` the intra-query
+  correlation of success): ``ρ = 1`` for a deterministic planner, whose trials are its queries.
 """
 
 from __future__ import annotations
@@ -51,19 +63,21 @@ from study.columns import DEFAULT_METRICS
 KEYS: tuple[str, ...] = ("map", "query_id", "planner_config")
 """The columns that name one query of one planner configuration: the unit of the statistics."""
 
-N_RESAMPLES = 9999
-"""Bootstrap resamples (scipy's default)."""
+# A distribution-free 95 % interval of a median needs this many values: with n values the
+# widest one, [min, max], covers the median with probability 1 - 2 / 2**n.
+MIN_QUERIES_FOR_INTERVAL = 6
 
 # scipy's documentation: the χ² approximation of Friedman's p-value is reliable from about ten
 # blocks on; below that the test is skipped rather than reported with a misleading p.
 FRIEDMAN_MIN_QUERIES = 10
 
-Verdict = Literal["better", "worse", "no difference"]
+Verdict = Literal["better", "worse", "no difference", "inconclusive"]
 
 PAIR_COLUMNS = (
     "planner_a",
     "planner_b",
     "n",
+    "n_nonzero",
     "median_a",
     "median_b",
     "ratio",
@@ -90,7 +104,8 @@ class Comparison:
     planners : tuple of str
         The planner configurations compared, in the order of the pairs.
     n_queries : int
-        Queries solved by every compared planner: the paired sample of every test.
+        Queries solved by every compared planner: the sample of the Friedman test (each pair
+        has its own, ``n`` in `pairs`).
     n_excluded : int
         Queries run by some compared planner but not solved (with a value) by all of them.
     friedman_statistic, friedman_p : float
@@ -98,10 +113,11 @@ class Comparison:
     friedman_skipped : str or None
         Why the Friedman test was not run, or None if it was.
     pairs : pandas.DataFrame
-        One row per pair ``(planner_a, planner_b)`` with columns `PAIR_COLUMNS`. ``ratio`` is
-        the median over queries of ``b / a`` with its bootstrap interval
-        ``[ratio_low, ratio_high]``; ``p_holm`` is the Wilcoxon p-value Holm-adjusted over all
-        pairs; ``verdict`` says how ``planner_b`` does against ``planner_a``.
+        One row per pair ``(planner_a, planner_b)`` with columns `PAIR_COLUMNS`: ``n`` queries
+        both solved, ``n_nonzero`` of them with different values; ``ratio`` is ``b / a`` as the
+        Hodges–Lehmann estimate of the log-ratios, with its interval ``[ratio_low,
+        ratio_high]``; ``p_holm`` is the Wilcoxon p-value Holm-adjusted over all pairs;
+        ``verdict`` says how ``planner_b`` does against ``planner_a``.
     alpha, threshold, lower_is_better, confidence
         The settings the verdicts were made with.
     """
@@ -125,8 +141,8 @@ class Comparison:
 class Reduction:
     """The median percent reduction of a metric from a baseline to a candidate (`reduction`).
 
-    ``percent`` is the median over paired queries of ``100 · (1 - candidate / baseline)``:
-    positive when the candidate's value is lower. ``[low, high]`` is its bootstrap interval at
+    ``percent`` is ``100 · (1 - r)`` for the ratio ``r`` = candidate / baseline of `compare`:
+    positive when the candidate's value is lower. ``[low, high]`` is its interval at
     ``confidence``; ``n`` is the number of queries both planners solved.
     """
 
@@ -190,10 +206,8 @@ def summarize(
     *,
     by: Sequence[str] = ("map", "planner_config"),
     confidence: float = 0.95,
-    n_resamples: int = N_RESAMPLES,
-    seed: int = 0,
 ) -> pd.DataFrame:
-    """Median, quartiles and a bootstrap interval of the median, per group and metric.
+    """Median, quartiles and an interval of the median, per group and metric.
 
     Every statistic is computed on per-query values (`per_query`). Each group of ``df``
     appears for each metric, with ``n = 0`` and NaN values where no query has a value.
@@ -209,18 +223,14 @@ def summarize(
         pools the queries of all maps.
     confidence : float
         Confidence level of the interval.
-    n_resamples : int
-        Bootstrap resamples.
-    seed : int
-        Seed of the bootstrap; each interval starts from it afresh, so it does not depend on
-        which other groups are summarized.
 
     Returns
     -------
     pandas.DataFrame
-        Columns ``*by, metric, n, median, q1, q3, ci_low, ci_high``: ``n`` queries, the median,
-        the first and third quartiles (linear interpolation) and the percentile-bootstrap
-        interval of the median (NaN for fewer than two queries).
+        Columns ``*by, metric, n, median, q1, q3, ci_low, ci_high, ci_kind``: ``n`` queries,
+        the median, the first and third quartiles (linear interpolation) and the interval of
+        `median_interval`; ``ci_kind`` says whether it is a confidence interval (``"ci"``) or,
+        with fewer queries than that needs, the range (``"range"``; NaN without a query).
 
     Examples
     --------
@@ -250,28 +260,29 @@ def summarize(
         }
         for key in groups:
             x = values.get(tuple(key), np.empty(0))
-            low, high = _median_ci(x, confidence, n_resamples, seed)
+            low, high, kind = median_interval(x, confidence)
             q1, median, q3 = np.percentile(x, [25, 50, 75]) if x.size else (np.nan,) * 3
-            rows.append(
-                (*key, metric, x.size, median, q1, q3, low, high),
-            )
-    columns = [*by, "metric", "n", "median", "q1", "q3", "ci_low", "ci_high"]
+            rows.append((*key, metric, x.size, median, q1, q3, low, high, kind))
+    columns = [*by, "metric", "n", "median", "q1", "q3", "ci_low", "ci_high", "ci_kind"]
     return pd.DataFrame(rows, columns=columns)
 
 
 def success_rate(
     df: pd.DataFrame, by: Sequence[str] = ("map", "planner_config"), *, confidence: float = 0.95
 ) -> pd.DataFrame:
-    """Solved runs over all runs per group, with a Wilson score interval.
+    """Solved runs over all runs per group, with a Wilson interval for clustered trials.
 
-    Trials are runs. The repeats of a deterministic planner all end alike, so for such a
-    planner the interval is as narrow as if every repeat were a new query; read it together
-    with the number of queries.
+    The runs of one query are not independent trials: a deterministic planner's repeats all
+    end alike. The interval is Wilson's with the effective number of trials of Kish's design
+    effect, ``runs / (1 + (m - 1) ρ)``, where ``m`` is the runs per query and ``ρ`` the
+    intra-query correlation of success (one-way ANOVA estimate, clipped to ``[0, 1]``): a
+    deterministic planner's trials are its queries, a planner whose runs vary independently
+    has all its runs as trials.
 
     Parameters
     ----------
     df : pandas.DataFrame
-        Run rows with a ``solved`` column and the ``by`` columns.
+        Run rows with ``solved``, ``map``, ``query_id`` and the ``by`` columns.
     by : sequence of str
         Grouping columns (any columns of ``df``).
     confidence : float
@@ -280,30 +291,61 @@ def success_rate(
     Returns
     -------
     pandas.DataFrame
-        Columns ``*by, successes, trials, rate, ci_low, ci_high``, sorted by ``by``.
+        Columns ``*by, successes, trials, queries, effective_trials, rate, ci_low, ci_high``,
+        sorted by ``by``.
 
     Examples
     --------
+    Five identical repeats of 21 queries, 20 of them solved: the interval of 20 / 21.
+
     >>> import pandas as pd
-    >>> runs = pd.DataFrame({"map": "m", "planner_config": "rrtstar", "solved": [True] * 7 +
-    ...                      [False] * 3})
-    >>> success_rate(runs).round(4)
-      map planner_config  successes  trials  rate  ci_low  ci_high
-    0   m        rrtstar          7      10   0.7  0.3968   0.8922
+    >>> runs = pd.DataFrame({"map": "m", "planner_config": "astar", "run": list(range(5)) * 21,
+    ...                      "query_id": [f"q{i // 5}" for i in range(105)],
+    ...                      "solved": [i < 100 for i in range(105)]})
+    >>> table = success_rate(runs)
+    >>> table[["successes", "trials", "effective_trials", "ci_low", "ci_high"]].round(3)
+       successes  trials  effective_trials  ci_low  ci_high
+    0        100     105              21.0   0.773    0.992
     """
     by = list(by)
-    _require_columns(df, [*by, "solved"])
-    solved = pd.Series(df["solved"].to_numpy(dtype=bool, na_value=False), index=df.index)
-    counts = solved.groupby([df[c] for c in by], sort=True, observed=True).agg(["sum", "size"])
-    out = counts.reset_index().rename(columns={"sum": "successes", "size": "trials"})
-    out["rate"] = out["successes"] / out["trials"]
-    bounds = [
-        stats.binomtest(k, n).proportion_ci(confidence_level=confidence, method="wilson")
-        for k, n in zip(out["successes"], out["trials"], strict=True)
-    ]
-    out["ci_low"] = [b.low for b in bounds]
-    out["ci_high"] = [b.high for b in bounds]
-    return out
+    _require_columns(df, [*by, "map", "query_id", "solved"])
+    frame = df.loc[:, list(dict.fromkeys([*by, "map", "query_id"]))].assign(
+        solved=df["solved"].to_numpy(dtype=bool, na_value=False)
+    )
+    rows = []
+    for key, group in frame.groupby(by, sort=True, observed=True):
+        per_query = group.groupby(["map", "query_id"], observed=True)["solved"].agg(["sum", "size"])
+        successes, trials = int(per_query["sum"].sum()), int(per_query["size"].sum())
+        n_eff = _effective_trials(per_query["sum"].to_numpy(), per_query["size"].to_numpy())
+        low, high = _wilson(successes / trials, n_eff, confidence)
+        key = key if isinstance(key, tuple) else (key,)
+        rows.append((*key, successes, trials, len(per_query), n_eff, successes / trials, low, high))
+    columns = [*by, "successes", "trials", "queries", "effective_trials", "rate"]
+    return pd.DataFrame(rows, columns=[*columns, "ci_low", "ci_high"])
+
+
+def _effective_trials(successes: np.ndarray, runs: np.ndarray) -> float:
+    """Kish's effective sample size of clustered binary trials (clusters: queries)."""
+    total, k = runs.sum(), runs.size
+    if k < 2 or total == k:
+        return float(total)
+    p = successes.sum() / total
+    rates = successes / runs
+    between = np.sum(runs * (rates - p) ** 2) / (k - 1)
+    within = np.sum(runs * rates * (1 - rates)) / (total - k)
+    m0 = (total - np.sum(runs**2) / total) / (k - 1)
+    denominator = between + (m0 - 1) * within
+    # no variation at all (every run solved, or none): the runs of a query are alike
+    rho = 1.0 if denominator == 0 else float(np.clip((between - within) / denominator, 0, 1))
+    return float(total / (1 + (m0 - 1) * rho))
+
+
+def _wilson(rate: float, n: float, confidence: float) -> tuple[float, float]:
+    """Wilson's score interval of a rate over ``n`` (possibly effective, non-whole) trials."""
+    z = stats.norm.ppf(0.5 + confidence / 2)
+    centre = (rate + z**2 / (2 * n)) / (1 + z**2 / n)
+    half = z * np.sqrt(rate * (1 - rate) / n + z**2 / (4 * n**2)) / (1 + z**2 / n)
+    return float(centre - half), float(centre + half)
 
 
 def compare(
@@ -316,22 +358,23 @@ def compare(
     threshold: float = 0.05,
     lower_is_better: bool = True,
     confidence: float = 0.95,
-    n_resamples: int = N_RESAMPLES,
-    seed: int = 0,
     against: str | None = None,
 ) -> Comparison:
-    """Compare planner configurations on one metric over the queries all of them solved.
+    """Compare planner configurations on one metric, each pair on the queries both solved.
 
     A Friedman test across all planners (with at least three planners and
-    `FRIEDMAN_MIN_QUERIES` paired queries), and for every pair a Wilcoxon signed-rank test,
-    Holm-adjusted over all pairs, with the median ratio and the paired Cliff's δ (definitions
-    in the module docstring). Holm controls the family-wise error by itself, so the pairs are
-    tested whatever Friedman's p; it is reported beside them.
+    `FRIEDMAN_MIN_QUERIES` queries that all of them solved), and for every pair a Wilcoxon
+    signed-rank test on the per-query log-ratios, Holm-adjusted over all pairs, with the
+    ratio of its Hodges–Lehmann estimate and the paired Cliff's δ (definitions in the module
+    docstring). Holm controls the family-wise error by itself, so the pairs are tested whatever
+    Friedman's p; it is reported beside them.
 
-    ``planner_b`` is "better" than ``planner_a`` if ``p_holm < alpha`` and the median ratio
-    ``b / a`` is below ``1 / (1 + threshold)`` (above ``1 + threshold`` if higher is better),
-    "worse" for the mirror case, and "no difference" otherwise. The threshold is symmetric on a
-    log scale, as asv's factor, so swapping the planners mirrors the verdict.
+    ``planner_b`` is "better" than ``planner_a`` if ``p_holm < alpha`` and the ratio ``b / a``
+    is below ``1 / (1 + threshold)`` (above ``1 + threshold`` if higher is better), "worse" for
+    the mirror case, "inconclusive" if the pair has too few non-zero differences for the test
+    to reach ``alpha`` after Holm's factor (`decidable`), and "no difference" otherwise. The
+    threshold is symmetric on a log scale, as asv's factor, so swapping the planners mirrors
+    the verdict.
 
     Parameters
     ----------
@@ -352,11 +395,7 @@ def compare(
     lower_is_better : bool
         False for metrics such as ``min_clearance_cells``.
     confidence : float
-        Confidence level of the ratio's bootstrap interval.
-    n_resamples : int
-        Bootstrap resamples.
-    seed : int
-        Seed of the bootstrap (each pair starts from it afresh).
+        Confidence level of the ratio's interval.
     against : str, optional
         Test only the pairs of this planner with each other one (many-to-one comparisons,
         Holm-adjusted over those ``k - 1`` pairs, ``planner_a`` = ``against``) instead of all
@@ -382,23 +421,32 @@ def compare(
     >>> result.friedman_skipped
     'fewer than 3 planners'
     """
-    names, paired, n_excluded = _paired(df, metric, planners, map)
-    k, n = len(names), len(paired)
-    statistic, p, skipped = _friedman(paired.to_numpy(), k, n)
+    names, values, n_excluded = _per_planner(df, metric, planners, map)
+    every = values.dropna()
+    k, n = len(names), len(every)
+    statistic, p, skipped = _friedman(every.to_numpy(), k, n)
     if against is not None and against not in names:
         raise ValueError(f"{against!r} is not among the compared planners {list(names)}")
     combinations = (
         [(against, other) for other in names if other != against]
         if against is not None
-        else itertools.combinations(names, 2)
+        else list(itertools.combinations(names, 2))
     )
-    pairs = pd.DataFrame(
-        [_pair(a, b, paired, confidence, n_resamples, seed) for a, b in combinations]
-    )
+    pairs = pd.DataFrame([_pair(a, b, values, confidence) for a, b in combinations])
     pairs["p_holm"] = holm(pairs["p_raw"])
+    family = len(combinations)
     pairs["verdict"] = [
-        verdict(p_adj, r, alpha=alpha, threshold=threshold, lower_is_better=lower_is_better)
-        for p_adj, r in zip(pairs["p_holm"], pairs["ratio"], strict=True)
+        verdict(
+            p_adj,
+            r,
+            alpha=alpha,
+            threshold=threshold,
+            lower_is_better=lower_is_better,
+            decidable=decidable(int(nonzero), family, alpha),
+        )
+        for p_adj, r, nonzero in zip(
+            pairs["p_holm"], pairs["ratio"], pairs["n_nonzero"], strict=True
+        )
     ]
     pairs = pairs.loc[:, list(PAIR_COLUMNS)]
     return Comparison(
@@ -426,15 +474,13 @@ def reduction(
     *,
     map: str | None = None,
     confidence: float = 0.95,
-    n_resamples: int = N_RESAMPLES,
-    seed: int = 0,
 ) -> Reduction:
-    """The median percent reduction per query from ``baseline`` to ``candidate``.
+    """The percent reduction from ``baseline`` to ``candidate`` over the queries both solved.
 
     For a claim such as "the hybrid expands X % fewer nodes than A* (95 % CI …, n = …)":
-    over the queries both planners solved, ``100 · (1 - candidate / baseline)`` per query,
-    its median and a percentile-bootstrap interval (the ratio conventions of the module
-    docstring; a baseline of 0 against a positive candidate is a reduction of ``-inf``).
+    ``100 · (1 - r)`` with ``r`` the ratio candidate / baseline of `compare` (the
+    Hodges–Lehmann estimate of the per-query log-ratios) and its interval (a baseline of 0
+    against a positive candidate is a reduction of ``-inf``).
 
     Parameters
     ----------
@@ -448,10 +494,6 @@ def reduction(
         Restrict to one map; by default every map, paired by ``(map, query_id)``.
     confidence : float
         Confidence level of the interval.
-    n_resamples : int
-        Bootstrap resamples.
-    seed : int
-        Seed of the bootstrap.
 
     Returns
     -------
@@ -466,12 +508,13 @@ def reduction(
     ...     "expanded_nodes": [100.0, 200.0, 400.0, 60.0, 150.0, 200.0],
     ... })
     >>> r = reduction(runs, "expanded_nodes", "astar", "hybrid")
-    >>> r.n, round(r.percent, 1)
-    (3, 40.0)
+    >>> r.n, round(r.percent, 1)  # ratios 0.6, 0.75, 0.5: their Hodges–Lehmann centre 0.606
+    (3, 39.4)
     """
-    _, paired, _ = _paired(df, metric, (baseline, candidate), map)
-    ratio, low, high = _ratio_ci(
-        paired[baseline].to_numpy(), paired[candidate].to_numpy(), confidence, n_resamples, seed
+    _, values, _ = _per_planner(df, metric, (baseline, candidate), map)
+    paired = values.dropna()
+    ratio, low, high = ratio_estimate(
+        paired[baseline].to_numpy(), paired[candidate].to_numpy(), confidence
     )
     return Reduction(
         metric=metric,
@@ -523,10 +566,11 @@ def _require_columns(df: pd.DataFrame, columns: Sequence[str]) -> None:
         raise ValueError(f"result table lacks the column(s) {missing}; it has {list(df.columns)}")
 
 
-def _paired(
+def _per_planner(
     df: pd.DataFrame, metric: str, planners: Sequence[str] | None, map: str | None
 ) -> tuple[tuple[str, ...], pd.DataFrame, int]:
-    """Per-query values of the planners, one column each, on the queries all of them solved."""
+    """Per-query values of the planners, one column each (NaN where a planner has none), and
+    how many queries some planner lacks."""
     _require_columns(df, [*KEYS, "solved", metric])
     if map is not None:
         if not (df["map"] == map).any():
@@ -544,9 +588,9 @@ def _paired(
     if (values[metric] < 0).any():
         raise ValueError(f"{metric} has negative values; ratios need non-negative ones")
     wide = values.pivot(index=["map", "query_id"], columns="planner_config", values=metric)
-    paired = wide.reindex(columns=list(names)).dropna()
-    n_queries = len(df.loc[:, ["map", "query_id"]].drop_duplicates())
-    return names, paired, n_queries - len(paired)
+    queries = pd.MultiIndex.from_frame(df.loc[:, ["map", "query_id"]].drop_duplicates())
+    wide = wide.reindex(index=queries, columns=list(names))
+    return names, wide, len(wide) - len(wide.dropna())
 
 
 def _friedman(blocks: np.ndarray, k: int, n: int) -> tuple[float, float, str | None]:
@@ -561,68 +605,142 @@ def _friedman(blocks: np.ndarray, k: int, n: int) -> tuple[float, float, str | N
     return float(result.statistic), float(result.pvalue), None
 
 
-def _pair(
-    a: str, b: str, paired: pd.DataFrame, confidence: float, n_resamples: int, seed: int
-) -> dict[str, object]:
-    """The columns of one pair that need no other pair (all but ``p_holm`` and ``verdict``)."""
-    x, y = paired[a].to_numpy(), paired[b].to_numpy()
-    ratio, low, high = _ratio_ci(x, y, confidence, n_resamples, seed)
+def _pair(a: str, b: str, values: pd.DataFrame, confidence: float) -> dict[str, object]:
+    """The columns of one pair that need no other pair (all but ``p_holm`` and ``verdict``),
+    on the queries both planners solved."""
+    both = values[[a, b]].dropna()
+    x, y = both[a].to_numpy(), both[b].to_numpy()
+    ratio, low, high = ratio_estimate(x, y, confidence)
+    d = log_ratios(x, y)
     empty = x.size == 0
     return {
         "planner_a": a,
         "planner_b": b,
         "n": x.size,
+        "n_nonzero": int(np.count_nonzero(d)),
         "median_a": np.nan if empty else float(np.median(x)),
         "median_b": np.nan if empty else float(np.median(y)),
         "ratio": ratio,
         "ratio_low": low,
         "ratio_high": high,
-        "p_raw": _wilcoxon_p(x, y),
+        "p_raw": np.nan if empty else _signed_rank_p(d),
         "effect_size": np.nan if empty else float(np.mean(np.sign(y - x))),
     }
 
 
-def _wilcoxon_p(a: np.ndarray, b: np.ndarray) -> float:
-    if a.size == 0:
-        return np.nan
-    # scipy warns and returns NaN when every difference is zero: no evidence, p = 1.
-    if np.all(a == b):
-        return 1.0
-    return float(stats.wilcoxon(a, b).pvalue)
-
-
-def _median_ci(
-    x: np.ndarray, confidence: float, n_resamples: int, seed: int
-) -> tuple[float, float]:
-    if x.size < 2:
-        return np.nan, np.nan
-    result = stats.bootstrap(
-        (x,),
-        np.median,
-        vectorized=True,
-        confidence_level=confidence,
-        n_resamples=n_resamples,
-        method="percentile",
-        rng=np.random.default_rng(seed),
-    )
-    return float(result.confidence_interval.low), float(result.confidence_interval.high)
-
-
-def _ratio_ci(
-    a: np.ndarray, b: np.ndarray, confidence: float, n_resamples: int, seed: int
+def ratio_estimate(
+    a: npt.ArrayLike, b: npt.ArrayLike, confidence: float = 0.95
 ) -> tuple[float, float, float]:
-    """Median of ``b / a`` over queries and its interval (conventions in the module docstring)."""
+    """The ratio ``b / a`` of paired values and its interval: ``exp`` of the Hodges–Lehmann
+    estimate of the log-ratios (`log_ratios`, `hodges_lehmann`).
+
+    >>> [round(v, 3) for v in ratio_estimate([1.0, 2.0, 4.0, 8.0], [0.5, 1.0, 2.0, 4.0])]
+    [0.5, 0.0, inf]
+    """
+    a = np.asarray(a, dtype=float)
     if a.size == 0:
         return np.nan, np.nan, np.nan
-    total = a + b
-    both_zero = total == 0
-    ratios = np.divide(b, a, out=np.full(a.shape, np.inf), where=a > 0)
-    ratios[both_zero] = 1.0
-    shares = np.divide(b, total, out=np.full(a.shape, 0.5), where=~both_zero)
-    bounds = np.array(_median_ci(shares, confidence, n_resamples, seed))
-    with np.errstate(divide="ignore"):  # a share of 1 is an infinite ratio
-        low, high = bounds / (1.0 - bounds)
-    return float(np.median(ratios)), float(low), float(high)
+    estimate, low, high = hodges_lehmann(log_ratios(a, b), confidence)
+    return float(np.exp(estimate)), float(np.exp(low)), float(np.exp(high))
+
+
+def median_interval(x: npt.ArrayLike, confidence: float = 0.95) -> tuple[float, float, str]:
+    """A distribution-free interval of the median of ``x``: ``(low, high, "ci")``, or the
+    range ``(min, max, "range")`` when ``x`` has fewer than `MIN_QUERIES_FOR_INTERVAL` values
+    (for a 95 % interval), and NaN without values.
+
+    >>> median_interval([3.0, 1.0, 2.0])
+    (1.0, 3.0, 'range')
+    >>> median_interval(range(1, 21))
+    (6.0, 15.0, 'ci')
+    """
+    x = np.sort(np.asarray(x, dtype=float))
+    if x.size == 0:
+        return np.nan, np.nan, "range"
+    ci = stats.quantile_test(x, q=float(np.median(x)), p=0.5).confidence_interval(confidence)
+    low, high = float(ci.low), float(ci.high)
+    if not (np.isfinite(low) and np.isfinite(high)):
+        return float(x[0]), float(x[-1]), "range"
+    return low, high, "ci"
+
+
+def min_attainable_p(n_nonzero: int) -> float:
+    """The smallest two-sided p-value a Wilcoxon signed-rank test of ``n_nonzero`` non-zero
+    paired differences can give: every difference of one sign, ``2 / 2**n``.
+
+    >>> min_attainable_p(7), min_attainable_p(0)
+    (0.015625, 1.0)
+    """
+    return min(1.0, 2.0 / 2.0**n_nonzero)
+
+
+def decidable(n_nonzero: int, family_size: int = 1, alpha: float = 0.01) -> bool:
+    """Whether a test of ``n_nonzero`` non-zero paired differences can reach ``alpha`` at all,
+    after Holm's correction over ``family_size`` tests (its smallest factor is the family's
+    size). Where it cannot, the verdict is "inconclusive", never "no difference".
+
+    >>> decidable(8, 3), decidable(9, 3), decidable(10, 3)
+    (False, False, True)
+    """
+    return family_size * min_attainable_p(n_nonzero) < alpha
+
+
+def log_ratios(a: npt.ArrayLike, b: npt.ArrayLike) -> np.ndarray:
+    """``log(b / a)`` per query, with ``0 / 0`` = 1 (log 0) and ``x / 0`` = inf for ``x > 0``.
+
+    >>> log_ratios([1.0, 0.0, 0.0, 2.0], [2.0, 0.0, 3.0, 0.0]).round(3)
+    array([0.693, 0.   ,   inf,  -inf])
+    """
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out = np.log(b) - np.log(a)
+    out[(a == 0) & (b == 0)] = 0.0
+    return out
+
+
+def _walsh_averages(d: np.ndarray) -> np.ndarray:
+    """Every ``(d_i + d_j) / 2`` for ``i <= j``, sorted; opposite infinities average to 0."""
+    i, j = np.triu_indices(d.size)
+    with np.errstate(invalid="ignore"):
+        averages = (d[i] + d[j]) / 2.0
+    averages[np.isnan(averages)] = 0.0
+    return np.sort(averages)
+
+
+def hodges_lehmann(d: npt.ArrayLike, confidence: float = 0.95) -> tuple[float, float, float]:
+    """The Hodges–Lehmann estimate of the centre of paired differences ``d`` (the median of
+    their Walsh averages) and its distribution-free interval: the Walsh averages at the ranks
+    of the signed-rank statistic's critical values (normal approximation). This estimate is
+    the one that belongs to the Wilcoxon signed-rank test: it is positive exactly when the
+    test's positive rank sum exceeds its negative one, so the two never point two ways.
+
+    Returns ``(estimate, low, high)``; the interval is infinite when ``d`` is too short for
+    ``confidence``.
+
+    >>> hodges_lehmann([1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0])
+    (5.5, 3.0, 8.0)
+    """
+    d = np.asarray(d, dtype=float)
+    if d.size == 0:
+        return np.nan, np.nan, np.nan
+    w = _walsh_averages(d)
+    n, m = d.size, w.size
+    z = stats.norm.ppf(0.5 + confidence / 2.0)
+    k = int(np.floor(m / 2.0 - z * np.sqrt(n * (n + 1) * (2 * n + 1) / 24.0)))
+    if k < 0:
+        return float(np.median(w)), -np.inf, np.inf
+    return float(np.median(w)), float(w[k]), float(w[m - 1 - k])
+
+
+def _signed_rank_p(d: np.ndarray) -> float:
+    """Two-sided Wilcoxon signed-rank p of differences ``d`` (zeros dropped, scipy's rule);
+    infinite differences keep their rank as the largest."""
+    nonzero = d[d != 0]
+    if nonzero.size == 0:
+        return 1.0
+    finite = np.abs(nonzero[np.isfinite(nonzero)])
+    big = 2.0 * finite.max() + 1.0 if finite.size else 1.0
+    return float(stats.wilcoxon(np.clip(nonzero, -big, big)).pvalue)
 
 
 def verdict(
@@ -632,17 +750,21 @@ def verdict(
     alpha: float = 0.01,
     threshold: float = 0.05,
     lower_is_better: bool = True,
+    decidable: bool = True,
 ) -> Verdict:
     """asv's rule: "better" or "worse" only if ``p_holm < alpha`` and the ratio ``b / a`` is
-    beyond ``1 + threshold`` (or below ``1 / (1 + threshold)``); "no difference" otherwise.
+    beyond ``1 + threshold`` (or below ``1 / (1 + threshold)``); "inconclusive" where the test
+    could not have reached ``alpha`` (`decidable`); "no difference" otherwise.
 
     >>> verdict(0.001, 0.8), verdict(0.001, 0.99), verdict(0.2, 0.5)
     ('better', 'no difference', 'no difference')
+    >>> verdict(0.25, 0.5, decidable=False)
+    'inconclusive'
     """
     # Written so that NaN p-values and ratios fall through to "no difference".
     beyond = ratio > 1.0 + threshold or ratio * (1.0 + threshold) < 1.0
     if not (p_holm < alpha and beyond):
-        return "no difference"
+        return "no difference" if decidable else "inconclusive"
     return "better" if (ratio < 1.0) == lower_is_better else "worse"
 
 

@@ -44,7 +44,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description=(
             "Read a `study run` results folder (runs.parquet, paths.parquet, manifest.json) "
             "and write report.md, a self-contained report.html and figures/ (PNG and PDF): "
-            "success rates, medians with bootstrap intervals, paired comparisons; for the "
+            "success rates, medians with their intervals, paired comparisons; for the "
             "paper's maps also table2.csv/table2.md, the paper's claims checked and its "
             "figures. Runs no planner."
         ),

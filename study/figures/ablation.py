@@ -43,15 +43,13 @@ def ablation_figure(
         "length_cells",
     ),
     confidence: float = 0.95,
-    n_resamples: int = stats.N_RESAMPLES,
-    seed: int = 0,
 ) -> Figure:
     """Each component's contribution: the ablated method against the full one, per map.
 
     For every metric (one panel each), every ablation (one row each) and every map (one marker
-    colour each): the median over the map's queries of the per-query ratio ablation / full,
-    with its percentile-bootstrap interval as whiskers (`study.stats.reduction`, whose
-    percentage is ``100 · (1 - ratio)``). Above 1 the ablation has the larger value: for
+    colour each): the ratio ablation / full of `study.stats.reduction` (the Hodges–Lehmann
+    centre of the per-query log-ratios, whose percentage is ``100 · (1 - ratio)``), with its
+    interval as whiskers. Above 1 the ablation has the larger value: for
     searched nodes, time and length the component helps; for clearance it hurts. The x axis is
     logarithmic, so that halving and doubling lie equally far from 1. A ratio of 0 or infinity
     (a metric that is 0 for one of the two) has no place on it and is left out, as is an
@@ -70,10 +68,6 @@ def ablation_figure(
         Metric columns, one panel each.
     confidence : float
         Confidence level of the whiskers.
-    n_resamples : int
-        Bootstrap resamples.
-    seed : int
-        Seed of the bootstrap.
 
     Returns
     -------
@@ -113,15 +107,7 @@ def ablation_figure(
             for row, name in enumerate(names):
                 if full not in configs or name not in configs:
                     continue
-                r = stats.reduction(
-                    on_map,
-                    metric,
-                    full,
-                    name,
-                    confidence=confidence,
-                    n_resamples=n_resamples,
-                    seed=seed,
-                )
+                r = stats.reduction(on_map, metric, full, name, confidence=confidence)
                 # percent = 100 (1 - ratio); its low end is the ratio's high end.
                 ratios = (1 - r.percent / 100, 1 - r.high / 100, 1 - r.low / 100)
                 plotted += _ratio_point(ax, row + offset, *ratios, colour)
@@ -146,7 +132,7 @@ def ablation_figure(
         handletextpad=0.3,
     )
     fig.suptitle(
-        f"median per-query ratio to {full}, {confidence:.0%} bootstrap interval",
+        f"ratio to {full} over queries, {confidence:.0%} interval",
         fontsize=FONT_PT,
     )
     return _frozen(fig)

@@ -15,6 +15,7 @@ from study.paper import (
     CLAIMED_NODE_REDUCTION_PCT,
     CLAIMED_TIME_REDUCTION_PCT,
     IMPROVED,
+    PAPER_QUERY,
     TABLE_II,
     TRADITIONAL,
     UNSMOOTHED,
@@ -50,12 +51,6 @@ def _verdict(hits: Sequence[bool], decidable: Sequence[bool] = ()) -> str:
     return "holds in part" if any(hits) else "does not hold"
 
 
-def _decidable(n: int, alpha: float = 0.01) -> bool:
-    """Whether ``n`` paired queries can reach ``p < alpha`` at all: the smallest two-sided
-    Wilcoxon p-value of ``n`` pairs is ``2 / 2**n`` (every difference of one sign)."""
-    return n > 0 and 2.0 / 2.0**n < alpha
-
-
 def _difference_claim(
     runs: pd.DataFrame,
     claim: str,
@@ -67,32 +62,43 @@ def _difference_claim(
     claimed_difference: float | None = None,
     rule: Rule = Rule(),
 ) -> ClaimCheck:
-    """Check a claimed difference on each paper map: its direction (paired Wilcoxon, Holm
-    across the maps, beyond the practical threshold) and, where the paper gives one, its size
-    (the claimed percentage inside our 95 % interval; a claimed difference in the metric's
-    units reached by the median per-query difference)."""
+    """Check a claimed difference on each paper map: its direction (paired Wilcoxon on the
+    log-ratios, Holm across the maps, beyond the practical threshold; "inconclusive" where the
+    map's queries cannot reach α) and, where the paper gives one, its size, like with like:
+    the paper's percentage, measured on its one query, against ours on that query (reached
+    when ours is at least the claimed reduction, within the practical threshold); the
+    interval over every query of the map is reported beside it as the different quantity it
+    is. A claimed difference in the metric's units is reached by the median per-query
+    difference."""
     maps = [paper.map_name for paper in TABLE_II]
     rows = [_pair(runs, metric, m, lower_is_better) for m in maps]
     p_maps = stats.holm([row["p_raw"] for row in rows])
     measured, hits, sized, decidable = [], [], [], []
     for i, (map_name, row) in enumerate(zip(maps, rows, strict=True)):
+        can_decide = stats.decidable(int(row["n_nonzero"]), len(maps), rule.alpha)
         found = stats.verdict(
             p_maps[i],
             row["ratio"],
             alpha=rule.alpha,
             threshold=rule.threshold,
             lower_is_better=lower_is_better,
+            decidable=can_decide,
         )
         red = stats.reduction(runs, metric, TRADITIONAL, IMPROVED, map=map_name)
         text = (
             f"{map_name}: A* {row['median_a']:.4g}, hybrid {row['median_b']:.4g} (median per "
-            f"query, n = {row['n']}); reduction {red.percent:.0f} % (95 % CI {red.low:.0f} to "
-            f"{red.high:.0f})"
+            f"query, n = {row['n']}); over all its queries a reduction of {red.percent:.0f} % "
+            f"(95 % CI {red.low:.0f} to {red.high:.0f})"
         )
         if claimed_pct is not None:
-            inside = red.low <= claimed_pct[i] <= red.high
-            sized.append(inside)
-            text += f"; the paper: {claimed_pct[i]} % ({'inside' if inside else 'outside'} it)"
+            ours = _paper_query_reduction(runs, metric, map_name)
+            claimed_ratio = 1.0 - claimed_pct[i] / 100.0
+            reached = (1.0 - ours / 100.0) <= claimed_ratio * (1.0 + rule.threshold)
+            sized.append(bool(reached))
+            text += (
+                f"; on the paper's query {ours:.0f} %, the paper's {claimed_pct[i]} % "
+                f"({'reached' if reached else 'not reached'})"
+            )
         if claimed_difference is not None:
             difference = _median_difference(runs, metric, map_name)
             sized.append(difference >= claimed_difference / 2)
@@ -102,12 +108,21 @@ def _difference_claim(
             f"{row['effect_size']:+.2f}: {found}"
         )
         hits.append(found == want)
-        decidable.append(_decidable(int(row["n"]), rule.alpha))
+        decidable.append(can_decide)
     verdict = _verdict(hits, decidable)
     if verdict == "holds" and not all(sized):
         off = ", ".join(m for m, ok in zip(maps, sized, strict=True) if not ok)
         verdict = f"holds in direction; not in size on {off}"
     return ClaimCheck(claim, measured, verdict)
+
+
+def _paper_query_reduction(runs: pd.DataFrame, metric: str, map_name: str) -> float:
+    """100 · (1 - hybrid / A*) on the paper's own query: medians over its runs."""
+    both = _per_query_pairs(runs, metric, map_name, IMPROVED)
+    if PAPER_QUERY not in both.index:
+        return math.nan
+    before, after = both.loc[PAPER_QUERY, TRADITIONAL], both.loc[PAPER_QUERY, IMPROVED]
+    return 100.0 * (1.0 - after / before) if before else math.nan
 
 
 def _per_query_pairs(runs: pd.DataFrame, metric: str, map_name: str, other: str) -> pd.DataFrame:

@@ -38,7 +38,7 @@ def table2(runs: pd.DataFrame) -> pd.DataFrame:
 
     Times are in milliseconds (the paper's seconds × 1000): ours are the search's own timer,
     the median over the runs of the query. Lengths are in cells. The last two columns give the
-    node reduction over *all* queries of the map (median per query, bootstrap 95 % interval).
+    node reduction over *all* queries of the map (`study.stats.reduction`, with its 95 % interval).
     """
     rows = []
     for paper, claimed_time, claimed_nodes in zip(

@@ -116,11 +116,16 @@ def build_report(
         "Statistics are per query: a query's value is the median of its solved runs. The grid "
         "planners are deterministic, so their repeated runs are timing samples of one query, "
         "never independent observations; the sampling planners' runs are independent samplings "
-        "of it. Intervals are bootstrap 95 % intervals of the median over queries (success: "
-        "Wilson intervals over runs). Two planners are called different only when the paired "
+        "of it. A median's interval is the distribution-free 95 % interval over queries, or the "
+        "range where there are too few queries for one (it says which); a ratio is the "
+        "Hodges–Lehmann estimate of the per-query log-ratios with its interval, from the "
+        "same Wilcoxon test that gives p, so the two never disagree (success: Wilson intervals "
+        "over the effective number of trials). Each pair of planners is compared on the "
+        "queries both solved. Two planners are called different only when the paired "
         f"Wilcoxon test gives p < {rule.alpha:g} after Holm's correction (over the three maps "
-        "of a claim; over the pairs of a table) and the median ratio is beyond "
-        f"{100 * rule.threshold:g} %. 'Paired dominance' is "
+        "of a claim; over the pairs of a table) and the ratio is beyond "
+        f"{100 * rule.threshold:g} %; 'inconclusive' where the queries were too few for the "
+        "test to reach that p at all. 'Paired dominance' is "
         "the share of queries on which the second planner's value is larger minus the share "
         "on which it is smaller."
     )
@@ -157,7 +162,7 @@ def build_report(
     doc.heading(f"Success per {unit}")
     doc.table(success_table(grouped))
     doc.heading(f"Metrics per {unit} and planner")
-    doc.paragraph("Median [IQR] (bootstrap 95 % CI of the median) over queries.")
+    doc.paragraph("Median [IQR] (95 % CI of the median, or the range) over queries.")
     doc.table(summary_table(grouped, [m for m in REPORT_METRICS if m in grouped.columns]))
     if IMPROVED in set(runs["planner_config"]):
         for metric in ("ompl_time_s", "length_cells", "min_clearance_cells"):

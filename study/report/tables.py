@@ -24,17 +24,19 @@ def family_view(runs: pd.DataFrame) -> pd.DataFrame:
 
 
 def summary_table(runs: pd.DataFrame, metrics: Sequence[str]) -> pd.DataFrame:
-    """Median [IQR] with the bootstrap 95 % interval, per map and planner configuration."""
+    """Median [IQR] with the 95 % interval of the median (or, with too few queries for one,
+    the range), per map and planner configuration."""
     summary = stats.summarize(runs, metrics, by=("map", "planner_config"))
     summary = summary[summary["n"] > 0]
     text = [
-        f"{m:.4g} [{q1:.4g}, {q3:.4g}] (CI {lo:.4g}–{hi:.4g})"
-        for m, q1, q3, lo, hi in zip(
+        f"{m:.4g} [{q1:.4g}, {q3:.4g}] ({'CI' if kind == 'ci' else 'range'} {lo:.4g}–{hi:.4g})"
+        for m, q1, q3, lo, hi, kind in zip(
             summary["median"],
             summary["q1"],
             summary["q3"],
             summary["ci_low"],
             summary["ci_high"],
+            summary["ci_kind"],
             strict=True,
         )
     ]
@@ -46,14 +48,16 @@ def summary_table(runs: pd.DataFrame, metrics: Sequence[str]) -> pd.DataFrame:
 
 
 def success_table(runs: pd.DataFrame) -> pd.DataFrame:
-    """Success rates per map and configuration with Wilson 95 % intervals (per run)."""
+    """Success rates per map and configuration, with Wilson 95 % intervals over the effective
+    number of trials (a deterministic planner's repeats count once: `stats.success_rate`)."""
     table = stats.success_rate(runs, by=("map", "planner_config"))
     return table.assign(
         success=[
-            f"{s}/{t} = {r:.0%} (CI {lo:.0%}–{hi:.0%})"
-            for s, t, r, lo, hi in zip(
+            f"{s}/{t} runs, {q} queries = {r:.0%} (CI {lo:.0%}–{hi:.0%})"
+            for s, t, q, r, lo, hi in zip(
                 table["successes"],
                 table["trials"],
+                table["queries"],
                 table["rate"],
                 table["ci_low"],
                 table["ci_high"],

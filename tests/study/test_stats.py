@@ -14,7 +14,10 @@ from scipy import stats
 from study.stats import (
     DEFAULT_METRICS,
     compare,
+    decidable,
     holm,
+    median_interval,
+    min_attainable_p,
     per_query,
     reduction,
     success_rate,
@@ -110,7 +113,12 @@ def test_summarize_groups_and_degenerate_cases_without_warnings():
         table = summarize(df, [METRIC])
     table = table.set_index(["map", "planner_config"])
     assert table.loc[("m", "one-query"), ["n", "median", "q1", "q3"]].tolist() == [1, 7, 7, 7]
-    assert table.loc[("m", "one-query"), ["ci_low", "ci_high"]].isna().all()
+    # too few queries for a 95 % interval of a median: the range, said so
+    assert table.loc[("m", "one-query"), ["ci_low", "ci_high", "ci_kind"]].tolist() == [
+        7,
+        7,
+        "range",
+    ]
     assert table.loc[("m", "all-equal"), ["median", "ci_low", "ci_high"]].tolist() == [2, 2, 2]
     never = table.loc[("m", "never-solved")]
     assert never["n"] == 0
@@ -120,10 +128,8 @@ def test_summarize_groups_and_degenerate_cases_without_warnings():
     assert pooled["planner_config"].tolist() == sorted(df["planner_config"].unique())
 
 
-def test_summarize_is_deterministic_and_checks_its_arguments():
+def test_summarize_checks_its_arguments():
     df = runs(planted({"astar": 1.0, "jps": 0.5}, n=12))
-    first = summarize(df, [METRIC], n_resamples=500, seed=3)
-    pd.testing.assert_frame_equal(first, summarize(df, [METRIC], n_resamples=500, seed=3))
     with pytest.raises(ValueError, match="lacks the column"):
         summarize(df)  # the default metrics are not in this table
     with pytest.raises(ValueError, match="subset"):
@@ -132,7 +138,15 @@ def test_summarize_is_deterministic_and_checks_its_arguments():
 
 
 def test_wilson_interval_for_7_of_10_matches_the_formula():
-    df = pd.DataFrame({"map": "m", "planner_config": "prm", "solved": [True] * 7 + [False] * 3})
+    # ten queries of one run each: ten trials
+    df = pd.DataFrame(
+        {
+            "map": "m",
+            "query_id": [f"q{i}" for i in range(10)],
+            "planner_config": "prm",
+            "solved": [True] * 7 + [False] * 3,
+        }
+    )
     row = success_rate(df).iloc[0]
     assert (row["successes"], row["trials"], row["rate"]) == (7, 10, 0.7)
     # Wilson (1927): (p + z²/2n ± z √(p(1-p)/n + z²/4n²)) / (1 + z²/n).
@@ -144,11 +158,27 @@ def test_wilson_interval_for_7_of_10_matches_the_formula():
     assert row["ci_low"] == pytest.approx(0.3968, abs=1e-4)
 
 
-def test_success_rate_counts_runs():
+def test_success_rate_counts_runs_and_clusters_them_in_queries():
     df = runs({"rrt": [1.0, np.nan, 3.0], "astar": [1.0, 2.0, 3.0]}, repeats=4)
     table = success_rate(df).set_index("planner_config")
-    assert table.loc["rrt", ["successes", "trials"]].tolist() == [8, 12]
+    assert table.loc["rrt", ["successes", "trials", "queries"]].tolist() == [8, 12, 3]
     assert table.loc["astar", ["successes", "trials", "ci_high"]].tolist() == [12, 12, 1.0]
+    # identical repeats are one trial per query: the interval of 2 / 3, not of 8 / 12
+    assert table.loc["rrt", "effective_trials"] == pytest.approx(3.0)
+    once = success_rate(runs({"rrt": [1.0, np.nan, 3.0]})).iloc[0]
+    assert table.loc["rrt", "ci_low"] == pytest.approx(once["ci_low"])
+    # runs that vary independently of their query count in full
+    rng = np.random.default_rng(0)
+    solved = rng.random(400) < 0.7
+    stochastic = pd.DataFrame(
+        {
+            "map": "m",
+            "query_id": [f"q{i // 4}" for i in range(400)],
+            "planner_config": "rrt",
+            "solved": solved,
+        }
+    )
+    assert success_rate(stochastic).iloc[0]["effective_trials"] > 300
 
 
 def test_friedman_and_wilcoxon_agree_with_scipy():
@@ -161,7 +191,8 @@ def test_friedman_and_wilcoxon_agree_with_scipy():
     pairs = result.pairs.set_index(["planner_a", "planner_b"])
     assert list(pairs.index) == [("astar", "jps"), ("astar", "hybrid"), ("jps", "hybrid")]
     for a, b in pairs.index:
-        assert pairs.loc[(a, b), "p_raw"] == stats.wilcoxon(values[a], values[b]).pvalue
+        log_ratios = np.log(values[b]) - np.log(values[a])
+        assert pairs.loc[(a, b), "p_raw"] == pytest.approx(stats.wilcoxon(log_ratios).pvalue)
         assert pairs.loc[(a, b), "median_a"] == np.median(values[a])
 
 
@@ -173,6 +204,7 @@ def test_planted_difference_is_found():
         "planner_a",
         "planner_b",
         "n",
+        "n_nonzero",
         "median_a",
         "median_b",
         "ratio",
@@ -199,10 +231,11 @@ def test_planted_difference_is_found():
 
 def test_identical_planners_show_no_difference_without_warnings():
     base = planted({"astar": 1.0}, n=12)["astar"]
+    # twelve identical queries cannot show a difference: no non-zero difference to test
     df = runs({"astar": base, "dijkstra": base, "jps": base})
     with no_warnings():
         result = compare(df, METRIC)
-    assert result.pairs["verdict"].tolist() == ["no difference"] * 3
+    assert result.pairs["verdict"].tolist() == ["inconclusive"] * 3
     assert result.pairs["p_raw"].tolist() == [1.0] * 3
     assert result.pairs["p_holm"].tolist() == [1.0] * 3
     assert result.pairs["ratio"].tolist() == [1.0] * 3
@@ -256,7 +289,8 @@ def test_unsolved_runs_are_excluded_from_pairing():
     dropped = df[~df["query_id"].isin([f"q{i}" for i in failed])]
     pd.testing.assert_frame_equal(result.pairs, compare(dropped, METRIC).pairs)
     kept = {p: np.delete(v, failed) for p, v in values.items()}
-    assert result.pairs.iloc[0]["p_raw"] == stats.wilcoxon(kept["astar"], kept["rrt"]).pvalue
+    expected = stats.wilcoxon(np.log(kept["rrt"]) - np.log(kept["astar"])).pvalue
+    assert result.pairs.iloc[0]["p_raw"] == pytest.approx(expected)
 
 
 def test_comparison_of_one_map_and_of_pooled_maps():
@@ -267,7 +301,8 @@ def test_comparison_of_one_map_and_of_pooled_maps():
     assert pooled.n_queries == 30  # query ids repeat across maps but are paired per map
     one = compare(df, METRIC, map="m2")
     assert (one.map, one.n_queries) == ("m2", 15)
-    assert one.pairs.iloc[0]["p_raw"] == stats.wilcoxon(second["astar"], second["jps"]).pvalue
+    expected = stats.wilcoxon(np.log(second["jps"]) - np.log(second["astar"])).pvalue
+    assert one.pairs.iloc[0]["p_raw"] == pytest.approx(expected)
 
 
 def test_zero_values_give_defined_ratios_without_warnings():
@@ -275,8 +310,9 @@ def test_zero_values_give_defined_ratios_without_warnings():
     b = np.array([0.0, 3.0, 1.0, 4.0, 10.0])
     with no_warnings():
         pair = compare(runs({"a": a, "b": b}), METRIC).pairs.iloc[0]
-    # Ratios 1 (0/0), inf (3/0), 0.5, 1, 2: median 1.
-    assert pair["ratio"] == 1.0
+    # Log-ratios 0 (0/0), inf (3/0), log 0.5, 0, log 2: their Hodges–Lehmann centre is the
+    # median of the Walsh averages, (0 + log 2) / 2.
+    assert pair["ratio"] == pytest.approx(math.sqrt(2))
     assert pair["ratio_low"] <= 1.0 <= pair["ratio_high"]
     assert pair["effect_size"] == pytest.approx((2 - 1) / 5)
     with no_warnings():
@@ -287,10 +323,12 @@ def test_zero_values_give_defined_ratios_without_warnings():
 def test_reduction_by_hand():
     df = runs({"astar": [100.0, 200.0, 400.0, 50.0], "hybrid": [60.0, 150.0, 200.0, np.nan]})
     result = reduction(df, METRIC, "astar", "hybrid")
-    # Per query 40 %, 25 %, 50 %; the fourth query is unsolved by the hybrid.
+    # Ratios 0.6, 0.75, 0.5; the fourth query is unsolved by the hybrid. The Walsh averages
+    # of the log-ratios have the median (log 0.6 + (log 0.75 + log 0.5) / 2) / 2.
     assert (result.n, result.baseline, result.candidate) == (3, "astar", "hybrid")
-    assert result.percent == pytest.approx(40.0)
-    assert 25.0 - 1e-9 <= result.low <= result.percent <= result.high <= 50.0 + 1e-9
+    centre = (math.log(0.6) + (math.log(0.75) + math.log(0.5)) / 2) / 2
+    assert result.percent == pytest.approx(100 * (1 - math.exp(centre)))
+    assert result.low <= result.percent <= result.high
     values = planted({"astar": 1.0, "hybrid": 0.65}, n=30, seed=8)
     planted_result = reduction(runs(values), METRIC, "astar", "hybrid")
     ratio = compare(runs(values), METRIC).pairs.iloc[0]
@@ -317,7 +355,7 @@ def test_friedman_is_skipped_with_few_queries():
     assert result.friedman_skipped == "6 paired queries, fewer than 10"
     assert math.isnan(result.friedman_statistic)
     # Six queries cannot reach p < 0.01 in an exact two-sided Wilcoxon test (minimum 2/64).
-    assert result.pairs["verdict"].tolist() == ["no difference"] * 3
+    assert result.pairs["verdict"].tolist() == ["inconclusive"] * 3
 
 
 def test_no_paired_queries_give_nan_not_errors():
@@ -327,13 +365,52 @@ def test_no_paired_queries_give_nan_not_errors():
     assert (result.n_queries, result.n_excluded) == (0, 2)
     pair = result.pairs.iloc[0]
     assert pair[["ratio", "p_raw", "p_holm", "effect_size"]].isna().all()
-    assert pair["verdict"] == "no difference"
+    assert pair["verdict"] == "inconclusive"
 
 
-def test_bootstrap_is_deterministic_for_a_seed():
-    df = runs(planted({"astar": 1.0, "jps": 0.8}, n=20, noise=0.2))
-    first = compare(df, METRIC, seed=11).pairs
-    pd.testing.assert_frame_equal(first, compare(df, METRIC, seed=11).pairs)
+def test_direction_and_significance_come_from_one_test():
+    # B 10 % lower on 51 small queries and doubled on 50 large ones: the ranks say B is
+    # larger (rank sums 3825 against 1326), and so must the verdict.
+    a = np.r_[np.linspace(10, 20, 51), np.linspace(1000, 2000, 50)]
+    b = np.r_[a[:51] * 0.9, a[51:] * 2.0]
+    pair = compare(runs({"A": a, "B": b}), METRIC, planners=["A", "B"]).pairs.iloc[0]
+    assert pair["verdict"] == "worse" and pair["ratio"] > 1.0 and pair["p_holm"] < 0.01
+    # the ratio's interval is the test's: it excludes 1 exactly when the test rejects
+    assert pair["ratio_low"] > 1.0
+
+
+def test_each_pair_keeps_its_own_queries():
+    values = planted({"A": 1.0, "B": 0.8}, n=30, noise=0.3, seed=3)
+    alone = compare(runs(values), METRIC, planners=["A", "B"]).pairs.iloc[0]
+    values["C"] = values["A"].copy()
+    values["C"][:15] = np.nan  # C fails on half the queries
+    beside = compare(runs(values), METRIC, planners=["A", "B", "C"]).pairs
+    pair = beside.set_index(["planner_a", "planner_b"]).loc[("A", "B")]
+    assert pair["n"] == alone["n"] == 30
+    assert pair["ratio"] == alone["ratio"] and pair["p_raw"] == alone["p_raw"]
+
+
+def test_inconclusive_counts_holm_and_zero_differences():
+    # 9 queries, Holm over three maps: the smallest attainable p is 3 · 2 / 2**9 > 0.01
+    assert not decidable(9, 3) and decidable(9, 1)
+    assert min_attainable_p(9) == 2 / 2**9
+    a = np.arange(1.0, 13.0)
+    b = a.copy()
+    b[:4] *= 0.5  # only four queries differ: not enough for p < 0.01
+    pair = compare(runs({"a": a, "b": b}), METRIC).pairs.iloc[0]
+    assert (pair["n"], pair["n_nonzero"], pair["verdict"]) == (12, 4, "inconclusive")
+
+
+def test_median_intervals_have_their_nominal_coverage():
+    rng = np.random.default_rng(5)
+    for n in (6, 9, 20):
+        hits = 0
+        for _ in range(400):
+            low, high, kind = median_interval(rng.exponential(1.0, n))
+            assert kind == "ci"
+            hits += low <= math.log(2) <= high
+        assert hits / 400 >= 0.93  # 95 % nominal; at least that for any n (binomial bound)
+    assert median_interval([1.0, 2.0, 3.0])[2] == "range"
 
 
 def test_many_to_one_comparisons_test_only_the_reference_pairs():

@@ -306,7 +306,7 @@ def test_a_large_map_is_one_image_without_grid_lines():
 def test_ablation_figure_plots_the_per_query_ratio_with_a_reference_line(runs):
     ablations = {"astar": "without everything", "hybrid-no-safety": "without the matrix"}
     metrics = ("expanded_nodes", "search_time_s", "length_cells")
-    fig = figures.ablation_figure(runs, ablations=ablations, metrics=metrics, n_resamples=999)
+    fig = figures.ablation_figure(runs, ablations=ablations, metrics=metrics)
     assert len(fig.axes) == len(metrics)
     nodes = fig.axes[0]
     points = [line for line in nodes.lines if line.get_marker() == "o"]

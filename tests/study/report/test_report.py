@@ -12,7 +12,7 @@ import pytest
 from study.cli import build_parser, main
 from study.commands.report import rule_from
 from study.paper import IMPROVED, TABLE_II, TRADITIONAL
-from study.paper.claims import _decidable, paper_claims
+from study.paper.claims import paper_claims
 from study.paper.tables import table2
 from study.report import build_report, write_report
 from study.report.document import Document
@@ -110,7 +110,7 @@ def planted(n_queries: int = 12) -> pd.DataFrame:
                 rows.append(
                     {
                         "map": map_name,
-                        "query_id": f"q{q}",
+                        "query_id": "paper" if q == 0 else f"q{q}",
                         "planner_config": config,
                         "run": 0,
                         "solved": True,
@@ -123,16 +123,18 @@ def planted(n_queries: int = 12) -> pd.DataFrame:
 def test_claims_hold_on_planted_differences_and_are_inconclusive_on_few_queries():
     checks = paper_claims(planted())
     verdicts = [c.verdict for c in checks]
-    # time, nodes, clearance, safety, turning, length: every direction holds; the planted
-    # 50 % and 80 % reductions lie outside the paper's claimed sizes except 80 % on 10x10
+    # time, nodes, clearance, safety, turning, length: every direction holds; on the paper's
+    # query the planted 50 % time reduction reaches none of the claimed 67 / 77 / 95 %, the
+    # planted 80 % node reduction the claimed 80 % and 76 % but not 95 %
     assert verdicts[0] == "holds in direction; not in size on " + ", ".join(PAPER_MAPS)
-    assert verdicts[1] == "holds in direction; not in size on paper-20x20, paper-50x50"
+    assert verdicts[1] == "holds in direction; not in size on paper-50x50"
     assert verdicts[2:6] == ["holds"] * 4
     assert verdicts[6] == "does not hold"  # the hybrid's paths are not the shortest
     assert all(len(c.measured) == 3 for c in checks)
-    few = paper_claims(planted(n_queries=5))
-    assert few[0].verdict.startswith("inconclusive")
-    assert not _decidable(7) and _decidable(8)
+    # nine queries a map, Holm over three maps: p cannot go below 3 · 2 / 2**9 > 0.01
+    few = paper_claims(planted(n_queries=9))
+    assert few[0].verdict.startswith("inconclusive") and few[1].verdict.startswith("inconclusive")
+    assert "inconclusive" in few[0].measured[0]
 
 
 def test_table2_reads_the_paper_query_only():
