@@ -92,7 +92,7 @@ def astar_expand(
             key -= w_from * heuristic(hmode, vx, vy, ox, oy)
         if has_bias:
             key += bias[v]
-        size = push_or_decrease(nodes, keys, gs, st, size, v, key, ng)
+        size = push_or_decrease(nodes, keys, gs, st, size, v, key, ng, not bidirectional)
         generated += 1
         if bidirectional and ng + other[v].g < meet_cost:
             meet_cost = ng + other[v].g
@@ -165,7 +165,7 @@ class AStarEngine:
         """Padded indices of the cell path, ``None`` for the waypoints (the turning points of
         the path) and the cost; valid once the goal has been found."""
         t = self.problem.goal
-        return chain(self.side.parent, t), None, float(self.side.g[t])
+        return chain(self.side.state, t), None, float(self.side.state[t]["g"])
 
     def expanded(self) -> np.ndarray:
         """Padded indices of the nodes taken off the open list."""
