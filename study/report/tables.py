@@ -24,17 +24,19 @@ def family_view(runs: pd.DataFrame) -> pd.DataFrame:
 
 
 def summary_table(runs: pd.DataFrame, metrics: Sequence[str]) -> pd.DataFrame:
-    """Median [IQR] with the bootstrap 95 % interval, per map and planner configuration."""
+    """Median [IQR] with the 95 % interval of the median (or, with too few queries for one,
+    the range), per map and planner configuration."""
     summary = stats.summarize(runs, metrics, by=("map", "planner_config"))
     summary = summary[summary["n"] > 0]
     text = [
-        f"{m:.4g} [{q1:.4g}, {q3:.4g}] (CI {lo:.4g}–{hi:.4g})"
-        for m, q1, q3, lo, hi in zip(
+        f"{m:.4g} [{q1:.4g}, {q3:.4g}] ({'CI' if kind == 'ci' else 'range'} {lo:.4g}–{hi:.4g})"
+        for m, q1, q3, lo, hi, kind in zip(
             summary["median"],
             summary["q1"],
             summary["q3"],
             summary["ci_low"],
             summary["ci_high"],
+            summary["ci_kind"],
             strict=True,
         )
     ]
@@ -46,14 +48,16 @@ def summary_table(runs: pd.DataFrame, metrics: Sequence[str]) -> pd.DataFrame:
 
 
 def success_table(runs: pd.DataFrame) -> pd.DataFrame:
-    """Success rates per map and configuration with Wilson 95 % intervals (per run)."""
+    """Success rates per map and configuration, with Wilson 95 % intervals over the effective
+    number of trials (a deterministic planner's repeats count once: `stats.success_rate`)."""
     table = stats.success_rate(runs, by=("map", "planner_config"))
     return table.assign(
         success=[
-            f"{s}/{t} = {r:.0%} (CI {lo:.0%}–{hi:.0%})"
-            for s, t, r, lo, hi in zip(
+            f"{s}/{t} runs, {q} queries = {r:.0%} (CI {lo:.0%}–{hi:.0%})"
+            for s, t, q, r, lo, hi in zip(
                 table["successes"],
                 table["trials"],
+                table["queries"],
                 table["rate"],
                 table["ci_low"],
                 table["ci_high"],
@@ -93,3 +97,39 @@ def comparison_table(
             ]
         )
     return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+
+
+def success_comparison_table(
+    runs: pd.DataFrame, reference: str, rule: Rule = Rule()
+) -> pd.DataFrame:
+    """Every configuration's success against ``reference``, per map: the paired sign test of
+    `stats.compare_success`, Holm-corrected over the configurations of a map (failures are
+    scored here, never by shrinking the metric comparisons' samples)."""
+    rows = []
+    for map_name in sorted(set(runs["map"])):
+        sub = runs[runs["map"] == map_name]
+        others = sorted(set(sub["planner_config"]) - {reference})
+        if reference not in set(sub["planner_config"]) or not others:
+            continue
+        found = [stats.compare_success(sub, reference, other) for other in others]
+        adjusted = stats.holm([f["p"] for f in found])
+        for result, p_holm in zip(found, adjusted, strict=True):
+            differing = result["a_more"] + result["b_more"]
+            if p_holm < rule.alpha:
+                verdict = "better" if result["b_more"] > result["a_more"] else "worse"
+            elif stats.decidable(differing, len(found), rule.alpha):
+                verdict = "no difference"
+            else:
+                verdict = "inconclusive"
+            rows.append(
+                {
+                    "map": map_name,
+                    "planner": result["planner_b"],
+                    "queries": result["n"],
+                    f"{reference} solves more": result["a_more"],
+                    "it solves more": result["b_more"],
+                    "p_holm": p_holm,
+                    "verdict": verdict,
+                }
+            )
+    return pd.DataFrame(rows)
