@@ -100,6 +100,8 @@ def astar_expand(
     return size, generated, meet_cost, meet, -1
 
 
+# Kept in step with planners.jps._jps_kernel: the same driver loop (pop, budget, goal, the
+# other side's closed set); numba would make a shared loop cost a call per expansion.
 @jit
 def _astar_kernel(
     free, wp, goal, hmode, dx, dy, delta, cost, side_a, side_b, strict,

@@ -64,6 +64,8 @@ def proven(mu, lower_bound):
     return mu <= lower_bound + STOP_TOLERANCE * (1.0 + abs(lower_bound))
 
 
+# Kept in step with planners.bidirectional_jps._bidirectional_jps_kernel: the same alternation
+# and meeting logic; numba would make a shared loop cost a call per expansion.
 @jit
 def _bidirectional_kernel(
     free, wp, start, goal, hmode, dx, dy, delta, cost, side_a, side_b, strict, enter_cost,

@@ -51,6 +51,7 @@ from planners.jps import jps_expand, reject_enter_cost, scan_tables
 from planners.problem import GridProblem
 
 
+# Kept in step with planners.bidirectional._bidirectional_kernel (see there).
 @jit
 def _bidirectional_jps_kernel(
     free, row_ev, col_ev, table, wp, start, goal, model, scan, hmode, bias, first_meeting,

@@ -187,6 +187,7 @@ def jps_expand(
     return size, generated, meet_cost, meet, -1
 
 
+# Kept in step with planners.astar._astar_kernel (see there).
 @jit
 def _jps_kernel(
     free, row_ev, col_ev, table, wp, goal, model, scan, hmode, bias, st, came, nodes, keys, gs,

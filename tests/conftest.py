@@ -7,6 +7,10 @@ from pathlib import Path
 
 import pytest
 
+# sitecustomize registers the fault tests' planners in whatever process imports it; only the
+# fault tests' own processes may (doctest collection would import it into this one).
+collect_ignore = ["faultsite"]
+
 # The configurations of the small Moving AI and indoor runs: two exact grid planners, the
 # paper's method and one OMPL planner, all of them configurations of both experiments.
 SMALL_PLANNERS = ("astar", "jps", "improved-hybrid-astar", "ompl-rrtconnect")
