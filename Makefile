@@ -17,7 +17,7 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install --quiet -e '.[test,bench]'
 	touch $(STAMP)
 
-# The paper experiment (7 min on 2 cores): results/paper/ with Table II, figures and report.
+# The paper experiment (8 min on 2 cores): results/paper/ with Table II, figures and report.
 reproduce: $(STAMP)
 	$(VENV)/bin/study reproduce
 

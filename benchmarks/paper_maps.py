@@ -26,20 +26,26 @@ from study.metrics import path_metrics
 from study.paper import TABLE_II
 
 # name -> (planner, parameters); the ablations switch the hybrid's components one at a time.
+# The paper's method smooths with the paper's spline (the planner's own default is ours).
+PAPER = {"smoother": "paper"}
 CONFIGS: dict[str, tuple[str, dict]] = {
     "astar (traditional)": ("astar", {}),
     "safe-astar": ("safe-astar", {}),
     "bidirectional-astar": ("bidirectional-astar", {}),
     "jps": ("jps", {}),
     "bidirectional-jps": ("bidirectional-jps", {"stop": "first-meeting"}),
-    "hybrid without safety": ("improved-hybrid-astar", {"safety": False}),
+    "hybrid without safety": ("improved-hybrid-astar", {"safety": False, **PAPER}),
     "hybrid without smoothing": ("improved-hybrid-astar", {"smooth": False}),
-    "hybrid without JPS": ("improved-hybrid-astar", {"jps": False}),
-    "hybrid without bidirectional": ("improved-hybrid-astar", {"bidirectional": False}),
-    "improved-hybrid-astar (paper)": ("improved-hybrid-astar", {}),
-    "hybrid, correct stop": ("improved-hybrid-astar", {"stop": "optimal"}),
-    "hybrid, reject rule": ("improved-hybrid-astar", {"safety_rule": "reject"}),
-    "hybrid, spline without clearance repair": ("improved-hybrid-astar", {"keep_clearance": False}),
+    "hybrid without JPS": ("improved-hybrid-astar", {"jps": False, **PAPER}),
+    "hybrid without bidirectional": ("improved-hybrid-astar", {"bidirectional": False, **PAPER}),
+    "improved-hybrid-astar (paper)": ("improved-hybrid-astar", PAPER),
+    "hybrid, correct stop": ("improved-hybrid-astar", {"stop": "optimal", **PAPER}),
+    "hybrid, reject rule": ("improved-hybrid-astar", {"safety_rule": "reject", **PAPER}),
+    "hybrid, spline without clearance repair": (
+        "improved-hybrid-astar",
+        {"keep_clearance": False, **PAPER},
+    ),
+    "hybrid, shortcut-arcs smoother": ("improved-hybrid-astar", {"smoother": "shortcut-arcs"}),
 }
 
 
