@@ -798,13 +798,19 @@ def hodges_lehmann(d: npt.ArrayLike, confidence: float = 0.95) -> tuple[float, f
 
 def _signed_rank_p(d: np.ndarray) -> float:
     """Two-sided Wilcoxon signed-rank p of differences ``d`` (zeros dropped, scipy's rule);
-    infinite differences keep their rank as the largest."""
+    infinite differences keep their rank as the largest. The exact distribution up to 50
+    differences without ties; otherwise the normal approximation with scipy's tie correction
+    (where scipy's own choice, a 9999-resample permutation test, costs a second a pair, and
+    deterministic planners' equal ratios make ties the rule)."""
     nonzero = d[d != 0]
     if nonzero.size == 0:
         return 1.0
     finite = np.abs(nonzero[np.isfinite(nonzero)])
     big = 2.0 * finite.max() + 1.0 if finite.size else 1.0
-    return float(stats.wilcoxon(np.clip(nonzero, -big, big)).pvalue)
+    clipped = np.clip(nonzero, -big, big)
+    ties = np.unique(np.abs(clipped)).size < clipped.size
+    method = "exact" if clipped.size <= 50 and not ties else "approx"
+    return float(stats.wilcoxon(clipped, method=method).pvalue)
 
 
 def verdict(
@@ -825,10 +831,13 @@ def verdict(
     >>> verdict(0.25, 0.5, decidable=False)
     'inconclusive'
     """
-    # Written so that NaN p-values and ratios fall through to "no difference".
+    # A test that could not reach alpha with exact p-values is not trusted to by an
+    # approximation either. Written so that NaN p-values and ratios give "no difference".
+    if not decidable:
+        return "inconclusive"
     beyond = ratio > 1.0 + threshold or ratio * (1.0 + threshold) < 1.0
     if not (p_holm < alpha and beyond):
-        return "no difference" if decidable else "inconclusive"
+        return "no difference"
     return "better" if (ratio < 1.0) == lower_is_better else "worse"
 
 
