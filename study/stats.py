@@ -34,7 +34,8 @@ they cannot point two ways. Conventions:
   it is smaller, in ``[-1, 1]``; like the ratio, positive means ``b`` is larger.
 * **Holm**'s step-down adjustment is `holm` (six lines) rather than statsmodels'
   ``multipletests``, which would add a dependency and runs a full ``gc.collect()`` per call.
-* **Wilcoxon** uses scipy's defaults (``zero_method="wilcox"``: zero differences are dropped);
+* **Wilcoxon** drops zero differences (scipy's ``zero_method="wilcox"``) and is exact up to 50
+  differences without ties, the normal approximation with tie correction otherwise;
   a pair whose differences are all zero has ``p = 1``, as has a Friedman test on which every
   query ties across all planners. The Friedman test, across all compared planners, uses the
   queries every one of them solved.
