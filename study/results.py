@@ -359,6 +359,10 @@ class ResultStore:
         ResultsError
             A key that is not text: the database was written by older code.
         """
+        return set(self._text_keys())
+
+    def _text_keys(self) -> list[str]:
+        """Every experiment's unit key, a key that is in the database twice listed twice."""
         rows = self._key_rows()
         numbers = sorted(str(key) for key, kind in rows if kind != "text")
         if numbers:
@@ -366,7 +370,7 @@ class ResultStore:
                 f"{self.database}: unit key(s) {', '.join(numbers)} are stored as numbers (written "
                 "by an older version of the study); run again into a new --out"
             )
-        return {key for key, _ in rows}
+        return [key for key, _ in rows]
 
     def recover(self) -> list[Path]:
         """Bring the folder to a consistent state after a kill, or say why it cannot be.
@@ -396,14 +400,15 @@ class ResultStore:
                 else:
                     path.unlink()
                 changed.append(path)
-        self.verify(committed)
+        self.verify()
         return changed
 
-    def verify(self, committed: set[str] | None = None) -> None:
+    def verify(self) -> None:
         """Check that the database and the files agree, unit by unit (see :meth:`recover`)."""
-        committed = self.committed_keys() if committed is None else committed
+        keys = self._text_keys()
+        committed = set(keys)
         problems = []
-        counts = Counter(key for key, _ in self._key_rows())
+        counts = Counter(keys)
         twice = sorted(key for key, count in counts.items() if count > 1)
         if twice:
             problems.append(f"unit(s) {', '.join(twice)} are in {DATABASE} more than once")

@@ -514,10 +514,6 @@ def compare_success(
     b_more, a_more = int(np.sum(b > a)), int(np.sum(a > b))
     differing = a_more + b_more
     p = 1.0 if differing == 0 else float(stats.binomtest(b_more, differing).pvalue)
-    # a sign test of n differing queries cannot go below 2 / 2**n, as Wilcoxon's
-    found: Verdict = "no difference" if decidable(differing, 1, alpha) else "inconclusive"
-    if p < alpha:
-        found = "better" if b_more > a_more else "worse"
     return {
         "planner_a": planner_a,
         "planner_b": planner_b,
@@ -527,8 +523,25 @@ def compare_success(
         "b_more": b_more,
         "a_more": a_more,
         "p": p,
-        "verdict": found,
+        "verdict": success_verdict(p, a_more, b_more, alpha=alpha),
     }
+
+
+def success_verdict(
+    p: float, a_more: int, b_more: int, *, family_size: int = 1, alpha: float = 0.01
+) -> Verdict:
+    """The verdict of a success comparison (`compare_success`) whose p-value, Holm-adjusted
+    over ``family_size`` comparisons, is ``p``: "inconclusive" where the differing queries are
+    too few for a sign test to reach ``alpha`` (its smallest p is Wilcoxon's, ``2 / 2**n``).
+
+    >>> success_verdict(0.001, 0, 12), success_verdict(0.5, 8, 8), success_verdict(1.0, 2, 0)
+    ('better', 'no difference', 'inconclusive')
+    """
+    if not decidable(a_more + b_more, family_size, alpha):
+        return "inconclusive"
+    if p < alpha:
+        return "better" if b_more > a_more else "worse"
+    return "no difference"
 
 
 def reduction(
@@ -675,8 +688,8 @@ def _pair(a: str, b: str, values: pd.DataFrame, confidence: float) -> dict[str, 
     on the queries both planners solved."""
     both = values[[a, b]].dropna()
     x, y = both[a].to_numpy(), both[b].to_numpy()
-    ratio, low, high = ratio_estimate(x, y, confidence)
     d = log_ratios(x, y)
+    ratio, low, high = _exp_centre(d, confidence)
     empty = x.size == 0
     return {
         "planner_a": a,
@@ -702,10 +715,14 @@ def ratio_estimate(
     >>> [round(v, 3) for v in ratio_estimate([1.0, 2.0, 4.0, 8.0], [0.5, 1.0, 2.0, 4.0])]
     [0.5, 0.0, inf]
     """
-    a = np.asarray(a, dtype=float)
-    if a.size == 0:
+    return _exp_centre(log_ratios(a, b), confidence)
+
+
+def _exp_centre(d: np.ndarray, confidence: float) -> tuple[float, float, float]:
+    """``exp`` of the Hodges–Lehmann estimate of log-ratios ``d`` and of its interval."""
+    if d.size == 0:
         return np.nan, np.nan, np.nan
-    estimate, low, high = hodges_lehmann(log_ratios(a, b), confidence)
+    estimate, low, high = hodges_lehmann(d, confidence)
     return float(np.exp(estimate)), float(np.exp(low)), float(np.exp(high))
 
 

@@ -34,10 +34,12 @@ from study.units import row_map
 
 @dataclass
 class Report:
-    """A built report: the document, and the paper's Table II where the results hold it."""
+    """A built report: the document and, where the results hold the paper's maps, Table II
+    (its numbers, and the document of ``table2.md``)."""
 
     document: Document
     table2: pd.DataFrame | None = None
+    table2_document: Document | None = None
 
 
 def _distribution_figures(drawn: list[tuple], runs: pd.DataFrame) -> None:
@@ -147,7 +149,14 @@ def build_report(
             "search's own timer in ms (the paper's MATLAB times in s × 1000). The last column "
             "pools every query of the map."
         )
-        doc.table(table2_markdown(report.table2))
+        readable = table2_markdown(report.table2)
+        doc.table(readable)
+        report.table2_document = Document("Table II, regenerated")
+        report.table2_document.paragraph(
+            "Ours on the reconstructed maps and the paper's query, the paper's value in "
+            "parentheses; times are the search's own timer in ms, median over the query's runs."
+        )
+        report.table2_document.table(readable)
         doc.heading("The paper's claims")
         for check in paper_claims(runs, rule):
             doc.paragraph(f"**{check.verdict}** — {check.claim}")

@@ -114,13 +114,13 @@ def success_comparison_table(
         found = [stats.compare_success(sub, reference, other) for other in others]
         adjusted = stats.holm([f["p"] for f in found])
         for result, p_holm in zip(found, adjusted, strict=True):
-            differing = result["a_more"] + result["b_more"]
-            if p_holm < rule.alpha:
-                verdict = "better" if result["b_more"] > result["a_more"] else "worse"
-            elif stats.decidable(differing, len(found), rule.alpha):
-                verdict = "no difference"
-            else:
-                verdict = "inconclusive"
+            verdict = stats.success_verdict(
+                p_holm,
+                result["a_more"],
+                result["b_more"],
+                family_size=len(found),
+                alpha=rule.alpha,
+            )
             rows.append(
                 {
                     "map": map_name,

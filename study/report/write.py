@@ -6,9 +6,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from study.figures import save_figure
-from study.paper.tables import table2_markdown
 from study.report.build import build_report
-from study.report.document import FIGURE_DIR, Document
+from study.report.document import FIGURE_DIR
 from study.results import load_results
 from study.stats import Rule
 
@@ -33,13 +32,7 @@ def write_report(
     written: list[Path] = []
     if report.table2 is not None:
         report.table2.to_csv(out / "table2.csv", index=False)
-        table_doc = Document("Table II, regenerated")
-        table_doc.paragraph(
-            "Ours on the reconstructed maps and the paper's query, the paper's value in "
-            "parentheses; times are the search's own timer in ms, median over the query's runs."
-        )
-        table_doc.table(table2_markdown(report.table2))
-        (out / "table2.md").write_text(table_doc.markdown())
+        (out / "table2.md").write_text(report.table2_document.markdown())
         written += [out / "table2.csv", out / "table2.md"]
     for block in report.document.figures():
         written += save_figure(block.draw(), out / FIGURE_DIR, block.name)
