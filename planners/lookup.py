@@ -25,7 +25,7 @@ def planner_names() -> list[str]:
 
 def planner_spec(name: str) -> AnySpec:
     """The spec of any planner, or ``PlannerConfigError`` listing the valid names."""
-    spec = PLANNERS.get(name) or BASELINES.get(name) if isinstance(name, str) else None
+    spec = (PLANNERS.get(name) or BASELINES.get(name)) if isinstance(name, str) else None
     if spec is None:
         raise PlannerConfigError(
             f"unknown planner {name!r}; valid planners: {', '.join(planner_names())}"
