@@ -1,10 +1,12 @@
 """The paper's Table II on our reconstructions of its maps: traditional A* against the improved
 hybrid A* and every ablation between them, side by side in one run.
 
-For each paper map and its query, every configuration is solved ``--repeat`` times in turn
-(configurations interleaved, so machine load hits them alike); the table gives the median search
-time (``time_s``: the search alone, compilation excluded by an explicit warm-up), the median
-smoothing time, the expansions (the paper's "number of search nodes", both directions counted),
+For each paper map and its query, every configuration's search is timed ``--repeat`` times as the
+study times it (:func:`study.run.search_timing.time_searches`: a warm-up each, then rounds with
+nothing but searches between the clocks), and solved ``--repeat`` times more for its smoothing;
+the table gives the median search time (the search alone), the median one-step search on the
+same map (the per-call floor under every query's time), the median smoothing time, the
+expansions (the paper's "number of search nodes", both directions counted),
 the cell path's length, the smoothed curve's length where there is one, and the minimum
 clearance of the final path. The paper's own values stand beside them.
 
@@ -14,6 +16,7 @@ Run with ``python -m benchmarks.paper_maps`` from the repository root.
 from __future__ import annotations
 
 import argparse
+import math
 import statistics
 import sys
 from collections.abc import Sequence
@@ -24,6 +27,7 @@ import maps
 import planners
 from study.metrics import path_metrics
 from study.paper import TABLE_II
+from study.run.search_timing import time_searches
 
 # name -> (planner, parameters); the ablations switch the hybrid's components one at a time.
 # The paper's method smooths with the paper's spline (the planner's own default is ours).
@@ -39,7 +43,7 @@ CONFIGS: dict[str, tuple[str, dict]] = {
     "hybrid without JPS": ("improved-hybrid-astar", {"jps": False, **PAPER}),
     "hybrid without bidirectional": ("improved-hybrid-astar", {"bidirectional": False, **PAPER}),
     "improved-hybrid-astar (paper)": ("improved-hybrid-astar", PAPER),
-    "hybrid, correct stop": ("improved-hybrid-astar", {"stop": "optimal", **PAPER}),
+    "hybrid, meeting-bound stop": ("improved-hybrid-astar", {"stop": "optimal", **PAPER}),
     "hybrid, reject rule": ("improved-hybrid-astar", {"safety_rule": "reject", **PAPER}),
     "hybrid, spline without clearance repair": (
         "improved-hybrid-astar",
@@ -56,13 +60,14 @@ def run(repeat: int) -> list[dict]:
     for paper in TABLE_II:
         grid = maps.load(paper.map_name)
         (query,) = maps.entry(paper.map_name).queries()
-        times: dict[str, list[float]] = {name: [] for name in CONFIGS}
+        searches = time_searches(
+            CONFIGS, grid, query.start, query.goal, runs=repeat, time_limit_s=math.inf
+        )
         smooth_times: dict[str, list[float]] = {name: [] for name in CONFIGS}
         results = {}
         for _ in range(repeat):
             for name, (planner, params) in CONFIGS.items():
                 result = planners.solve(planner, grid, query.start, query.goal, **params)
-                times[name].append(result.time_s)
                 smooth_times[name].append(result.smoothing_time_s)
                 results[name] = result
         for name, result in results.items():
@@ -72,7 +77,8 @@ def run(repeat: int) -> list[dict]:
                 {
                     "map": paper.map_name,
                     "config": name,
-                    "time_ms": 1e3 * statistics.median(times[name]),
+                    "time_ms": 1e3 * statistics.median(searches[name].runs),
+                    "floor_ms": 1e3 * statistics.median(searches[name].floor),
                     "smooth_ms": 1e3 * statistics.median(smooth_times[name]),
                     "nodes": result.expansions,
                     "length": result.length_cells,
@@ -90,9 +96,10 @@ def format_table(rows: list[dict]) -> str:
     """The rows as a Markdown table, the paper's Table II values in the last column."""
     paper = {r.map_name: r for r in TABLE_II}
     out = [
-        "| map | configuration | search ms | smoothing ms | nodes | length (cells) | "
-        "smoothed length | min clearance (cells) | paper: time s / nodes / length |",
-        "|---|---|---:|---:|---:|---:|---:|---:|---|",
+        "| map | configuration | search ms | one-step search ms | smoothing ms | nodes | "
+        "length (cells) | smoothed length | min clearance (cells) | "
+        "paper: time s / nodes / length |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---|",
     ]
     for row in rows:
         ref = paper[row["map"]]
@@ -104,7 +111,8 @@ def format_table(rows: list[dict]) -> str:
         )
         smoothed = "—" if row["smoothed_length"] is None else f"{row['smoothed_length']:.2f}"
         out.append(
-            f"| {row['map']} | {row['config']} | {row['time_ms']:.3f} | {row['smooth_ms']:.3f} | "
+            f"| {row['map']} | {row['config']} | {row['time_ms']:.3f} | {row['floor_ms']:.3f} | "
+            f"{row['smooth_ms']:.3f} | "
             f"{row['nodes']} | {row['length']:.2f} | {smoothed} | {row['min_clearance']:.2f} | "
             f"{quoted} |"
         )

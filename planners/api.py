@@ -5,7 +5,7 @@ from __future__ import annotations
 import logging
 import time
 from collections.abc import Iterable
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -81,6 +81,7 @@ class Search:
         self._engine = self.spec.make_engine(problem, self.params)
         self._time_s = 0.0
         self._status = int(self._engine.counters[STATUS])
+        self._route: _Route | None = None
         self._result: SearchResult | None = None
 
     @property
@@ -109,6 +110,25 @@ class Search:
             self._time_s += time.perf_counter() - t0
             self._result = None
         return self.done
+
+    def search_time_s(self) -> float:
+        """Seconds spent searching so far: the expansions and, once a path is found, its
+        reconstruction from the search's tables; nothing else (no result, no smoothing).
+
+        The study times searches through this, with nothing between two clocks but the next
+        search's set-up (:mod:`study.run.search_timing`).
+        """
+        if self._status == FOUND:
+            self._found_route()
+        return self._time_s + (self._route.time_s if self._route is not None else 0.0)
+
+    def _found_route(self) -> _Route:
+        """The found path's cells and jump points, reconstructed once (timed)."""
+        if self._route is None:
+            t0 = time.perf_counter()
+            cells_idx, jumps, cost = self._engine.route()
+            self._route = _Route(cells_idx, jumps, cost, time.perf_counter() - t0)
+        return self._route
 
     def _fall_back(self) -> None:
         """The safety-distance attempt found no path: search the map itself (same budget)."""
@@ -142,11 +162,8 @@ class Search:
         path: tuple[Cell, ...] = ()
         waypoints: tuple[Cell, ...] = ()
         cost = length = float("inf")
-        route_s = 0.0
         if self._status == FOUND:
-            t0 = time.perf_counter()
-            cells_idx, jumps, cost = engine.route()
-            route_s = time.perf_counter() - t0  # the search's own path; not the result's tuples
+            cells_idx, jumps, cost = self._found_route()[:3]
             simple, junctions = _without_loops(cells_idx)
             cells, corners, length = geometry(simple, problem.padded_width)
             if jumps is not None:
@@ -157,7 +174,7 @@ class Search:
                 cost = length + float(extra)
             path, waypoints = _as_tuples(cells), _as_tuples(corners)
         status = {FOUND: SOLVED, NO_PATH: NO_PATH_STATUS}.get(self._status, BUDGET_EXHAUSTED)
-        time_s = self._time_s + route_s
+        time_s = self.search_time_s()
         expanded = None
         if return_expanded:
             here = cells_of(engine.expanded(), problem.padded_width)
@@ -209,6 +226,15 @@ class Search:
             "min_turn_radius": radius,
             "resolution_m": resolution,
         }
+
+
+class _Route(NamedTuple):
+    """A found path as the engine reconstructs it, and the seconds that took."""
+
+    cells: np.ndarray
+    jumps: np.ndarray | None
+    cost: float
+    time_s: float
 
 
 def solve(

@@ -171,8 +171,9 @@ STOP = ParamSpec(
     "stop",
     str,
     "optimal",
-    "'optimal': stop when the open lists prove the best meeting optimal; 'first-meeting': "
-    "the paper's rule, stop when the searches first meet (not optimal)",
+    "'optimal': stop when the open lists prove the best meeting optimal (a proof only while "
+    "the keys are lower bounds: not with the paper's penalty in them); 'first-meeting': the "
+    "paper's rule, stop when the searches first meet (not optimal)",
     choices=("optimal", "first-meeting"),
 )
 POTENTIAL = ParamSpec(

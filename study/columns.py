@@ -22,6 +22,8 @@ from dataclasses import dataclass
 # query named 0e0 or the movement model "8" would be stored as numbers. "TEXT" keeps them text.
 TEXT = "TEXT"
 _LOG_TYPE = {"float": "REAL", "int": "INTEGER", "bool": "BOOLEAN", "str": TEXT}
+# The planning times (ms) after which every run's best path length is recorded.
+BUDGETS_MS: tuple[int, ...] = (10, 50, 100, 250)
 
 
 @dataclass(frozen=True)
@@ -36,7 +38,8 @@ class Column:
         ``"float"``, ``"int"``, ``"bool"`` or ``"str"``.
     group : str
         Who writes it: ``"unit"`` (the unit's description), ``"ompl"`` (OMPL's Benchmark),
-        ``"grid"`` (a grid planner's own search), ``"metric"`` (:mod:`study.metrics`, every
+        ``"grid"`` (a grid planner's own search), ``"progress"`` (how a run's solution came
+        and improved), ``"metric"`` (:mod:`study.metrics`, every
         planner alike), ``"check"`` (the exact path check), ``"simplified"`` (OMPL's
         simplifier, when an experiment asks) or ``"derived"`` (computed when results are read).
     unit : str
@@ -94,6 +97,15 @@ def _metric(name, dtype, unit, label, better, description="", log=True) -> Colum
     )
 
 
+def length_at(ms: int) -> str:
+    """The column of the best path's length after ``ms`` milliseconds of planning.
+
+    >>> length_at(50)
+    'length_at_50ms_cells'
+    """
+    return f"length_at_{ms}ms_cells"
+
+
 _ALL = (
     # What the grid planners measure of their own search, outside OMPL's clock.
     Column(
@@ -102,9 +114,41 @@ _ALL = (
         group="grid",
         unit="s",
         label="search time (s)",
-        description="search time (s, the planner's own timer)",
+        description="search time (s, the search alone, timed apart from the runs)",
         better="lower",
         log_name="search time",
+        timing=True,
+    ),
+    Column(
+        "search_time_in_run_s",
+        dtype="float",
+        group="grid",
+        unit="s",
+        label="search time inside the Benchmark's run (s)",
+        description="search time (s) inside the Benchmark's run, after the previous run's "
+        "post-processing",
+        log_name="search time in run",
+        timing=True,
+    ),
+    Column(
+        "warm_up_search_time_s",
+        dtype="float",
+        group="grid",
+        unit="s",
+        label="warm-up search time (s)",
+        description="the configuration's untimed warm-up search of the query (s); the unit's "
+        "first is the query's cold run",
+        log_name="warm up search time",
+        timing=True,
+    ),
+    Column(
+        "floor_search_time_s",
+        dtype="float",
+        group="grid",
+        unit="s",
+        label="one-step search time (s)",
+        description="search time (s) of a one-step query on the same map: the per-call floor",
+        log_name="floor search time",
         timing=True,
     ),
     Column(
@@ -207,6 +251,39 @@ _ALL = (
         label="share of the path inside the safety distance",
         better="lower",
     ),
+    # How a run's solution came and improved, from OMPL's progress samples (anytime planners)
+    # or its run time (every other planner): study.run.convergence.
+    Column(
+        "anytime",
+        dtype="bool",
+        group="progress",
+        description="improves its path until the time limit, so its time is the budget",
+        log_name="anytime",
+    ),
+    Column(
+        "first_solution_time_s",
+        dtype="float",
+        group="progress",
+        unit="s",
+        label="time to first solution (s)",
+        better="lower",
+        log_name="first solution time",
+        timing=True,
+    ),
+    *(
+        Column(
+            length_at(ms),
+            dtype="float",
+            group="progress",
+            unit="cells",
+            label=f"path length after {ms} ms (cells)",
+            description=f"the best path's length after {ms} ms of planning (cells)",
+            better="lower",
+            log_name=f"length at {ms}ms cells",
+            timing=True,
+        )
+        for ms in BUDGETS_MS
+    ),
     # The exact grid check of the path, and what went wrong in a run.
     Column("path_valid", dtype="bool", group="check", log_name="path valid"),
     Column("error", dtype="str", group="check", log_name="error"),
@@ -299,7 +376,7 @@ REPORT_METRICS: tuple[str, ...] = (
 # Log property name -> type, per group of the columns our runs write into OMPL's log.
 LOG_TYPES: dict[str, dict[str, str]] = {
     group: {c.log_name: c.log_type for c in _ALL if c.group == group and c.log_name}
-    for group in ("grid", "metric", "check", "simplified")
+    for group in ("grid", "metric", "check", "simplified", "progress")
 }
 # Database name (the log's, spaces as _) -> Parquet name, where they differ.
 PARQUET_RENAMES: dict[str, str] = {

@@ -35,7 +35,9 @@ planners:
   bidirectional-astar: {planner: bidirectional-astar, stop: optimal}
   safe-astar-cost: {planner: safe-astar, penalty: cost}
   improved-hybrid-astar: {planner: improved-hybrid-astar}
-  hybrid-optimal-stop: {planner: improved-hybrid-astar, stop: optimal}
+  # Bidirectional search's meeting-bound stop (stop when the open lists' keys reach the best
+  # meeting): with the penalty in the keys they are no lower bounds, so no cost is optimal.
+  hybrid-meeting-bound-stop: {planner: improved-hybrid-astar, stop: optimal}
   ompl-rrtconnect: {planner: ompl-rrtconnect}
   ompl-rrtstar: {planner: ompl-rrtstar}
   ompl-prm: {planner: ompl-prm}

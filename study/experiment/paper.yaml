@@ -43,7 +43,12 @@ planners:
   bidirectional-astar-first-meeting: {planner: bidirectional-astar, stop: first-meeting}
   jps: {planner: jps}
   # The other readings of the paper's ambiguous rules.
-  hybrid-optimal-stop: {planner: improved-hybrid-astar, stop: optimal, smoother: paper}
+  # Bidirectional search's meeting-bound stop (stop when the open lists' keys reach the best
+  # meeting): with the penalty in the keys they are no lower bounds, so no cost is optimal.
+  hybrid-meeting-bound-stop: {planner: improved-hybrid-astar, stop: optimal, smoother: paper}
+  # The security matrix with cells beyond the map's edge as free space; every other hybrid
+  # counts them as obstacles (outside: blocked), which the paper does not say.
+  hybrid-edge-free: {planner: improved-hybrid-astar, outside: free, smoother: paper}
   hybrid-safety-reject: {planner: improved-hybrid-astar, safety_rule: reject, smoother: paper}
   safe-astar-paper: {planner: safe-astar, penalty: paper}
   safe-astar-cost: {planner: safe-astar, penalty: cost}

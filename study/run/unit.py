@@ -6,11 +6,18 @@ own per-run columns added. It returns the same runs as typed rows for the Parque
 
 Our columns, added to every planner's runs (grid planners and OMPL's alike, so that they compare):
 
-* from the grid planners' own search: ``search time`` (the core's timer; OMPL's ``time`` also
-  holds about 1–4 ms of framework overhead, which dominates on small maps), ``expanded nodes``,
-  ``generated nodes``, ``smoothing repairs``, ``smoothing time``, ``safety fallback``; ``graph
-  states`` is replaced by the expansions (OMPL records 0 for a Python planner). Empty — NULL in
-  the database — for OMPL's planners.
+* from the grid planners' own search: ``search time`` (the search alone, timed before the
+  Benchmark with nothing but searches between the clocks, :mod:`study.run.search_timing`; OMPL's
+  ``time`` also holds about 1–4 ms of framework overhead, which dominates on small maps),
+  ``search time in run`` (the same search timed inside the Benchmark's run, after the previous
+  run's post-processing: kept to show the difference), ``warm-up search time``, ``floor search
+  time`` (a one-step query), ``expanded nodes``, ``generated nodes``, ``smoothing repairs``,
+  ``smoothing time``, ``safety fallback``; ``graph states`` is replaced by the expansions (OMPL
+  records 0 for a Python planner). Empty — NULL in the database — for OMPL's planners.
+* for every planner, how its solution came (:mod:`study.run.convergence`): ``anytime``, ``first
+  solution time`` and ``length at B ms cells`` for the budgets of
+  :data:`study.columns.BUDGETS_MS`, from OMPL's progress samples (taken every 5 ms) for the
+  anytime planners and from the run's time for the others.
 * for every planner, from the returned path, by :func:`study.metrics.path_metrics`: ``length
   cells``, ``min clearance cells`` (OMPL's own ``solution clearance`` is a *mean over vertices*;
   both are kept), ``unsafe samples``, ``safety cost``, ``total turning rad``, ``max curvature``
@@ -53,7 +60,9 @@ from planners.ompl import GridPlanner, make_ompl_planner, make_setup
 from planners.traversal import colliding_segments
 from study.columns import LOG_TYPES, METRICS, PARQUET_RENAMES, TEXT
 from study.metrics import path_metrics
+from study.run.convergence import PROGRESS_PERIOD_S, anytime_values, single_solution_values
 from study.run.provenance import provenance
+from study.run.search_timing import SearchTimes, time_searches
 from study.units import Unit, UnitOutcome, derive_seed, load_unit_map, map_family, run_seed
 
 logger = logging.getLogger(__name__)
@@ -109,8 +118,15 @@ class _RunCollector:
     """The pre- and post-run events: measures each run's path, remembers the values per
     planner, and keeps the first run's path (and a grid planner's expanded cells)."""
 
-    def __init__(self, unit: Unit, grid: GridMap, ss: og.SimpleSetup) -> None:
+    def __init__(
+        self,
+        unit: Unit,
+        grid: GridMap,
+        ss: og.SimpleSetup,
+        search_times: dict[str, SearchTimes],
+    ) -> None:
         self._unit = unit
+        self._search_times = search_times
         self._grid = grid
         self._ss = ss
         self._occupancy = np.ascontiguousarray(grid.occupancy)
@@ -127,9 +143,8 @@ class _RunCollector:
 
     def __call__(self, planner: ob.Planner, run: Any) -> None:
         name = planner.getName()
-        values: dict[str, Any] = {
-            "run seed": run_seed(self._unit.seed, name, len(self.values.get(name, [])))
-        }
+        index = len(self.values.get(name, []))
+        values: dict[str, Any] = {"run seed": run_seed(self._unit.seed, name, index)}
         typed = {**LOG_TYPES["grid"], **LOG_TYPES["metric"], **LOG_TYPES["check"]}
         if self._unit.simplify:
             typed.update(LOG_TYPES["simplified"])
@@ -137,7 +152,7 @@ class _RunCollector:
             typed["graph states"] = "INTEGER"  # OMPL recorded 0: it cannot ask a Python planner
         try:
             if isinstance(planner, GridPlanner):
-                values.update(self._grid_values(planner))
+                values.update(self._grid_values(planner, index))
             pdef = planner.getProblemDefinition()
             path = self._ss.getSolutionPath() if pdef.hasExactSolution() else None
             if name not in self.values:
@@ -152,14 +167,22 @@ class _RunCollector:
             {f"{key} {kind}": _log_value(values.get(key)) for key, kind in typed.items()}
         )
 
-    @staticmethod
-    def _grid_values(planner: GridPlanner) -> dict[str, Any]:
+    def _grid_values(self, planner: GridPlanner, index: int) -> dict[str, Any]:
         out: dict[str, Any] = {"error": planner.error}
+        times = self._search_times.get(planner.getName())
+        if times is not None:
+            out.update(
+                {
+                    "search time": times.runs[index],
+                    "warm up search time": times.warm_up_s,
+                    "floor search time": times.floor[index],
+                }
+            )
         result = planner.last_result
         if result is not None:
             out.update(
                 {
-                    "search time": result.time_s,
+                    "search time in run": result.time_s,
                     "smoothing time": result.smoothing_time_s,
                     "expanded nodes": result.expansions,
                     "generated nodes": result.generated,
@@ -239,6 +262,34 @@ class _RunCollector:
             "simplified path valid": self._is_valid(points),
             "simplification time": elapsed,
         }
+
+
+def _add_convergence(
+    benchmark: ot.Benchmark, values: dict[str, list[dict[str, str]]], unit: Unit
+) -> None:
+    """Add each run's time to first solution and lengths at the budgets
+    (:mod:`study.run.convergence`) to its collected values."""
+    anytime = {c.name: planner_spec(c.planner).anytime for c in unit.planners}
+    typed = LOG_TYPES["progress"]
+    exp = benchmark.getRecordedExperimentData()
+    for planner in exp.planners:
+        name = planner.name.removeprefix("geometric_")
+        progress = planner.runsProgressData
+        for index, (run, extra) in enumerate(zip(planner.runs, values[name], strict=True)):
+            if anytime[name]:
+                samples = progress[index] if index < len(progress) else []
+                found = anytime_values(samples, time_limit_s=unit.time_limit_s)
+            else:
+                length = extra.get("length cells REAL", "")
+                found = single_solution_values(
+                    solved=run["solved BOOLEAN"] == "1" and extra.get("path valid BOOLEAN") == "1",
+                    time_s=float(run["time REAL"]),
+                    length_cells=float(length) if length else None,
+                    time_limit_s=unit.time_limit_s,
+                )
+            found["anytime"] = anytime[name]
+            extra.update({f"{k} {kind}": _log_value(found.get(k)) for k, kind in typed.items()})
+    del exp
 
 
 def _write_back(benchmark: ot.Benchmark, values: dict[str, list[dict[str, str]]]) -> None:
@@ -408,27 +459,39 @@ def run_unit(
     try:
         for name, (kind, value) in _experiment_parameters(unit).items():
             benchmark.addExperimentParameter(name, kind, value)
+        made = []
         for config in unit.planners:
             params = with_movement(config.planner, config.param_dict, unit.movement)
             # A planner's own generator is made with it: seeded per configuration, so that
             # it does not depend on which configurations were made before.
             _seed(derive_seed(unit.seed, config.name))
-            benchmark.addPlanner(
+            made.append(
                 planner_factory(config.planner, si, grid, config_name=config.name, **params)
             )
-        collector = _RunCollector(unit, grid, ss)
+            benchmark.addPlanner(made[-1])
+        search_times = time_searches(
+            {p.getName(): (p.planner, p.params) for p in made if isinstance(p, GridPlanner)},
+            grid,
+            unit.start,
+            unit.goal,
+            runs=unit.runs,
+            time_limit_s=unit.time_limit_s,
+        )
+        del made
+        collector = _RunCollector(unit, grid, ss, search_times)
         benchmark.setPreRunEvent(collector.before)
         benchmark.setPostRunEvent(collector)
         request = ot.Request(
             maxTime=float(unit.time_limit_s),
             maxMem=float(unit.memory_limit_mb),
             runCount=int(unit.runs),
-            timeBetweenUpdates=0.05,
+            timeBetweenUpdates=PROGRESS_PERIOD_S,
             displayProgress=False,
             saveConsoleOutput=False,
             simplify=False,  # see the module docstring: simplified columns are our own
         )
         benchmark.benchmark(request)
+        _add_convergence(benchmark, collector.values, unit)
         _write_back(benchmark, collector.values)
         log_text = _log_text(benchmark)
         rows = rows_from_experiment(benchmark, unit)

@@ -21,7 +21,7 @@ from study.experiment import (
 from study.units import derive_seed
 
 # Units, planner configurations per unit and runs of each shipped experiment.
-SHIPPED = {"paper": (63, 23, 5), "movingai": (160, 10, 3), "indoor": (70, 9, 3)}
+SHIPPED = {"paper": (63, 24, 5), "movingai": (160, 10, 3), "indoor": (70, 9, 3)}
 
 # A small valid experiment, one top-level key a line, to which each test makes a few changes.
 BASE = {
@@ -171,7 +171,7 @@ def test_indoor_experiment_uses_metres(shipped_units):
     configs = {c.name: c.param_dict for c in units[0].planners}
     assert configs["improved-hybrid-astar"]["safety_distance"] == 3
     assert configs["safe-astar-cost"]["penalty"] == "cost"
-    assert configs["hybrid-optimal-stop"]["stop"] == "optimal"
+    assert configs["hybrid-meeting-bound-stop"]["stop"] == "optimal"
     grids = {}
     for unit in units:
         assert math.dist(unit.start, unit.goal) >= 50 - 1e-9

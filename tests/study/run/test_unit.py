@@ -65,7 +65,13 @@ def test_grid_planners_in_benchmark_match_the_core(paper_store):
             assert (rows["expanded_nodes"] == core.expansions).all()
             assert (rows["graph_states"] == core.expansions).all()  # not OMPL's 0
             assert (rows["generated_nodes"] == core.generated).all()
-            assert (rows["search_time_s"] > 0).all()
+            for column in (
+                "search_time_s",
+                "search_time_in_run_s",
+                "warm_up_search_time_s",
+                "floor_search_time_s",
+            ):
+                assert (rows[column] > 0).all(), column
             if core.smoothed is None:
                 assert rows["length_cells"].to_numpy() == pytest.approx(core.length_cells)
             else:

@@ -1,0 +1,174 @@
+"""Grid planners' search times, taken apart from everything a run does after its search.
+
+Inside OMPL's Benchmark a run's search follows the previous run's post-processing (the OMPL
+path, smoothing, the metrics), which evicts the caches the search works in: two configurations
+whose searches are identical measured 1.3–1.4× apart there, the one that smooths being slower.
+So the study times the searches here, in the unit's process, before its Benchmark starts, with
+nothing between two clocks but the set-up of the next search (its problem and tables):
+
+1. every grid configuration first searches the query once, untimed: a warm-up, never a
+   sample; its time is kept (the first configuration's is the query's cold run, caches empty of
+   it; a later one's follows the configurations before it);
+2. ``runs`` rounds follow, each timing every configuration's search once, round robin (each
+   round starting one configuration later), so that a drift in the machine's load and the
+   position in a round fall on all configurations alike; run ``i`` of a configuration gets
+   round ``i``'s time;
+3. the same, warm-up included, for the *floor* query: from the start to a free 4-neighbour, one
+   step, which times what any call costs on this map whatever the query (on the paper's 10×10
+   and 20×20 maps most of a search's time).
+
+A search time is :meth:`planners.Search.search_time_s`: the expansions and the reconstruction of
+the found path, not the result, smoothing or metrics. The searches are deterministic, so the
+Benchmark's runs search exactly what is timed here.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from maps.grid import GridMap
+from planners.api import Search
+from planners.problem import Cell
+
+logger = logging.getLogger(__name__)
+
+# Expansions between two looks at the time limit (about a millisecond on a 512 × 512 map).
+SLICE_EXPANSIONS = 4096
+
+
+@dataclass(frozen=True)
+class SearchTimes:
+    """One configuration's search times on one query (seconds).
+
+    Attributes
+    ----------
+    runs : tuple of float
+        One per run, in run order.
+    warm_up_s : float
+        The untimed warm-up search's time.
+    floor : tuple of float
+        One per run: the one-step query from the start (NaN when the start has no free
+        4-neighbour).
+    """
+
+    runs: tuple[float, ...]
+    warm_up_s: float
+    floor: tuple[float, ...]
+
+
+def floor_goal(grid: GridMap | np.ndarray, start: Cell) -> Cell | None:
+    """The floor query's goal: the first free 4-neighbour of ``start`` (east, west, south,
+    north), a legal single step under every movement model; ``None`` if there is none.
+
+    >>> floor_goal(np.array([[0, 1], [0, 0]], bool), (0, 0))
+    (0, 1)
+    """
+    occupancy = grid.occupancy if isinstance(grid, GridMap) else np.asarray(grid, dtype=bool)
+    h, w = occupancy.shape
+    x, y = start
+    for nx, ny in ((x + 1, y), (x - 1, y), (x, y + 1), (x, y - 1)):
+        if 0 <= nx < w and 0 <= ny < h and not occupancy[ny, nx]:
+            return (nx, ny)
+    return None
+
+
+def _timed_search(
+    planner: str, grid: GridMap, start: Cell, goal: Cell, params: Mapping[str, Any], limit: float
+) -> float:
+    """One search's time, stopped like the Benchmark's run at the time limit."""
+    search = Search(planner, grid, start, goal, **params)
+    while not search.step(SLICE_EXPANSIONS):
+        if search.search_time_s() >= limit:
+            break
+    return search.search_time_s()
+
+
+def _rounds(
+    configs: Mapping[str, tuple[str, Mapping[str, Any]]],
+    grid: GridMap,
+    start: Cell,
+    goal: Cell,
+    runs: int,
+    limit: float,
+) -> tuple[dict[str, float], dict[str, list[float]]]:
+    """Warm-up times and ``runs`` round-robin rounds of timed searches, per configuration.
+
+    A configuration whose warm-up search fails gets NaN times: its Benchmark runs fail the same
+    way and say why.
+    """
+    warm_up: dict[str, float] = {}
+    for name, (planner, params) in configs.items():
+        try:
+            warm_up[name] = _timed_search(planner, grid, start, goal, params, limit)
+        except Exception as exc:  # the unit's other configurations must still be timed
+            logger.warning("%s: not timed: %s: %s", name, type(exc).__name__, exc)
+            warm_up[name] = math.nan
+    times: dict[str, list[float]] = {name: [] for name in configs}
+    names = list(configs)
+    for round_index in range(runs):
+        # Each round starts one configuration later, so that none is always first.
+        shift = round_index % len(names)
+        for name in names[shift:] + names[:shift]:
+            planner, params = configs[name]
+            ok = not math.isnan(warm_up[name])
+            times[name].append(
+                _timed_search(planner, grid, start, goal, params, limit) if ok else math.nan
+            )
+    return warm_up, times
+
+
+def time_searches(
+    configs: Mapping[str, tuple[str, Mapping[str, Any]]],
+    grid: GridMap,
+    start: Cell,
+    goal: Cell,
+    *,
+    runs: int,
+    time_limit_s: float,
+) -> dict[str, SearchTimes]:
+    """Time every grid configuration's search of one query, as the module docstring says.
+
+    Parameters
+    ----------
+    configs : mapping
+        Configuration name → ``(planner, parameters)`` (the planner's defaults fill the rest).
+    grid : GridMap
+        The map.
+    start, goal : tuple of int
+        The query.
+    runs : int
+        Timed searches per configuration.
+    time_limit_s : float
+        A search stops at this time, as the Benchmark's run would.
+
+    Returns
+    -------
+    dict
+        Configuration name → :class:`SearchTimes`.
+
+    Examples
+    --------
+    >>> grid = GridMap(np.zeros((8, 8), bool))
+    >>> times = time_searches({"a": ("astar", {})}, grid, (0, 0), (7, 7), runs=2,
+    ...                       time_limit_s=1.0)
+    >>> len(times["a"].runs), len(times["a"].floor), times["a"].warm_up_s > 0
+    (2, 2, True)
+    """
+    if not configs:
+        return {}
+    warm_up, times = _rounds(configs, grid, start, goal, runs, time_limit_s)
+    goal_of_floor = floor_goal(grid, start)
+    if goal_of_floor is None:
+        floors: dict[str, Sequence[float]] = {name: [math.nan] * runs for name in configs}
+    else:
+        floors = _rounds(configs, grid, start, goal_of_floor, runs, time_limit_s)[1]
+    return {
+        name: SearchTimes(tuple(times[name]), warm_up[name], tuple(floors[name]))
+        for name in configs
+    }

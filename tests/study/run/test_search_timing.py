@@ -1,0 +1,93 @@
+"""Search times taken apart from the runs: what is timed, per run, and what a failure gives."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+import maps
+from maps.grid import GridMap
+from planners.api import Search
+from study.run import search_timing
+from study.run.search_timing import floor_goal, time_searches
+
+
+def test_floor_goal_is_a_free_four_neighbour_or_none():
+    occupancy = np.array([[0, 1, 0], [1, 0, 0], [0, 0, 1]], dtype=bool)
+    assert floor_goal(occupancy, (0, 0)) is None  # walled in on both sides
+    assert floor_goal(occupancy, (1, 1)) == (2, 1)  # east first
+    assert floor_goal(occupancy, (1, 2)) == (0, 2)  # east blocked: west
+    assert floor_goal(occupancy, (2, 0)) == (2, 1)  # off the map east, west blocked: south
+
+
+def test_search_time_is_the_results_time_and_excludes_smoothing():
+    grid = maps.load("paper-20x20")
+    (query,) = maps.entry("paper-20x20").queries()
+    search = Search("improved-hybrid-astar", grid, query.start, query.goal, smoother="paper")
+    search.step(10**9)
+    before = search.search_time_s()
+    result = search.result()
+    assert result.smoothing_time_s > 0
+    # Smoothing happened in result(); neither the search time nor the result's time grew.
+    assert search.search_time_s() == before == result.time_s
+
+
+def test_every_configuration_gets_one_time_per_run_and_a_floor():
+    grid = maps.load("paper-10x10")
+    (query,) = maps.entry("paper-10x10").queries()
+    configs = {
+        "a": ("astar", {}),
+        "h": ("improved-hybrid-astar", {"smooth": False}),
+        "h-spline": ("improved-hybrid-astar", {"smoother": "paper"}),
+    }
+    times = time_searches(configs, grid, query.start, query.goal, runs=4, time_limit_s=1.0)
+    assert set(times) == set(configs)
+    for t in times.values():
+        assert len(t.runs) == len(t.floor) == 4
+        assert all(v > 0 and math.isfinite(v) for v in (*t.runs, *t.floor, t.warm_up_s))
+
+
+def test_rounds_rotate_so_that_no_configuration_is_always_first(monkeypatch):
+    order = []
+
+    def fake(planner, grid, start, goal, params, limit):
+        order.append(planner)
+        return 1.0
+
+    monkeypatch.setattr(search_timing, "_timed_search", fake)
+    configs = {"a": ("a", {}), "b": ("b", {}), "c": ("c", {})}
+    grid = GridMap(np.zeros((1, 1), bool))  # no 4-neighbour: no floor rounds
+    times = time_searches(configs, grid, (0, 0), (0, 0), runs=3, time_limit_s=1.0)
+    assert order == ["a", "b", "c", "a", "b", "c", "b", "c", "a", "c", "a", "b"]
+    assert all(math.isnan(v) for t in times.values() for v in t.floor)
+
+
+def test_no_configuration_no_times():
+    assert (
+        time_searches({}, GridMap(np.zeros((2, 2), bool)), (0, 0), (1, 1), runs=3, time_limit_s=1.0)
+        == {}
+    )
+
+
+def test_a_configuration_that_fails_is_not_timed_and_the_others_are():
+    grid = GridMap(np.zeros((6, 6), bool))
+    configs = {"bad": ("astar", {"movement": "7"}), "good": ("astar", {})}
+    times = time_searches(configs, grid, (0, 0), (5, 5), runs=2, time_limit_s=1.0)
+    assert all(math.isnan(v) for v in (*times["bad"].runs, times["bad"].warm_up_s))
+    assert all(v > 0 for v in times["good"].runs)
+
+
+def test_a_search_stops_at_the_first_slice_past_the_time_limit(monkeypatch):
+    steps = []
+    step = Search.step
+
+    def counted(self, max_expansions):
+        steps.append(max_expansions)
+        return step(self, max_expansions)
+
+    monkeypatch.setattr(Search, "step", counted)
+    grid = GridMap(np.zeros((300, 300), bool))  # Dijkstra needs far more than one slice here
+    time_searches({"d": ("dijkstra", {})}, grid, (0, 0), (299, 299), runs=2, time_limit_s=0.0)
+    # Warm-up and two runs of the query, one slice each; the floor query ends in its first.
+    assert steps == [search_timing.SLICE_EXPANSIONS] * 6
