@@ -14,6 +14,9 @@ so no step is small enough to miss a thin wall or a clipped corner:
 
 Each cell is tested with a Liang–Barsky clip of the segment against its square; only the cells of
 the columns the segment spans, within one row of its extent in each column, are visited.
+:func:`segment_check` also counts the cells it examined (the cells the segment meets, in order,
+up to the first blocked one): a measure of a check's work that does not depend on the language
+the checker is written in.
 """
 
 from __future__ import annotations
@@ -60,17 +63,35 @@ def segment_is_free(occupancy, x0, y0, x1, y1, corner_cutting):
     corner_cutting : bool
         Allow single-point contact with blocked cells (see the module docstring).
     """
+    return segment_check(occupancy, x0, y0, x1, y1, corner_cutting) > 0
+
+
+@njit(cache=True)
+def segment_check(occupancy, x0, y0, x1, y1, corner_cutting):
+    """The verdict of :func:`segment_is_free` and the number of cells examined, in one integer.
+
+    The cells are examined in the order the segment meets them from ``(x0, y0)``: the columns
+    it spans in its x direction, and within a column the rows in its y direction. A cell is
+    examined when the segment meets it under the corner rule (and always when it holds an
+    endpoint); the check stops at the first blocked or off-map cell examined.
+
+    Returns
+    -------
+    int
+        ``+n`` when the segment is free (``n`` = every cell it meets), ``-n`` when it is not
+        (``n`` = the cells examined up to and including the first blocked one). ``n >= 1``.
+    """
     h, w = occupancy.shape
     dx, dy = x1 - x0, y1 - y0
-    for px, py in ((x0, y0), (x1, y1)):
-        # an endpoint must lie in a free cell (half-open convention)
-        cx, cy = math.floor(px), math.floor(py)
-        if cx < 0 or cy < 0 or cx >= w or cy >= h or occupancy[cy, cx]:
-            return False
+    # the endpoints' cells (half-open convention) count as met even at a single point, so
+    # that under the corner-cutting rule an endpoint in a blocked cell is still a collision
+    ex0, ey0 = math.floor(x0), math.floor(y0)
+    ex1, ey1 = math.floor(x1), math.floor(y1)
     c_lo = math.ceil(min(x0, x1)) - 1
     c_hi = math.floor(max(x0, x1))
-    # columns in order from (x0, y0): a blocked cell near the first endpoint is found first
     forward = x0 <= x1
+    upward = y0 <= y1
+    examined = 0
     for i in range(c_hi - c_lo + 1):
         cx = c_lo + i if forward else c_hi - i
         # the segment's y-extent within the closed column [cx, cx + 1]
@@ -82,15 +103,19 @@ def segment_is_free(occupancy, x0, y0, x1, y1, corner_cutting):
             ya, yb = y0 + ta * dy, y0 + tb * dy
         r_lo = math.ceil(min(ya, yb)) - 2
         r_hi = math.floor(max(ya, yb)) + 1
-        for cy in range(r_lo, r_hi + 1):
+        for j in range(r_hi - r_lo + 1):
+            cy = r_lo + j if upward else r_hi - j
             t_in, t_out = clip_interval(x0, y0, dx, dy, float(cx), float(cy))
             if corner_cutting:
                 meets = t_out - t_in > _TOUCH_EPS
             else:
                 meets = t_out - t_in >= -_TOUCH_EPS
-            if meets and (cx < 0 or cy < 0 or cx >= w or cy >= h or occupancy[cy, cx]):
-                return False
-    return True
+            if not meets and not ((cx == ex0 and cy == ey0) or (cx == ex1 and cy == ey1)):
+                continue
+            examined += 1
+            if cx < 0 or cy < 0 or cx >= w or cy >= h or occupancy[cy, cx]:
+                return -examined
+    return examined
 
 
 def colliding_segments(

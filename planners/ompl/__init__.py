@@ -23,7 +23,15 @@ from maps.grid import GridMap
 from planners.lookup import planner_spec
 from planners.ompl.adapter import GridPlanner
 from planners.ompl.baselines import make_baseline
-from planners.ompl.setup import GridMotionValidator, GridValidityChecker, make_setup
+from planners.ompl.setup import (
+    CheckerCounts,
+    GridMotionValidator,
+    GridValidityChecker,
+    checker_counts,
+    make_setup,
+    reset_checker_counts,
+    solution_check_counts,
+)
 
 # The wheel logs at debug level to stdout by default; a library keeps quiet unless asked
 # (``ou.setLogLevel(ou.LOG_INFO)`` brings OMPL's messages back).
@@ -64,9 +72,13 @@ def make_ompl_planner(
 
 
 __all__ = [
+    "CheckerCounts",
     "GridMotionValidator",
     "GridPlanner",
     "GridValidityChecker",
+    "checker_counts",
     "make_ompl_planner",
     "make_setup",
+    "reset_checker_counts",
+    "solution_check_counts",
 ]

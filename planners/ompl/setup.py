@@ -12,6 +12,12 @@ segments cross thin walls and clip corners (at the default resolution 26 of 100 
 a one-cell wall pass as valid). The checker also implements
 ``clearance()``, from the exact clearance of :mod:`planners.clearance`.
 
+The checkers count their work (state checks, motion checks, valid motions, cells examined) and
+the time spent inside them, per setup and from their last reset: :func:`checker_counts`,
+:func:`reset_checker_counts`, and :func:`solution_check_counts` for the checks an OMPL Benchmark
+adds after each run. OMPL's own ``valid segment fraction`` counts only its built-in validator
+and is 0 with this one; :attr:`CheckerCounts.valid_motion_fraction` is the true value.
+
 Objects follow the OMPL 2.0.1 binding's rules: no ``SpaceInformation`` is stored on a checker
 (the arrays it needs are captured instead), and every state comes from ``si.allocState()`` and
 is never freed by hand.
@@ -19,6 +25,10 @@ is never freed by hand.
 
 from __future__ import annotations
 
+import time
+from dataclasses import dataclass
+
+import numba
 import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
@@ -27,30 +37,78 @@ from maps.grid import GridMap
 from planners.clearance import clearances
 from planners.errors import QueryError
 from planners.problem import Cell, occupancy_of
-from planners.traversal import segment_is_free
+from planners.traversal import segment_check
+
+# One clock read costs about 70 ns; each checked call reads it twice (see CheckerCounts).
+_clock = time.perf_counter
 
 
 class GridValidityChecker(ob.StateValidityChecker):
     """Valid: the state lies in a free cell of the map; ``clearance()`` is the exact distance
-    to the nearest blocked cell (the map's edge counts as blocked)."""
+    to the nearest blocked cell (the map's edge counts as blocked).
+
+    Attributes
+    ----------
+    state_checks : int
+        ``isValid`` calls since the last :meth:`reset_counts`.
+    state_time_s : float
+        Time spent inside those calls (the C++ → Python crossing is not included).
+    """
 
     def __init__(self, si: ob.SpaceInformation, occupancy: np.ndarray) -> None:
         super().__init__(si)
         self._occupancy = np.ascontiguousarray(occupancy, dtype=np.bool_)
         self._rows = self._occupancy.tolist()  # list lookups are faster than numpy scalars here
         self._h, self._w = self._occupancy.shape
+        self.reset_counts()
+
+    def reset_counts(self) -> None:
+        """Start counting afresh."""
+        self.state_checks = 0
+        self.state_time_s = 0.0
 
     def isValid(self, state, *args) -> bool:
-        x, y = state[0], state[1]
-        return 0.0 <= x < self._w and 0.0 <= y < self._h and not self._rows[int(y)][int(x)]
+        t0 = _clock()
+        x = state[0]
+        y = state[1]
+        valid = 0.0 <= x < self._w and 0.0 <= y < self._h and not self._rows[int(y)][int(x)]
+        self.state_checks += 1
+        self.state_time_s += _clock() - t0
+        return valid
 
     def clearance(self, state, *args) -> float:
+        # not counted: only the Benchmark's solution-clearance metric calls it
         point = np.array([[state[0], state[1]]], dtype=np.float64)
         return float(clearances(self._occupancy, point)[0])
 
 
+def _compiled_entry(kernel, *example_args):
+    """The compiled code of a numba ``kernel`` for the types of ``example_args``, callable
+    without numba's per-call type dispatch (about 270 ns of a 530 ns call on a short segment).
+
+    Only for arguments of exactly those types; where this numba has no such entry point, the
+    kernel itself.
+    """
+    kernel(*example_args)  # compile, or load from the cache, outside any timed run
+    try:
+        return kernel.overloads[tuple(numba.typeof(a) for a in example_args)].entry_point
+    except (AttributeError, KeyError):
+        return kernel
+
+
 class GridMotionValidator(ob.MotionValidator):
-    """Exact motion checking: the segment between two states meets only free cells."""
+    """Exact motion checking: the segment between two states meets only free cells.
+
+    Attributes
+    ----------
+    motion_checks, valid_motions : int
+        ``checkMotion`` calls since the last :meth:`reset_counts`, and how many found the
+        motion free.
+    cells_examined : int
+        The cells those checks examined (:func:`planners.traversal.segment_check`).
+    motion_time_s : float
+        Time spent inside those calls (the C++ → Python crossing is not included).
+    """
 
     def __init__(
         self, si: ob.SpaceInformation, occupancy: np.ndarray, corner_cutting: bool
@@ -58,11 +116,31 @@ class GridMotionValidator(ob.MotionValidator):
         super().__init__(si)
         self._occupancy = np.ascontiguousarray(occupancy, dtype=np.bool_)
         self._corner_cutting = bool(corner_cutting)
+        # the arguments' types are fixed here (C-contiguous bool array, floats, bool): the
+        # only types the entry point is called with
+        self._check = _compiled_entry(
+            segment_check, self._occupancy, 0.5, 0.5, 0.5, 0.5, self._corner_cutting
+        )
+        self.reset_counts()
+
+    def reset_counts(self) -> None:
+        """Start counting afresh."""
+        self.motion_checks = 0
+        self.valid_motions = 0
+        self.cells_examined = 0
+        self.motion_time_s = 0.0
 
     def checkMotion(self, s1, s2, *args) -> bool:
-        return bool(
-            segment_is_free(self._occupancy, s1[0], s1[1], s2[0], s2[1], self._corner_cutting)
-        )
+        t0 = _clock()
+        n = self._check(self._occupancy, s1[0], s1[1], s2[0], s2[1], self._corner_cutting)
+        self.motion_checks += 1
+        if n > 0:
+            self.valid_motions += 1
+            self.cells_examined += n
+        else:
+            self.cells_examined -= n
+        self.motion_time_s += _clock() - t0
+        return n > 0
 
 
 def make_setup(
@@ -72,7 +150,8 @@ def make_setup(
 
     The space is 2-D in cell units with bounds ``[0, W] × [0, H]``; the validity checker, the
     exact motion validator and a path-length objective are set, and start and goal are the
-    cells' centres.
+    cells' centres. The checkers start with zero counts (:func:`checker_counts`), and the
+    motion check's compiled kernel is loaded here, not in a planner's first timed check.
 
     Parameters
     ----------
@@ -116,3 +195,170 @@ def make_setup(
     # it waits for the graph's mutex, which PRM's thread holds while it calls the objective.
     ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
     return ss
+
+
+@dataclass(frozen=True)
+class CheckerCounts:
+    """The work a setup's checkers did: calls, cells and the time spent inside them.
+
+    Counted by the checkers of :func:`make_setup` from their last reset on. Work in these units
+    does not depend on the language a checker is written in; the times do, and they cover the
+    Python bodies only: the C++ → Python crossing of each call (about 0.1 µs, measured in
+    ``benchmarks/ompl_checkers.py``) is outside them, and the timing itself adds two clock
+    reads (about 0.14 µs) to each call.
+
+    Attributes
+    ----------
+    state_checks : int
+        ``isValid`` calls.
+    motion_checks : int
+        ``checkMotion`` calls.
+    valid_motions : int
+        Motion checks that found the motion free.
+    cells_examined : int
+        Cells the motion checks examined: per check, the cells the segment meets in order
+        from its first state, up to and including the first blocked one
+        (:func:`planners.traversal.segment_check`).
+    state_time_s, motion_time_s : float
+        Seconds spent inside ``isValid`` and inside ``checkMotion``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> ss = make_setup(np.zeros((4, 6), bool), (0, 0), (5, 3))
+    >>> si = ss.getSpaceInformation()
+    >>> a, b = si.allocState(), si.allocState()
+    >>> a[0], a[1], b[0], b[1] = 0.5, 0.5, 3.5, 0.5
+    >>> si.checkMotion(a, b), si.isValid(b)
+    (True, True)
+    >>> counts = checker_counts(ss)
+    >>> counts.motion_checks, counts.cells_examined, counts.state_checks
+    (1, 4, 1)
+    >>> counts.valid_motion_fraction
+    1.0
+    """
+
+    state_checks: int = 0
+    motion_checks: int = 0
+    valid_motions: int = 0
+    cells_examined: int = 0
+    state_time_s: float = 0.0
+    motion_time_s: float = 0.0
+
+    @property
+    def time_s(self) -> float:
+        """Seconds spent inside both checkers."""
+        return self.state_time_s + self.motion_time_s
+
+    @property
+    def valid_motion_fraction(self) -> float:
+        """``valid_motions / motion_checks``: what OMPL's ``valid segment fraction`` means, NaN
+        without motion checks (OMPL's log then records no value)."""
+        return self.valid_motions / self.motion_checks if self.motion_checks else float("nan")
+
+    def __sub__(self, other: CheckerCounts) -> CheckerCounts:
+        return CheckerCounts(
+            **{name: getattr(self, name) - getattr(other, name) for name in _COUNT_FIELDS}
+        )
+
+
+_COUNT_FIELDS = tuple(CheckerCounts.__dataclass_fields__)
+
+
+def _checkers(ss: og.SimpleSetup) -> tuple[GridValidityChecker, GridMotionValidator]:
+    checker = ss.getStateValidityChecker()
+    validator = ss.getSpaceInformation().getMotionValidator()
+    if not isinstance(checker, GridValidityChecker) or not isinstance(
+        validator, GridMotionValidator
+    ):
+        raise TypeError(
+            "the setup's checkers are not those of planners.ompl.make_setup (found "
+            f"{type(checker).__name__} and {type(validator).__name__}): nothing is counted"
+        )
+    return checker, validator
+
+
+def checker_counts(ss: og.SimpleSetup) -> CheckerCounts:
+    """The work ``ss``'s checkers did since they were made or last reset.
+
+    Parameters
+    ----------
+    ss : og.SimpleSetup
+        From :func:`make_setup`; each setup counts for itself.
+
+    Returns
+    -------
+    CheckerCounts
+        Every check that reached the checkers: the planner's, and any other caller's (an OMPL
+        Benchmark checks each run's solution path after the planner returns; see
+        :func:`solution_check_counts`).
+
+    Raises
+    ------
+    TypeError
+        When ``ss``'s checkers are not those of :func:`make_setup`.
+    """
+    checker, validator = _checkers(ss)
+    return CheckerCounts(
+        state_checks=checker.state_checks,
+        motion_checks=validator.motion_checks,
+        valid_motions=validator.valid_motions,
+        cells_examined=validator.cells_examined,
+        state_time_s=checker.state_time_s,
+        motion_time_s=validator.motion_time_s,
+    )
+
+
+def reset_checker_counts(ss: og.SimpleSetup) -> None:
+    """Set every count of ``ss``'s checkers to zero (an OMPL Benchmark's pre-run event, say).
+
+    Raises
+    ------
+    TypeError
+        When ``ss``'s checkers are not those of :func:`make_setup`.
+    """
+    for part in _checkers(ss):
+        part.reset_counts()
+
+
+def _restore(ss: og.SimpleSetup, counts: CheckerCounts) -> None:
+    checker, validator = _checkers(ss)
+    checker.state_checks, checker.state_time_s = counts.state_checks, counts.state_time_s
+    validator.motion_checks = counts.motion_checks
+    validator.valid_motions = counts.valid_motions
+    validator.cells_examined = counts.cells_examined
+    validator.motion_time_s = counts.motion_time_s
+
+
+def solution_check_counts(ss: og.SimpleSetup, passes: int = 2) -> CheckerCounts:
+    """The checks an OMPL Benchmark made on a run's solution path after the planner returned.
+
+    ``Benchmark.benchmark`` checks the solution path (``PathGeometric.check()``: its first
+    state, then each motion until one fails) for ``correct solution`` and again for
+    ``correct solution strict``: ``passes=2``. Called in the post-run event of a request with
+    ``simplify=False``, ``checker_counts(ss) - solution_check_counts(ss)`` is the planner's own
+    work. The checks are replayed on ``ss``'s solution path now, and ``ss``'s counts are left
+    as they were: the calls and cells are exactly the Benchmark's, the times are the replay's.
+    Without a solution path, the Benchmark checks nothing: all zero.
+
+    Parameters
+    ----------
+    ss : og.SimpleSetup
+        From :func:`make_setup`.
+    passes : int
+        How many times the caller checked the path.
+
+    Raises
+    ------
+    TypeError
+        When ``ss``'s checkers are not those of :func:`make_setup`.
+    """
+    before = checker_counts(ss)
+    if not ss.haveSolutionPath():
+        return CheckerCounts()
+    path = ss.getSolutionPath()
+    for _ in range(passes):
+        path.check()
+    replayed = checker_counts(ss) - before
+    _restore(ss, before)
+    return replayed
