@@ -43,37 +43,42 @@ from planners.traversal import segment_check
 _clock = time.perf_counter
 
 
+class _StateTally:
+    """What ``isValid`` reads and counts, on a plain object: an attribute of the nanobind
+    checker costs about 50 ns to read, one of a slotted object about 15 ns."""
+
+    __slots__ = ("checks", "h", "rows", "time_s", "w")
+
+
 class GridValidityChecker(ob.StateValidityChecker):
     """Valid: the state lies in a free cell of the map; ``clearance()`` is the exact distance
     to the nearest blocked cell (the map's edge counts as blocked).
 
-    Attributes
-    ----------
-    state_checks : int
-        ``isValid`` calls since the last :meth:`reset_counts`.
-    state_time_s : float
-        Time spent inside those calls (the C++ → Python crossing is not included).
+    Each ``isValid`` call is counted and timed (:func:`checker_counts`).
     """
 
     def __init__(self, si: ob.SpaceInformation, occupancy: np.ndarray) -> None:
         super().__init__(si)
         self._occupancy = np.ascontiguousarray(occupancy, dtype=np.bool_)
-        self._rows = self._occupancy.tolist()  # list lookups are faster than numpy scalars here
-        self._h, self._w = self._occupancy.shape
+        tally = _StateTally()
+        tally.rows = self._occupancy.tolist()  # list lookups are faster than numpy scalars here
+        tally.h, tally.w = self._occupancy.shape
+        self._tally = tally
         self.reset_counts()
 
     def reset_counts(self) -> None:
         """Start counting afresh."""
-        self.state_checks = 0
-        self.state_time_s = 0.0
+        self._tally.checks = 0
+        self._tally.time_s = 0.0
 
     def isValid(self, state, *args) -> bool:
         t0 = _clock()
+        tally = self._tally
         x = state[0]
         y = state[1]
-        valid = 0.0 <= x < self._w and 0.0 <= y < self._h and not self._rows[int(y)][int(x)]
-        self.state_checks += 1
-        self.state_time_s += _clock() - t0
+        valid = 0.0 <= x < tally.w and 0.0 <= y < tally.h and not tally.rows[int(y)][int(x)]
+        tally.checks += 1
+        tally.time_s += _clock() - t0
         return valid
 
     def clearance(self, state, *args) -> float:
@@ -96,50 +101,51 @@ def _compiled_entry(kernel, *example_args):
         return kernel
 
 
+class _MotionTally:
+    """What ``checkMotion`` reads and counts, on a plain object (see :class:`_StateTally`)."""
+
+    __slots__ = ("cells", "checks", "corner_cutting", "kernel", "occupancy", "time_s", "valid")
+
+
 class GridMotionValidator(ob.MotionValidator):
     """Exact motion checking: the segment between two states meets only free cells.
 
-    Attributes
-    ----------
-    motion_checks, valid_motions : int
-        ``checkMotion`` calls since the last :meth:`reset_counts`, and how many found the
-        motion free.
-    cells_examined : int
-        The cells those checks examined (:func:`planners.traversal.segment_check`).
-    motion_time_s : float
-        Time spent inside those calls (the C++ → Python crossing is not included).
+    Each ``checkMotion`` call is counted, with its verdict and the cells it examined
+    (:func:`planners.traversal.segment_check`), and timed (:func:`checker_counts`).
     """
 
     def __init__(
         self, si: ob.SpaceInformation, occupancy: np.ndarray, corner_cutting: bool
     ) -> None:
         super().__init__(si)
-        self._occupancy = np.ascontiguousarray(occupancy, dtype=np.bool_)
-        self._corner_cutting = bool(corner_cutting)
+        tally = _MotionTally()
+        tally.occupancy = np.ascontiguousarray(occupancy, dtype=np.bool_)
+        tally.corner_cutting = bool(corner_cutting)
         # the arguments' types are fixed here (C-contiguous bool array, floats, bool): the
-        # only types the entry point is called with
-        self._check = _compiled_entry(
-            segment_check, self._occupancy, 0.5, 0.5, 0.5, 0.5, self._corner_cutting
+        # only types the entry point is ever called with
+        tally.kernel = _compiled_entry(
+            segment_check, tally.occupancy, 0.5, 0.5, 0.5, 0.5, tally.corner_cutting
         )
+        self._tally = tally
         self.reset_counts()
 
     def reset_counts(self) -> None:
         """Start counting afresh."""
-        self.motion_checks = 0
-        self.valid_motions = 0
-        self.cells_examined = 0
-        self.motion_time_s = 0.0
+        tally = self._tally
+        tally.checks = tally.valid = tally.cells = 0
+        tally.time_s = 0.0
 
     def checkMotion(self, s1, s2, *args) -> bool:
         t0 = _clock()
-        n = self._check(self._occupancy, s1[0], s1[1], s2[0], s2[1], self._corner_cutting)
-        self.motion_checks += 1
+        tally = self._tally
+        n = tally.kernel(tally.occupancy, s1[0], s1[1], s2[0], s2[1], tally.corner_cutting)
+        tally.checks += 1
         if n > 0:
-            self.valid_motions += 1
-            self.cells_examined += n
+            tally.valid += 1
+            tally.cells += n
         else:
-            self.cells_examined -= n
-        self.motion_time_s += _clock() - t0
+            tally.cells -= n
+        tally.time_s += _clock() - t0
         return n > 0
 
 
@@ -299,13 +305,14 @@ def checker_counts(ss: og.SimpleSetup) -> CheckerCounts:
         When ``ss``'s checkers are not those of :func:`make_setup`.
     """
     checker, validator = _checkers(ss)
+    state, motion = checker._tally, validator._tally
     return CheckerCounts(
-        state_checks=checker.state_checks,
-        motion_checks=validator.motion_checks,
-        valid_motions=validator.valid_motions,
-        cells_examined=validator.cells_examined,
-        state_time_s=checker.state_time_s,
-        motion_time_s=validator.motion_time_s,
+        state_checks=state.checks,
+        motion_checks=motion.checks,
+        valid_motions=motion.valid,
+        cells_examined=motion.cells,
+        state_time_s=state.time_s,
+        motion_time_s=motion.time_s,
     )
 
 
@@ -323,11 +330,10 @@ def reset_checker_counts(ss: og.SimpleSetup) -> None:
 
 def _restore(ss: og.SimpleSetup, counts: CheckerCounts) -> None:
     checker, validator = _checkers(ss)
-    checker.state_checks, checker.state_time_s = counts.state_checks, counts.state_time_s
-    validator.motion_checks = counts.motion_checks
-    validator.valid_motions = counts.valid_motions
-    validator.cells_examined = counts.cells_examined
-    validator.motion_time_s = counts.motion_time_s
+    state, motion = checker._tally, validator._tally
+    state.checks, state.time_s = counts.state_checks, counts.state_time_s
+    motion.checks, motion.valid = counts.motion_checks, counts.valid_motions
+    motion.cells, motion.time_s = counts.cells_examined, counts.motion_time_s
 
 
 def solution_check_counts(ss: og.SimpleSetup, passes: int = 2) -> CheckerCounts:
