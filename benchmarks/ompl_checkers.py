@@ -23,7 +23,10 @@ Measured, each variant in turn within every round (the order rotates), medians o
 4. RRT* in ``SimpleSetup.solve(budget)`` on the paper query: iterations per run, and for
    ``after`` its own counts — the checks per run and per iteration, cells per motion check and
    the share of the run spent inside the checkers.
-5. The cost of the timing itself: a pair of ``time.perf_counter`` reads and the sum.
+5. The parts of a call: the timing itself (a pair of ``time.perf_counter`` reads and the sum),
+   an attribute read on a Python checker (a nanobind instance) against one on a slotted
+   object, and ``segment_check`` on a short segment through numba's dispatcher against its
+   compiled entry point.
 
 Run with ``python -m benchmarks.ompl_checkers`` from the repository root (a git checkout).
 """
@@ -214,20 +217,52 @@ def rrtstar_run(ss: og.SimpleSetup, budget: float) -> dict:
     return out
 
 
-def clock_pair_ns(calls: int) -> float:
-    """The timing's own cost per checked call: two clock reads and the sum, beyond an empty loop."""
-    clock = time.perf_counter
-    total = 0.0
+def _loop_ns(body: Callable[[int], object], calls: int) -> float:
+    """ns per iteration of ``body(calls)``'s loop, beyond an empty loop of as many turns."""
     t0 = time.thread_time_ns()
-    for _ in range(calls):
-        t = clock()
-        total += clock() - t
+    body(calls)
     timed = time.thread_time_ns() - t0
     t0 = time.thread_time_ns()
     for _ in range(calls):
         pass
-    empty = time.thread_time_ns() - t0
-    return (timed - empty) / calls
+    return (timed - (time.thread_time_ns() - t0)) / calls
+
+
+def clock_pair_ns(calls: int) -> float:
+    """The timing's own cost per checked call: two clock reads and the sum."""
+    clock = time.perf_counter
+
+    def body(n):
+        total = 0.0
+        for _ in range(n):
+            t = clock()
+            total += clock() - t
+
+    return _loop_ns(body, calls)
+
+
+class _Slotted:
+    __slots__ = ("value",)
+
+
+def attribute_read_ns(obj: object, calls: int) -> float:
+    """One attribute read on ``obj`` (``obj.value``)."""
+
+    def body(n):
+        for _ in range(n):
+            obj.value  # noqa: B018 - the read is what is measured
+
+    return _loop_ns(body, calls)
+
+
+def kernel_call_ns(kernel: Callable, occ: np.ndarray, calls: int) -> float:
+    """One ``segment_check``-typed call on a segment inside one cell."""
+
+    def body(n):
+        for _ in range(n):
+            kernel(occ, 1.5, 1.5, 1.7, 1.6, False)
+
+    return _loop_ns(body, calls)
 
 
 def per_call_costs(grid, query, before: ModuleType, rounds: int, seed: int) -> dict:
@@ -267,12 +302,30 @@ def per_call_costs(grid, query, before: ModuleType, rounds: int, seed: int) -> d
         loops["si.isValid from Python", name] = (states_loop, len(states), ss)
         loops["si.checkMotion from Python", name] = (motions_loop, len(motions), ss)
     samples = {key: [] for key in loops}
-    samples["clock pair", "timing"] = []
+    # the parts of a call: the clock, attribute reads, numba's dispatch
+    checker_si = make_setup(grid, query.start, query.goal).getSpaceInformation()
+    checker = TrueChecker(checker_si)
+    checker.value = slotted = _Slotted()
+    slotted.value = 0
+    entry = after._compiled_entry(segment_check, occ, 0.5, 0.5, 0.5, 0.5, False)
+    parts = {
+        ("clock pair", "timing"): lambda: clock_pair_ns(200_000),
+        ("attribute read", "on a Python checker (nanobind instance)"): (
+            lambda: attribute_read_ns(checker, 200_000)
+        ),
+        ("attribute read", "on a slotted object"): lambda: attribute_read_ns(slotted, 200_000),
+        ("segment_check call", "through numba's dispatcher"): (
+            lambda: kernel_call_ns(segment_check, occ, 200_000)
+        ),
+        ("segment_check call", "compiled entry point"): lambda: kernel_call_ns(entry, occ, 200_000),
+    }
+    samples.update({key: [] for key in parts})
     for r in range(rounds):
         for key in _rotated(list(loops), r):
             fn, calls, _ = loops[key]
             samples[key].append(thread_ns_per_call(fn, calls))
-        samples["clock pair", "timing"].append(clock_pair_ns(200_000))
+        for key, measure in parts.items():
+            samples[key].append(measure())
     costs = {key: statistics.median(v) for key, v in samples.items()}
     costs["free motions", "share"] = float(
         np.mean([segment_check(occ, *m, False) > 0 for m in motions])
@@ -342,10 +395,15 @@ def report(args, query, costs: dict, runs: dict) -> None:
     for call, label in labels.items():
         print(f"| {label} | {costs[call, 'after'] / costs[call, 'before']:.2f} |")
     print()
-    print(
-        "The timing's own cost per call (2 clock reads + sum): "
-        f"{costs['clock pair', 'timing']:.0f} ns"
-    )
+    print("The parts of a call (ns, median of the rounds):")
+    print()
+    print("| part | variant | ns |")
+    print("|---|---|---:|")
+    for part in ("clock pair", "attribute read", "segment_check call"):
+        for (call, variant), ns in costs.items():
+            if call == part:
+                label = "2 clock reads + sum (the timing)" if part == "clock pair" else part
+                print(f"| {label} | {variant} | {ns:.0f} |")
     print()
     print(f"RRT* on the paper query, SimpleSetup.solve({args.budget}), {args.runs} runs each:")
     print()

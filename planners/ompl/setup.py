@@ -39,13 +39,15 @@ from planners.errors import QueryError
 from planners.problem import Cell, occupancy_of
 from planners.traversal import segment_check
 
-# One clock read costs about 70 ns; each checked call reads it twice (see CheckerCounts).
+# Each checked call reads the clock twice: its own cost, measured in benchmarks/ompl_checkers.py,
+# is stated in CheckerCounts.
 _clock = time.perf_counter
 
 
 class _StateTally:
-    """What ``isValid`` reads and counts, on a plain object: an attribute of the nanobind
-    checker costs about 50 ns to read, one of a slotted object about 15 ns."""
+    """What ``isValid`` reads and counts, on a plain object: reading an attribute of a nanobind
+    instance (the checker) costs several times as much as one of a slotted object
+    (``benchmarks/ompl_checkers.py``)."""
 
     __slots__ = ("checks", "h", "rows", "time_s", "w")
 
@@ -89,7 +91,8 @@ class GridValidityChecker(ob.StateValidityChecker):
 
 def _compiled_entry(kernel, *example_args):
     """The compiled code of a numba ``kernel`` for the types of ``example_args``, callable
-    without numba's per-call type dispatch (about 270 ns of a 530 ns call on a short segment).
+    without numba's per-call type dispatch (more than half of a call on a short segment,
+    ``benchmarks/ompl_checkers.py``).
 
     Only for arguments of exactly those types; where this numba has no such entry point, the
     kernel itself.
@@ -209,9 +212,10 @@ class CheckerCounts:
 
     Counted by the checkers of :func:`make_setup` from their last reset on. Work in these units
     does not depend on the language a checker is written in; the times do, and they cover the
-    Python bodies only: the C++ → Python crossing of each call (about 0.1 µs, measured in
-    ``benchmarks/ompl_checkers.py``) is outside them, and the timing itself adds two clock
-    reads (about 0.14 µs) to each call.
+    Python bodies only: the C++ → Python crossing of each call (about 0.2 µs for ``isValid``
+    and 0.36 µs for ``checkMotion``, which wraps two states) is outside them, and the timing
+    itself adds two clock reads (about 0.13 µs) to each call; both are measured by
+    ``benchmarks/ompl_checkers.py``.
 
     Attributes
     ----------
