@@ -20,9 +20,9 @@ Measured, each variant in turn within every round (the order rotates), medians o
    ``True``.
 3. ``si.isValid`` on uniformly random states of the map and ``si.checkMotion`` on the motions
    one RRT* run checked there (its mix of free and blocked motions), called from Python.
-4. RRT* in ``SimpleSetup.solve(budget)`` on the paper query: iterations per run, and for
-   ``after`` its own counts — the checks per run and per iteration, cells per motion check and
-   the share of the run spent inside the checkers.
+4. RRT* in ``SimpleSetup.solve(budget)`` on the map's query (the paper's on a paper map):
+   iterations per run, and for ``after`` its own counts — the checks per run and per
+   iteration, cells per motion check and the share of the run spent inside the checkers.
 5. The parts of a call: the timing itself (a pair of ``time.perf_counter`` reads and the sum),
    an attribute read on a Python checker (a nanobind instance) against one on a slotted
    object, and ``segment_check`` on a short segment through numba's dispatcher against its
@@ -62,13 +62,17 @@ def load_before(revision: str, folder: Path) -> ModuleType:
     """The ``planners.ompl.setup`` module of ``revision``, importing that revision's traversal."""
     sources = {}
     for name in ("planners/traversal.py", "planners/ompl/setup.py"):
-        sources[name] = subprocess.run(
+        shown = subprocess.run(
             ["git", "show", f"{revision}:{name}"],
             cwd=ROOT,
-            check=True,
+            check=False,
             capture_output=True,
             text=True,
-        ).stdout
+        )
+        if shown.returncode != 0:
+            reason = (shown.stderr.strip().splitlines() or ["no output"])[0]
+            raise ValueError(f"--before {revision}: git show cannot read {name} ({reason})")
+        sources[name] = shown.stdout
     traversal = _module("before_traversal", folder, sources["planners/traversal.py"])
     current = sys.modules["planners.traversal"]
     sys.modules["planners.traversal"] = traversal  # what the old setup imports
@@ -345,7 +349,27 @@ def rrtstar_runs(grid, query, before: ModuleType, runs: int, budget: float) -> d
     return out
 
 
+def planned_query(name: str):
+    """The map's query named ``paper`` (the paper maps have one), else its first."""
+    queries = maps.entry(name).queries()
+    named = [q for q in queries if q.name == "paper"] or list(queries)
+    if not named:
+        raise ValueError(f"--map {name}: the map has no query to plan")
+    return named[0]
+
+
 def main(argv: list[str] | None = None) -> int:
+    """``python -m benchmarks.ompl_checkers``: a user's mistake is one line and status 2."""
+    args = build_parser().parse_args(argv)
+    try:
+        return run(args)
+    except (ValueError, KeyError) as exc:
+        message = exc.args[0] if isinstance(exc, KeyError) else exc
+        print(f"ompl_checkers: error: {message}", file=sys.stderr)
+    return 2
+
+
+def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--before", default="c80c16c", help="the revision of the 'before' code")
     parser.add_argument("--map", default="paper-50x50")
@@ -353,11 +377,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--runs", type=int, default=15, help="RRT* runs per variant")
     parser.add_argument("--rounds", type=int, default=7, help="rounds of the per-call loops")
     parser.add_argument("--seed", type=int, default=1)
-    args = parser.parse_args(argv)
+    return parser
 
+
+def run(args: argparse.Namespace) -> int:
     ou.RNG.setSeed(args.seed)
     grid = maps.load(args.map)
-    (query,) = [q for q in maps.entry(args.map).queries() if q.name == "paper"]
+    query = planned_query(args.map)
     with tempfile.TemporaryDirectory() as folder:
         before = load_before(args.before, Path(folder))
         # compile or load every kernel before anything is timed (``after``'s is loaded when
@@ -370,7 +396,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def report(args, query, costs: dict, runs: dict) -> None:
-    print(f"Map {args.map}, paper query {query.start} -> {query.goal}; 'before' = {args.before}.")
+    print(f"Map {args.map}, query {query.start} -> {query.goal}; 'before' = {args.before}.")
     print(f"Load average at the end: {os.getloadavg()[0]:.1f}.")
     print()
     print(f"ns per call, thread CPU time, median of {args.rounds} rounds:")
@@ -405,7 +431,7 @@ def report(args, query, costs: dict, runs: dict) -> None:
                 label = "2 clock reads + sum (the timing)" if part == "clock pair" else part
                 print(f"| {label} | {variant} | {ns:.0f} |")
     print()
-    print(f"RRT* on the paper query, SimpleSetup.solve({args.budget}), {args.runs} runs each:")
+    print(f"RRT* on the query, SimpleSetup.solve({args.budget}), {args.runs} runs each:")
     print()
     print("| variant | iterations (median) | min | max |")
     print("|---|---:|---:|---:|")

@@ -159,7 +159,12 @@ def test_the_benchmarks_own_checks_are_separated_from_the_planners():
         benchmark.setPreRunEvent(lambda planner: reset_checker_counts(ss))
         benchmark.setPostRunEvent(after_run)
         request = ot.Request(
-            maxTime=1.0, maxMem=512.0, runCount=2, displayProgress=False, simplify=False
+            maxTime=1.0,
+            maxMem=512.0,
+            runCount=2,
+            displayProgress=False,
+            saveConsoleOutput=False,  # else a .console file in the working directory
+            simplify=False,
         )
         benchmark.benchmark(request)
     finally:
