@@ -213,8 +213,8 @@ class CheckerCounts:
     Counted by the checkers of :func:`make_setup` from their last reset on. Work in these units
     does not depend on the language a checker is written in; the times do, and they cover the
     Python bodies only: the C++ → Python crossing of each call (about 0.2 µs for ``isValid``
-    and 0.37 µs for ``checkMotion``, which wraps two states) is outside them, and the timing
-    itself adds two clock reads (about 0.15 µs) to each call; both are measured by
+    and 0.4–0.5 µs for ``checkMotion``, which wraps two states) is outside them, and the
+    timing itself adds two clock reads (about 0.13–0.15 µs) to each call; both are measured by
     ``benchmarks/ompl_checkers.py``.
 
     Attributes
