@@ -39,9 +39,10 @@ class Column:
     group : str
         Who writes it: ``"unit"`` (the unit's description), ``"ompl"`` (OMPL's Benchmark),
         ``"grid"`` (a grid planner's own search), ``"progress"`` (how a run's solution came
-        and improved), ``"metric"`` (:mod:`study.metrics`, every
-        planner alike), ``"check"`` (the exact path check), ``"simplified"`` (OMPL's
-        simplifier, when an experiment asks) or ``"derived"`` (computed when results are read).
+        and improved), ``"work"`` (the checks a run asked of our Python checkers),
+        ``"metric"`` (:mod:`study.metrics`, every planner alike), ``"check"`` (the exact path
+        check), ``"simplified"`` (OMPL's simplifier, when an experiment asks) or
+        ``"derived"`` (computed when results are read).
     unit : str
         ``"s"``, ``"cells"``, ``"m"``, ``"rad"``, ``"1/cell"``, ``"count"`` or empty.
     label : str
@@ -284,6 +285,59 @@ _ALL = (
         )
         for ms in BUDGETS_MS
     ),
+    # The work a run asked of our Python checkers (planners.ompl.checker_counts), the
+    # Benchmark's own checks of the solution path left out: units that do not depend on the
+    # language, and the time they cost in ours.
+    Column(
+        "state_checks",
+        dtype="int",
+        group="work",
+        unit="count",
+        label="state checks (count)",
+        log_name="state checks",
+    ),
+    Column(
+        "motion_checks",
+        dtype="int",
+        group="work",
+        unit="count",
+        label="motion checks (count)",
+        log_name="motion checks",
+    ),
+    Column(
+        "cells_examined",
+        dtype="int",
+        group="work",
+        unit="count",
+        label="cells examined by motion checks (count)",
+        log_name="cells examined",
+    ),
+    Column(
+        "checker_time_s",
+        dtype="float",
+        group="work",
+        unit="s",
+        label="time inside our Python checkers (s)",
+        log_name="checker time",
+        timing=True,
+    ),
+    Column(
+        "checker_share",
+        dtype="float",
+        group="work",
+        label="share of the run inside our Python checkers",
+        description="share of the run's OMPL time spent inside our Python checkers",
+        log_name="checker share",
+        timing=True,
+    ),
+    # OMPL writes 0 here with a Python motion validator (it counts only its own): ours, or empty.
+    Column(
+        "valid_segment_fraction",
+        dtype="float",
+        group="work",
+        label="valid motions / motion checks",
+        log_name="valid segment fraction",
+    ),
     # The exact grid check of the path, and what went wrong in a run.
     Column("path_valid", dtype="bool", group="check", log_name="path valid"),
     Column("error", dtype="str", group="check", log_name="error"),
@@ -376,7 +430,7 @@ REPORT_METRICS: tuple[str, ...] = (
 # Log property name -> type, per group of the columns our runs write into OMPL's log.
 LOG_TYPES: dict[str, dict[str, str]] = {
     group: {c.log_name: c.log_type for c in _ALL if c.group == group and c.log_name}
-    for group in ("grid", "metric", "check", "simplified", "progress")
+    for group in ("grid", "metric", "check", "simplified", "progress", "work")
 }
 # Database name (the log's, spaces as _) -> Parquet name, where they differ.
 PARQUET_RENAMES: dict[str, str] = {

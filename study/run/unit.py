@@ -14,6 +14,11 @@ Our columns, added to every planner's runs (grid planners and OMPL's alike, so t
   time`` (a one-step query), ``expanded nodes``, ``generated nodes``, ``smoothing repairs``,
   ``smoothing time``, ``safety fallback``; ``graph states`` is replaced by the expansions (OMPL
   records 0 for a Python planner). Empty — NULL in the database — for OMPL's planners.
+* for every planner, the work it asked of our Python checkers (:func:`planners.ompl.checker_counts`,
+  the Benchmark's two checks of the solution path left out): ``state checks``, ``motion
+  checks``, ``cells examined``, ``checker time`` and ``checker share`` (of OMPL's ``time``);
+  OMPL's ``valid segment fraction``, which counts only its own validator and reads 0 with ours,
+  is replaced by valid motions / motion checks (empty without motion checks).
 * for every planner, how its solution came (:mod:`study.run.convergence`): ``anytime``, ``first
   solution time`` and ``length at B ms cells`` for the budgets of
   :data:`study.columns.BUDGETS_MS`, from OMPL's progress samples (taken every 5 ms) for the
@@ -56,7 +61,14 @@ from ompl import util as ou
 import planners
 from maps.grid import GridMap
 from planners.lookup import planner_spec, with_movement
-from planners.ompl import GridPlanner, make_ompl_planner, make_setup
+from planners.ompl import (
+    GridPlanner,
+    checker_counts,
+    make_ompl_planner,
+    make_setup,
+    reset_checker_counts,
+    solution_check_counts,
+)
 from planners.traversal import colliding_segments
 from study.columns import LOG_TYPES, METRICS, PARQUET_RENAMES, TEXT
 from study.metrics import path_metrics
@@ -140,17 +152,24 @@ class _RunCollector:
         # here makes a run depend on its own seed only, not on the planners run before it.
         run = len(self.values.get(planner.getName(), []))
         _seed(run_seed(self._unit.seed, planner.getName(), run))
+        reset_checker_counts(self._ss)
 
     def __call__(self, planner: ob.Planner, run: Any) -> None:
         name = planner.getName()
         index = len(self.values.get(name, []))
         values: dict[str, Any] = {"run seed": run_seed(self._unit.seed, name, index)}
-        typed = {**LOG_TYPES["grid"], **LOG_TYPES["metric"], **LOG_TYPES["check"]}
+        typed = {
+            **LOG_TYPES["grid"],
+            **LOG_TYPES["work"],
+            **LOG_TYPES["metric"],
+            **LOG_TYPES["check"],
+        }
         if self._unit.simplify:
             typed.update(LOG_TYPES["simplified"])
         if isinstance(planner, GridPlanner):
             typed["graph states"] = "INTEGER"  # OMPL recorded 0: it cannot ask a Python planner
         try:
+            values.update(self._work_values(float(run["time REAL"])))
             if isinstance(planner, GridPlanner):
                 values.update(self._grid_values(planner, index))
             pdef = planner.getProblemDefinition()
@@ -166,6 +185,19 @@ class _RunCollector:
         self.values.setdefault(name, []).append(
             {f"{key} {kind}": _log_value(values.get(key)) for key, kind in typed.items()}
         )
+
+    def _work_values(self, run_time_s: float) -> dict[str, Any]:
+        """The run's checks, without the two checks of its solution path that the Benchmark
+        made after the planner returned (read before anything else checks a state)."""
+        counts = checker_counts(self._ss) - solution_check_counts(self._ss)
+        return {
+            "state checks": counts.state_checks,
+            "motion checks": counts.motion_checks,
+            "cells examined": counts.cells_examined,
+            "checker time": counts.time_s,
+            "checker share": counts.time_s / run_time_s if run_time_s > 0 else None,
+            "valid segment fraction": counts.valid_motion_fraction,
+        }
 
     def _grid_values(self, planner: GridPlanner, index: int) -> dict[str, Any]:
         out: dict[str, Any] = {"error": planner.error}
