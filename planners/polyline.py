@@ -1,4 +1,12 @@
-"""Resampling polylines and their curvature, shared by the smoothers and the path metrics."""
+"""Resampling polylines and their curvature, shared by the smoothers and the path metrics.
+
+Two kinds of resampling: :func:`resample` keeps every vertex and divides each piece (what a
+smoother needs, whose vertices matter), :func:`uniform_samples` forgets the vertices and spaces
+the samples equally along the whole path (what a measurement needs, so that the same curve
+given with other vertices measures the same). :func:`turns` and :func:`window_curvature` read
+the heading changes of the polyline itself, which inserting or removing points on its straight
+pieces does not change.
+"""
 
 from __future__ import annotations
 
@@ -46,3 +54,130 @@ def menger_curvatures(points) -> np.ndarray:
     denom = ab * bc * ca
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.where(denom > 0, 2.0 * cross / denom, 0.0)
+
+
+# Arc-length tolerance (cells): rounding of cumulative lengths, not geometry, below this.
+ARC_EPS = 1e-9
+# Heading changes up to this (radians) are rounding, not corners: a point put on a straight
+# piece is off it by ~1e-16 of its coordinates, which turns the heading by that over the length
+# of the shorter piece it makes (1e-6 rad for pieces down to ~1e-9 cell).
+TURN_EPS = 1e-6
+
+
+def uniform_samples(points, step: float) -> np.ndarray:
+    """Points equally spaced along the polyline, at most ``step`` apart, whatever its vertices.
+
+    The path of length ``L`` is cut into ``n = ⌈L / step⌉`` equal parts and sampled at the
+    middle of each, so the samples depend only on the curve (and its direction), not on how
+    many points describe it; their mean of a quantity is the midpoint rule for its average
+    along the path. A path of length 0 gives its first point.
+
+    Parameters
+    ----------
+    points : array_like of float, shape (N, 2)
+        The polyline's vertices, N ≥ 1.
+    step : float
+        The largest spacing, ``> 0``.
+
+    Returns
+    -------
+    numpy.ndarray of float, shape (n, 2)
+
+    Examples
+    --------
+    >>> uniform_samples([(0.0, 0.0), (1.0, 0.0)], 0.5).tolist()
+    [[0.25, 0.0], [0.75, 0.0]]
+    >>> uniform_samples([(0.0, 0.0), (0.5, 0.0), (1.0, 0.0)], 0.5).tolist()  # same curve
+    [[0.25, 0.0], [0.75, 0.0]]
+    """
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    lengths = np.hypot(*np.diff(pts, axis=0).T)
+    total = float(lengths.sum())
+    if total <= 0.0:
+        return pts[:1].copy()
+    count = max(1, math.ceil(total / step - ARC_EPS))
+    at = (np.arange(count) + 0.5) * (total / count)
+    ends = np.cumsum(lengths)
+    # the piece holding each sample; a zero-length piece never does (side="right")
+    piece = np.minimum(np.searchsorted(ends, at, side="right"), len(lengths) - 1)
+    start = ends[piece] - lengths[piece]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.where(lengths[piece] > 0, (at - start) / lengths[piece], 0.0)
+    t = np.clip(t, 0.0, 1.0)[:, None]
+    return pts[piece] + t * (pts[piece + 1] - pts[piece])
+
+
+def turns(points) -> tuple[np.ndarray, np.ndarray]:
+    """The heading change at each corner of a polyline and where along it the corner lies.
+
+    Zero-length pieces are dropped first, so a repeated point is no corner, and so are heading
+    changes of at most :data:`TURN_EPS`, so a point on a straight piece is none either.
+
+    Parameters
+    ----------
+    points : array_like of float, shape (N, 2)
+        The polyline's vertices.
+
+    Returns
+    -------
+    angles : numpy.ndarray of float
+        The absolute heading change at each corner, in radians (``TURN_EPS`` to π).
+    at : numpy.ndarray of float
+        Each corner's arc length from the first point, in cells.
+
+    Examples
+    --------
+    >>> angles, at = turns([(0.0, 0.0), (2.0, 0.0), (2.0, 0.0), (2.0, 1.0)])
+    >>> angles.round(4).tolist(), at.tolist()
+    ([1.5708], [2.0])
+    """
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    steps = np.diff(pts, axis=0)
+    lengths = np.hypot(steps[:, 0], steps[:, 1])
+    steps, lengths = steps[lengths > 0], lengths[lengths > 0]
+    if len(steps) < 2:
+        return np.zeros(0), np.zeros(0)
+    heading = np.arctan2(steps[:, 1], steps[:, 0])
+    change = np.abs((np.diff(heading) + np.pi) % (2 * np.pi) - np.pi)
+    corner = change > TURN_EPS
+    return change[corner], np.cumsum(lengths)[:-1][corner]
+
+
+def window_curvature(points, window: float) -> float:
+    """The largest heading change along any stretch of the path shorter than ``window``,
+    divided by ``window``: the polyline's greatest mean curvature at that scale, in 1/cell.
+
+    A polyline turns only at its vertices, so the heading change on a stretch is the sum of the
+    corners in it. Corners exactly ``window`` apart (within :data:`ARC_EPS`) fall in different
+    stretches. The value is a property of the curve: adding points on its straight pieces does
+    not change it. A lone corner of angle φ gives φ / window whatever the lengths of its legs;
+    a circle of radius R sampled every δ gives between 1/R and (1 + δ / window)/R.
+
+    Parameters
+    ----------
+    points : array_like of float, shape (N, 2)
+        The polyline's vertices.
+    window : float
+        The stretch's length in cells, ``> 0``.
+
+    Returns
+    -------
+    float
+        0 for a straight path.
+
+    Examples
+    --------
+    >>> round(window_curvature([(0, 0), (5, 0), (5, 5)], 1.0), 4)  # a right angle: π/2
+    1.5708
+    >>> round(window_curvature([(0, 0), (1, 0), (1, 1), (2, 1)], 1.0), 4)  # corners 1 apart
+    1.5708
+    >>> round(window_curvature([(0, 0), (1, 0), (1, 1), (2, 1)], 1.5), 4)  # both: π / 1.5
+    2.0944
+    """
+    angles, at = turns(points)
+    if not len(angles):
+        return 0.0
+    total = np.concatenate([[0.0], np.cumsum(angles)])
+    # the stretch starting at corner i holds corners i .. last[i] - 1
+    last = np.searchsorted(at, at + (window - ARC_EPS), side="left")
+    return float((total[last] - total[:-1]).max()) / window

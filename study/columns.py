@@ -199,6 +199,14 @@ _ALL = (
         better="lower",
         description="safety cost (the paper's m·d summed over entered cells)",
     ),
+    _metric(
+        "unsafe_cells",
+        dtype="int",
+        unit="count",
+        label="unsafe path cells (count)",
+        better="lower",
+        description="path cells with m > 0 (start and goal left out), as the safety figures mark",
+    ),
     Column(
         "unsafe_fraction",
         dtype="float",

@@ -1,22 +1,114 @@
-"""The cells a polyline passes, exactly, and which of them lie inside the safety distance."""
+"""The cells a path passes, exactly: one definition for the safety metrics and the figures.
+
+A path is a polyline in cell units (cell ``(x, y)`` is the square ``[x, x + 1] × [y, y + 1]``).
+It *passes* a cell when it meets the cell's closed square, by the rules of
+:mod:`planners.traversal`'s exact collision check:
+
+* ``corner_cutting=True`` (the default, the ``"8-corner-cutting"`` rule): over a positive
+  length. A diagonal through a grid vertex does not pass the two cells it only touches there,
+  as a grid planner's diagonal move does not enter its side cells; a piece running along a grid
+  line passes the cells on both sides of it.
+* ``corner_cutting=False`` (the ``"4"`` and ``"8"`` rule): at all, a single point included, so a
+  path through a grid vertex passes all four cells around it.
+
+Away from grid vertices and grid lines the two rules agree with the cells of the path's points
+sampled ever more finely. :func:`path_cells` is the one implementation: the safety cost and the
+unsafe-cell count of :mod:`study.metrics` and the "unsafe node" marks of the safety figures
+(:func:`unsafe_path_cells`) all read it.
+"""
 
 from __future__ import annotations
 
-import itertools
 import math
 from typing import Any
 
 import numpy as np
 import pandas as pd
+from numba import njit
 
 from maps.grid import GridMap
 from planners.security import obstacle_influence
+from planners.traversal import clip_interval
 
 Cells = np.ndarray  # shape (N, 2) of int: (x, y)
 
+# Parameter-space tolerance for "meets at exactly one point", as planners.traversal uses it:
+# clip bounds computed from x and from y for the same geometric point differ in the last bits.
+_TOUCH_EPS = 1e-12
 
-def unsafe_path_cells(grid: GridMap, points: Any, *, safety_distance_cells: int = 1) -> Cells:
-    """The path cells with an obstacle influence ``m > 0``, start and goal cells left out.
+
+def path_cells(points: Any, *, corner_cutting: bool = True) -> Cells:
+    """The cells a polyline passes, each once, in the order the path first reaches them.
+
+    Parameters
+    ----------
+    points : array_like of float, shape (N, 2)
+        The path's vertices in cell units, N ≥ 1.
+    corner_cutting : bool
+        Whether a single point of contact is no passage (see the module docstring).
+
+    Returns
+    -------
+    numpy.ndarray of int, shape (K, 2)
+        ``(x, y)`` cells, off-map ones included; a path of length 0 passes the cell of its
+        point (half-open squares).
+
+    Examples
+    --------
+    >>> path_cells([(0.5, 0.5), (2.5, 2.5)]).tolist()  # through the vertices (1, 1) and (2, 2)
+    [[0, 0], [1, 1], [2, 2]]
+    >>> path_cells([(0.5, 0.5), (1.5, 1.5)], corner_cutting=False).tolist()
+    [[0, 0], [0, 1], [1, 0], [1, 1]]
+    """
+    pts = np.ascontiguousarray(np.asarray(points, dtype=np.float64).reshape(-1, 2))
+    if not len(pts):
+        raise ValueError("a path needs at least one point")
+    x, y, order, exit_ = _met_cells(pts, corner_cutting)
+    if not len(x):
+        return np.floor(pts[:1]).astype(np.int64)
+    # along the path, then (several cells met at one point) the one left last first
+    by_path = np.lexsort((exit_, order))
+    cells = np.stack([x[by_path], y[by_path]], axis=1)
+    _, first = np.unique(cells, axis=0, return_index=True)
+    return cells[np.sort(first)]
+
+
+@njit(cache=True)
+def _met_cells(points, corner_cutting):
+    """Every (cell, piece) meeting: the cell, ``i + t_in`` and ``i + t_out`` on piece ``i``."""
+    xs, ys, ins, outs = [0], [0], [0.0], [0.0]
+    xs.clear(), ys.clear(), ins.clear(), outs.clear()
+    for i in range(points.shape[0] - 1):
+        x0, y0 = points[i, 0], points[i, 1]
+        dx, dy = points[i + 1, 0] - x0, points[i + 1, 1] - y0
+        if dx == 0.0 and dy == 0.0:
+            continue  # a repeated point passes nothing new
+        x1 = x0 + dx
+        # columns whose closed square the piece's x-extent meets, and within each the rows
+        # (one more each side for rounding) that its y-extent there can meet
+        for cx in range(math.ceil(min(x0, x1)) - 1, math.floor(max(x0, x1)) + 1):
+            if dx == 0.0:
+                ya, yb = y0, y0 + dy
+            else:
+                ta = min(max((cx - x0) / dx, 0.0), 1.0)
+                tb = min(max((cx + 1.0 - x0) / dx, 0.0), 1.0)
+                ya, yb = y0 + ta * dy, y0 + tb * dy
+            for cy in range(math.ceil(min(ya, yb)) - 2, math.floor(max(ya, yb)) + 2):
+                t_in, t_out = clip_interval(x0, y0, dx, dy, float(cx), float(cy))
+                if corner_cutting:
+                    meets = t_out - t_in > _TOUCH_EPS
+                else:
+                    meets = t_out - t_in >= -_TOUCH_EPS
+                if meets:
+                    xs.append(cx)
+                    ys.append(cy)
+                    ins.append(i + t_in)
+                    outs.append(i + t_out)
+    return np.array(xs, np.int64), np.array(ys, np.int64), np.array(ins), np.array(outs)
+
+
+def passed_map_cells(grid: GridMap, points: Any) -> Cells:
+    """The map cells a path passes after its start: the cells whose ``m · d`` it is charged.
 
     Parameters
     ----------
@@ -24,14 +116,53 @@ def unsafe_path_cells(grid: GridMap, points: Any, *, safety_distance_cells: int 
         The map.
     points : array_like of float, shape (N, 2)
         The path's vertices in cell units.
-    safety_distance_cells : int
-        The safety distance ``s``: the security matrix is ``(2s + 1) × (2s + 1)``, and cells
-        off the map count as obstacles (the paper's hotel walls).
 
     Returns
     -------
     numpy.ndarray of int, shape (K, 2)
-        ``(x, y)`` cells in the order the path reaches them.
+        :func:`path_cells` (corner cutting: a touch is no passage) without the cells off the map
+        and the start cell (the cell of the first point), in the order the path reaches them.
+
+    Examples
+    --------
+    >>> passed_map_cells(GridMap(np.zeros((3, 3), bool)), [(0.5, 0.5), (2.5, 0.5)]).tolist()
+    [[1, 0], [2, 0]]
+    """
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    cells = path_cells(pts)
+    start = np.floor(pts[0]).astype(np.int64)
+    keep = (
+        np.any(cells != start, axis=1)
+        & (cells[:, 0] >= 0)
+        & (cells[:, 1] >= 0)
+        & (cells[:, 0] < grid.width)
+        & (cells[:, 1] < grid.height)
+    )
+    return cells[keep]
+
+
+def unsafe_path_cells(
+    grid: GridMap, points: Any, *, safety_distance_cells: int = 1, outside_blocked: bool = True
+) -> Cells:
+    """The path cells with an obstacle influence ``m > 0``, start and goal cells left out.
+
+    What the safety figures mark and the ``unsafe_cells`` column counts.
+
+    Parameters
+    ----------
+    grid : GridMap
+        The map.
+    points : array_like of float, shape (N, 2)
+        The path's vertices in cell units; ``None`` or NaN for no path.
+    safety_distance_cells : int
+        The safety distance ``s``: the security matrix is ``(2s + 1) × (2s + 1)``.
+    outside_blocked : bool
+        Whether cells off the map count as obstacles (the paper's hotel walls).
+
+    Returns
+    -------
+    numpy.ndarray of int, shape (K, 2)
+        ``(x, y)`` cells of :func:`passed_map_cells`, in the order the path reaches them.
 
     Examples
     --------
@@ -44,17 +175,10 @@ def unsafe_path_cells(grid: GridMap, points: Any, *, safety_distance_cells: int 
     pts = as_points(points)
     if pts is None or not len(pts):
         return np.zeros((0, 2), dtype=np.int64)
-    cells = _path_cells(pts)
-    ends = np.floor(pts[[0, -1]]).astype(np.int64)
-    inner = ~((cells[:, None, :] == ends[None, :, :]).all(axis=2).any(axis=1))
-    inside = (
-        (cells[:, 0] >= 0)
-        & (cells[:, 1] >= 0)
-        & (cells[:, 0] < grid.width)
-        & (cells[:, 1] < grid.height)
-    )
-    cells = cells[inner & inside]
-    m = obstacle_influence(grid, 2 * safety_distance_cells + 1)
+    cells = passed_map_cells(grid, pts)
+    goal = np.floor(pts[-1]).astype(np.int64)
+    cells = cells[np.any(cells != goal, axis=1)]
+    m = obstacle_influence(grid, 2 * safety_distance_cells + 1, outside_blocked=outside_blocked)
     return cells[m[cells[:, 1], cells[:, 0]] > 0]
 
 
@@ -77,25 +201,3 @@ def as_points(points: Any) -> np.ndarray | None:
     if is_missing(points):
         return None
     return np.asarray(points, dtype=np.float64).reshape(-1, 2)
-
-
-def _path_cells(points: np.ndarray) -> Cells:
-    """The cells whose interior the polyline passes through, in order, each once.
-
-    Each piece is cut where it crosses a grid line; the middle of every part of positive length
-    lies inside one cell. A diagonal through a grid vertex thus never counts the two cells it
-    only touches, which sampling the polyline could not promise.
-    """
-    cells: list[tuple[int, int]] = [tuple(int(v) for v in np.floor(points[0]))]
-    for (x0, y0), (x1, y1) in itertools.pairwise(points.tolist()):
-        cuts = {0.0, 1.0}
-        for a0, a1 in ((x0, x1), (y0, y1)):
-            if a1 != a0:
-                lo, hi = min(a0, a1), max(a0, a1)
-                cuts.update((k - a0) / (a1 - a0) for k in range(math.floor(lo) + 1, math.ceil(hi)))
-        ts = sorted(cuts)
-        for ta, tb in itertools.pairwise(ts):
-            if tb - ta > 1e-9:
-                t = 0.5 * (ta + tb)
-                cells.append((math.floor(x0 + t * (x1 - x0)), math.floor(y0 + t * (y1 - y0))))
-    return np.array(list(dict.fromkeys(cells)), dtype=np.int64).reshape(-1, 2)

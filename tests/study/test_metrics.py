@@ -1,4 +1,5 @@
-"""Path metrics against hand-computed values and a brute-force clearance oracle."""
+"""Path metrics against hand-computed values, a brute-force clearance oracle, and themselves:
+the same curve described by other vertices must measure the same."""
 
 from __future__ import annotations
 
@@ -6,12 +7,16 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from maps import GridMap
+from planners import solve
 from planners.clearance import clearances
-from planners.polyline import resample
+from planners.polyline import resample, uniform_samples, window_curvature
 from planners.security import obstacle_influence
-from study.metrics import path_metrics
+from planners.smoothing import smooth_cells
+from study.metrics import METRIC_TOLERANCE, SAMPLE_STEP_CELLS, PathMetrics, path_metrics
 
 
 def brute_clearance(occ, p):
@@ -45,7 +50,7 @@ def test_straight_corridor_by_hand():
     assert m.length_cells == 5 and m.length_m == 2.5
     assert m.min_clearance_cells == pytest.approx(0.5) and m.min_clearance_m == pytest.approx(0.25)
     assert m.mean_clearance_cells == pytest.approx(0.5)
-    # samples inside the start and goal cells are left out: x in [1, 5) is 40 of the 51
+    # 50 samples at x = 0.55, 0.65, …, 5.45; those inside the start and goal cells are left out
     assert m.unsafe_samples == m.samples == 40
     assert m.turning_points == 0 and m.total_turning_rad == 0 and m.max_curvature == 0
     # every cell of the middle row has m = 6 (3 above, 3 below; ends also see off-map cells)
@@ -58,10 +63,44 @@ def test_corner_turning_and_curvature():
     m = path_metrics(grid, [(0.5, 0.5), (1.5, 0.5), (1.5, 1.5), (2.5, 2.5)])
     assert m.turning_points == 2
     assert m.total_turning_rad == pytest.approx(math.pi / 2 + math.pi / 4)
-    assert m.max_curvature == pytest.approx(math.sqrt(2))  # circle through a unit right angle
+    # a right angle, then 1 cell on a 45° corner: one cell apart, so in separate stretches
+    assert m.max_curvature == pytest.approx(math.pi / 2)
+
+
+@pytest.mark.parametrize("leg", [1.0, math.sqrt(2), 7.3])
+def test_a_grid_corner_reads_its_angle_per_cell_whatever_its_legs(leg):
+    """The module docstring's values: 45° and 90° corners read π/4 and π/2 per cell."""
+    grid = GridMap(np.zeros((20, 20), bool))
+    corner = np.array([10.5, 10.5])
+    for turn in (math.pi / 4, math.pi / 2, 3 * math.pi / 4):
+        out = corner + leg * np.array([math.cos(turn), math.sin(turn)])
+        m = path_metrics(grid, [corner - (leg, 0.0), corner, out])
+        assert m.max_curvature == pytest.approx(turn)
+        assert m.total_turning_rad == pytest.approx(turn)
+
+
+@pytest.mark.parametrize("delta", [0.01, 0.05, 0.1, 0.3])
+def test_a_sampled_circle_reads_its_curvature(delta):
+    """Radius R sampled every δ: between 1/R and (1 + δ)/R per cell, as documented."""
+    radius = 2.5
+    angle = np.arange(0.0, 1.5 * math.pi, delta / radius)
+    pts = radius * np.stack([np.cos(angle), np.sin(angle)], axis=1)
+    k = window_curvature(pts, 1.0)
+    assert 1 / radius <= k <= (1 + delta) / radius + 1e-9
+
+
+def test_uniform_samples_forget_the_vertices():
+    pts = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 0.35]])
+    out = uniform_samples(pts, 0.1)
+    assert len(out) == 14
+    spacing = np.hypot(*np.diff(resample(out, 1.0), axis=0).T)
+    assert not any(np.allclose(p, [1.0, 0.0]) for p in out)  # the corner is not a sample
+    assert spacing.max() <= 1.35 / 14 + 1e-12  # equal along the path (less across the corner)
+    np.testing.assert_allclose(out[0], [1.35 / 28, 0.0])
 
 
 def test_resample_keeps_vertices_and_spacing():
+    """The smoothers' resampling (not the metrics'): every vertex stays."""
     pts = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 0.35]])
     out = resample(pts, 0.1)
     assert out[0].tolist() == [0, 0] and out[-1].tolist() == [1.0, 0.35]
@@ -73,12 +112,141 @@ def test_clearance_leaves_out_the_ends():
     occ = np.zeros((5, 5), bool)
     occ[0, 0] = True  # next to the start only
     # From the centre of (1, 1) to that of (3, 3): the start cell's centre is 0.71 from the
-    # blocked corner, but the first sample outside the start cell is 8/29 of the way along.
+    # blocked corner (1, 1), the point (2, 2) where the path leaves the start cell is √2 away.
     m = path_metrics(GridMap(occ), [(1.5, 1.5), (3.5, 3.5)])
-    first_outside = 1.5 + 8 * 2 / 29
-    assert m.min_clearance_cells == pytest.approx(math.sqrt(2) * (first_outside - 1))
+    assert m.min_clearance_cells == pytest.approx(math.sqrt(2))
+    assert m.mean_clearance_cells > m.min_clearance_cells
+
+
+def test_a_path_inside_its_end_cells_is_measured_whole():
+    occ = np.zeros((4, 4), bool)
+    occ[0, 0] = True
+    m = path_metrics(GridMap(occ), [(1.5, 1.5), (2.5, 1.5)])
+    # the start point (1.5, 1.5) is nearest to the blocked cell's corner (1, 1)
+    assert m.min_clearance_cells == pytest.approx(math.sqrt(0.5))
+    assert m.samples == 10
 
 
 def test_single_point_path():
     m = path_metrics(GridMap(np.zeros((2, 2), bool)), [(0.5, 0.5)])
     assert m.length_cells == 0 and m.samples == 1 and m.safety_cost == 0
+    assert m.min_clearance_cells == 0.5 and m.max_curvature == 0 and m.unsafe_cells == 0
+
+
+# -- the same curve, other vertices --------------------------------------------------------------
+
+
+def densify(points, rng, extra):
+    """The same curve with ``extra`` points inserted at random on its pieces, some repeated."""
+    pts = np.asarray(points, dtype=np.float64)
+    out = [pts[:1]]
+    lengths = np.hypot(*np.diff(pts, axis=0).T)
+    weights = lengths / lengths.sum()
+    per_piece = rng.multinomial(extra, weights)
+    for a, b, k in zip(pts[:-1], pts[1:], per_piece, strict=True):
+        t = np.sort(rng.random(k))
+        inner = a + t[:, None] * (b - a)
+        if k and rng.random() < 0.3:
+            j = rng.integers(0, k)
+            inner = np.insert(inner, j, inner[j], axis=0)
+        out += [inner, b[None]]
+    return np.concatenate(out)
+
+
+def assert_same_metrics(a: PathMetrics, b: PathMetrics):
+    for name, x in a.as_dict().items():
+        y = getattr(b, name)
+        if isinstance(x, int):
+            assert x == y, name
+        else:
+            assert abs(x - y) <= METRIC_TOLERANCE, (name, x, y)
+
+
+def cell_centres(cells):
+    return np.asarray(cells, dtype=np.float64) + 0.5
+
+
+ROOM = GridMap(np.pad(np.zeros((14, 14), bool), 1, constant_values=True))
+
+
+def test_an_l_shape_as_three_vertices_or_as_cell_centres():
+    """The issue's example: 0.236 against 1.414 before; now both π/2."""
+    corner = [(1, 1), (7, 1), (7, 7)]
+    cells = [(x, 1) for x in range(1, 8)] + [(7, y) for y in range(2, 8)]
+    sparse = path_metrics(ROOM, cell_centres(corner))
+    dense = path_metrics(ROOM, cell_centres(cells))
+    assert_same_metrics(sparse, dense)
+    assert dense.max_curvature == pytest.approx(math.pi / 2)
+
+
+ZIGZAGS = {
+    # a 4-connected staircase: right angles exactly one cell apart
+    "staircase": cell_centres([(1 + (i + 1) // 2, 1 + i // 2) for i in range(15)]),
+    # an 8-connected zig-zag: right angles √2 apart
+    "diagonal zig-zag": cell_centres([(1 + i, 4 + i % 2) for i in range(12)]),
+    # a fine zig-zag, several corners to a cell
+    "fine zig-zag": np.array([(2.0 + 0.3 * i, 5.0 + 0.2 * (i % 2)) for i in range(30)]),
+}
+
+
+@pytest.mark.parametrize("name", list(ZIGZAGS))
+@given(seed=st.integers(0, 2**32 - 1), extra=st.integers(1, 200))
+@settings(max_examples=25, deadline=None)
+def test_zig_zags_at_any_density(name, seed, extra):
+    pts = ZIGZAGS[name]
+    base = path_metrics(ROOM, pts)
+    assert_same_metrics(base, path_metrics(ROOM, densify(pts, np.random.default_rng(seed), extra)))
+
+
+def test_the_staircase_reads_one_right_angle_per_cell():
+    assert path_metrics(ROOM, ZIGZAGS["staircase"]).max_curvature == pytest.approx(math.pi / 2)
+
+
+def random_map(rng):
+    h, w = rng.integers(6, 30, size=2)
+    return GridMap(rng.random((h, w)) < rng.uniform(0.0, 0.35))
+
+
+@given(seed=st.integers(0, 2**32 - 1), extra=st.integers(1, 300))
+@settings(max_examples=60, deadline=None)
+def test_random_polylines_at_any_density(seed, extra):
+    rng = np.random.default_rng(seed)
+    grid = random_map(rng)
+    pts = rng.uniform((0, 0), (grid.width, grid.height), size=(int(rng.integers(2, 9)), 2))
+    s = int(rng.integers(1, 4))
+    base = path_metrics(grid, pts, safety_distance_cells=s)
+    assert_same_metrics(base, path_metrics(grid, densify(pts, rng, extra), safety_distance_cells=s))
+
+
+@given(seed=st.integers(0, 2**32 - 1), extra=st.integers(1, 300))
+@settings(max_examples=25, deadline=None)
+def test_grid_and_smoothed_paths_at_any_density(seed, extra):
+    """A* paths (a vertex per cell, or only their corners) and their smoothed curves."""
+    rng = np.random.default_rng(seed)
+    grid = random_map(rng)
+    free = np.argwhere(~grid.occupancy)
+    if len(free) < 2:
+        return
+    (sy, sx), (gy, gx) = free[rng.choice(len(free), 2, replace=False)]
+    result = solve("astar", grid.occupancy, (int(sx), int(sy)), (int(gx), int(gy)))
+    if not result.solved or len(result.path) < 3:
+        return
+    centres = cell_centres(result.path)
+    steps = np.diff(centres, axis=0)
+    corners = np.any(steps[1:] != steps[:-1], axis=1)
+    sparse = centres[np.concatenate([[True], corners, [True]])]
+    base = path_metrics(grid, centres)
+    assert_same_metrics(base, path_metrics(grid, sparse))
+    assert_same_metrics(base, path_metrics(grid, densify(sparse, rng, extra)))
+    smoothed = smooth_cells(grid.occupancy, result.path).points
+    assert_same_metrics(
+        path_metrics(grid, smoothed), path_metrics(grid, densify(smoothed, rng, extra))
+    )
+
+
+def test_samples_are_a_common_step_apart():
+    pts = cell_centres([(1, 1), (7, 1), (7, 7)])
+    samples = uniform_samples(pts, SAMPLE_STEP_CELLS)
+    along = np.hypot(*np.diff(samples, axis=0).T)
+    assert len(samples) == 120
+    np.testing.assert_allclose(along[along > 0.1 - 1e-9], 0.1)  # all but the cut corner
