@@ -19,16 +19,13 @@ unsafe-cell count of :mod:`study.metrics` and the "unsafe node" marks of the saf
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
 import pandas as pd
-from numba import njit
 
 from maps.grid import GridMap
 from planners.security import obstacle_influence
-from planners.traversal import clip_interval
 
 Cells = np.ndarray  # shape (N, 2) of int: (x, y)
 
@@ -60,51 +57,53 @@ def path_cells(points: Any, *, corner_cutting: bool = True) -> Cells:
     >>> path_cells([(0.5, 0.5), (1.5, 1.5)], corner_cutting=False).tolist()
     [[0, 0], [0, 1], [1, 0], [1, 1]]
     """
-    pts = np.ascontiguousarray(np.asarray(points, dtype=np.float64).reshape(-1, 2))
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     if not len(pts):
         raise ValueError("a path needs at least one point")
     x, y, order, exit_ = _met_cells(pts, corner_cutting)
     if not len(x):
         return np.floor(pts[:1]).astype(np.int64)
-    # along the path, then (several cells met at one point) the one left last first
-    by_path = np.lexsort((exit_, order))
+    # along the path; several cells met at one point: the one left first, then by x and y
+    by_path = np.lexsort((y, x, exit_, order))
     cells = np.stack([x[by_path], y[by_path]], axis=1)
     _, first = np.unique(cells, axis=0, return_index=True)
     return cells[np.sort(first)]
 
 
-@njit(cache=True)
-def _met_cells(points, corner_cutting):
-    """Every (cell, piece) meeting: the cell, ``i + t_in`` and ``i + t_out`` on piece ``i``."""
-    xs, ys, ins, outs = [0], [0], [0.0], [0.0]
-    xs.clear(), ys.clear(), ins.clear(), outs.clear()
-    for i in range(points.shape[0] - 1):
-        x0, y0 = points[i, 0], points[i, 1]
-        dx, dy = points[i + 1, 0] - x0, points[i + 1, 1] - y0
-        if dx == 0.0 and dy == 0.0:
-            continue  # a repeated point passes nothing new
-        x1 = x0 + dx
-        # columns whose closed square the piece's x-extent meets, and within each the rows
-        # (one more each side for rounding) that its y-extent there can meet
-        for cx in range(math.ceil(min(x0, x1)) - 1, math.floor(max(x0, x1)) + 1):
-            if dx == 0.0:
-                ya, yb = y0, y0 + dy
-            else:
-                ta = min(max((cx - x0) / dx, 0.0), 1.0)
-                tb = min(max((cx + 1.0 - x0) / dx, 0.0), 1.0)
-                ya, yb = y0 + ta * dy, y0 + tb * dy
-            for cy in range(math.ceil(min(ya, yb)) - 2, math.floor(max(ya, yb)) + 2):
-                t_in, t_out = clip_interval(x0, y0, dx, dy, float(cx), float(cy))
-                if corner_cutting:
-                    meets = t_out - t_in > _TOUCH_EPS
-                else:
-                    meets = t_out - t_in >= -_TOUCH_EPS
-                if meets:
-                    xs.append(cx)
-                    ys.append(cy)
-                    ins.append(i + t_in)
-                    outs.append(i + t_out)
-    return np.array(xs, np.int64), np.array(ys, np.int64), np.array(ins), np.array(outs)
+def _met_cells(points: np.ndarray, corner_cutting: bool):
+    """Every (cell, piece) meeting: the cell, ``i + t_in`` and ``i + t_out`` on piece ``i``.
+
+    The Liang–Barsky clip of :func:`planners.traversal.clip_interval`, for every cell of every
+    piece's bounding box at once (numpy, not numba: the figures, which read results, use it and
+    must not load the compiled planners).
+    """
+    a, b = points[:-1], points[1:]
+    moving = np.any(a != b, axis=1)  # a repeated point passes nothing new
+    piece = np.flatnonzero(moving)
+    a, b = a[moving], b[moving]
+    # the closed squares the bounding box meets: columns ceil(min) - 1 .. floor(max)
+    lo = np.ceil(np.minimum(a, b)).astype(np.int64) - 1
+    hi = np.floor(np.maximum(a, b)).astype(np.int64)
+    size = hi - lo + 1
+    count = size[:, 0] * size[:, 1]
+    owner = np.repeat(np.arange(len(piece)), count)
+    k = np.arange(owner.size) - np.repeat(np.cumsum(count) - count, count)
+    cells = lo[owner] + np.stack([k % size[owner, 0], k // size[owner, 0]], axis=1)
+    p0, d = a[owner], (b - a)[owner]
+    t_in, t_out = np.zeros(owner.size), np.ones(owner.size)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for axis in (0, 1):
+            near = (cells[:, axis] - p0[:, axis]) / d[:, axis]
+            far = (cells[:, axis] + 1.0 - p0[:, axis]) / d[:, axis]
+            flat = d[:, axis] == 0.0
+            outside = flat & ((p0[:, axis] < cells[:, axis]) | (p0[:, axis] > cells[:, axis] + 1))
+            t_in = np.where(flat, t_in, np.maximum(t_in, np.minimum(near, far)))
+            t_out = np.where(flat, t_out, np.minimum(t_out, np.maximum(near, far)))
+            t_out = np.where(outside, -1.0, t_out)
+    gap = t_out - t_in
+    meets = gap > _TOUCH_EPS if corner_cutting else gap >= -_TOUCH_EPS
+    at = piece[owner].astype(np.float64)
+    return cells[meets, 0], cells[meets, 1], (at + t_in)[meets], (at + t_out)[meets]
 
 
 def passed_map_cells(grid: GridMap, points: Any) -> Cells:
