@@ -73,24 +73,30 @@ def path_cells(points: Any, *, corner_cutting: bool = True) -> Cells:
 def _met_cells(points: np.ndarray, corner_cutting: bool):
     """Every (cell, piece) meeting: the cell, ``i + t_in`` and ``i + t_out`` on piece ``i``.
 
-    The Liang–Barsky clip of :func:`planners.traversal.clip_interval`, for every cell of every
-    piece's bounding box at once (numpy, not numba: the figures, which read results, use it and
-    must not load the compiled planners).
+    The Liang–Barsky clip of :func:`planners.traversal.clip_interval`, for the cells near every
+    piece at once: the columns its x-extent meets and, in each, the rows its y-extent there
+    meets (one more each side for rounding), as :func:`planners.traversal.segment_is_free`
+    visits them, so the work grows with the path's length, not its bounding box. In numpy, not
+    numba: the figures, which read results, use it and must not load the compiled planners.
     """
     a, b = points[:-1], points[1:]
     moving = np.any(a != b, axis=1)  # a repeated point passes nothing new
     piece = np.flatnonzero(moving)
-    a, b = a[moving], b[moving]
-    # the closed squares the bounding box meets: columns ceil(min) - 1 .. floor(max)
-    lo = np.ceil(np.minimum(a, b)).astype(np.int64) - 1
-    hi = np.floor(np.maximum(a, b)).astype(np.int64)
-    size = hi - lo + 1
-    count = size[:, 0] * size[:, 1]
-    owner = np.repeat(np.arange(len(piece)), count)
-    k = np.arange(owner.size) - np.repeat(np.cumsum(count) - count, count)
-    cells = lo[owner] + np.stack([k % size[owner, 0], k // size[owner, 0]], axis=1)
-    p0, d = a[owner], (b - a)[owner]
-    t_in, t_out = np.zeros(owner.size), np.ones(owner.size)
+    a, d = a[moving], (b - a)[moving]
+    x_lo = np.ceil(np.minimum(a[:, 0], a[:, 0] + d[:, 0])).astype(np.int64) - 1
+    x_hi = np.floor(np.maximum(a[:, 0], a[:, 0] + d[:, 0])).astype(np.int64)
+    on, cx = _spans(x_lo, x_hi)
+    p0, d = a[on], d[on]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ta = np.where(d[:, 0] == 0, 0.0, np.clip((cx - p0[:, 0]) / d[:, 0], 0.0, 1.0))
+        tb = np.where(d[:, 0] == 0, 1.0, np.clip((cx + 1.0 - p0[:, 0]) / d[:, 0], 0.0, 1.0))
+    ya, yb = p0[:, 1] + ta * d[:, 1], p0[:, 1] + tb * d[:, 1]
+    y_lo = np.ceil(np.minimum(ya, yb)).astype(np.int64) - 2
+    y_hi = np.floor(np.maximum(ya, yb)).astype(np.int64) + 1
+    column, cy = _spans(y_lo, y_hi)
+    cells = np.stack([cx[column], cy], axis=1)
+    p0, d, on = p0[column], d[column], on[column]
+    t_in, t_out = np.zeros(len(cells)), np.ones(len(cells))
     with np.errstate(divide="ignore", invalid="ignore"):
         for axis in (0, 1):
             near = (cells[:, axis] - p0[:, axis]) / d[:, axis]
@@ -102,8 +108,20 @@ def _met_cells(points: np.ndarray, corner_cutting: bool):
             t_out = np.where(outside, -1.0, t_out)
     gap = t_out - t_in
     meets = gap > _TOUCH_EPS if corner_cutting else gap >= -_TOUCH_EPS
-    at = piece[owner].astype(np.float64)
+    at = piece[on].astype(np.float64)
     return cells[meets, 0], cells[meets, 1], (at + t_in)[meets], (at + t_out)[meets]
+
+
+def _spans(lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Every whole number of every range ``lo[i] .. hi[i]``, with the ``i`` it belongs to.
+
+    >>> _spans(np.array([2, 5]), np.array([3, 5]))
+    (array([0, 0, 1]), array([2, 3, 5]))
+    """
+    count = hi - lo + 1
+    owner = np.repeat(np.arange(len(lo)), count)
+    offset = np.arange(owner.size) - np.repeat(np.cumsum(count) - count, count)
+    return owner, lo[owner] + offset
 
 
 def passed_map_cells(grid: GridMap, points: Any) -> Cells:
