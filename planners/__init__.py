@@ -15,7 +15,8 @@ Every planner searches the same graph for a given movement model (see
   slices of a bounded number of expansions, for callers with a time limit.
 * :data:`PLANNERS` maps each name to a :class:`PlannerSpec`: its parameters and whether it is
   optimal, as data.
-* :func:`validate_path` checks any path against a map and a movement model.
+* :func:`validate_path` checks any path against a map and a movement model, and
+  :func:`validate_polyline` an any-angle one.
 * :func:`warm_up` compiles (or loads from numba's cache) the kernels ahead of time and returns
   how long that took; timed runs never include it.
 """
@@ -26,7 +27,7 @@ from planners.errors import PathValidationError, PlannerConfigError, QueryError
 from planners.movement import DEFAULT_MOVEMENT, MOVEMENTS
 from planners.params import ParamSpec
 from planners.result import SearchResult
-from planners.validation import validate_path
+from planners.validation import validate_path, validate_polyline
 
 # The compiled kernels load on first use, so that a module that needs only the light parts
 # (``planners.security``, ``planners.baselines``) does not load numba: reading results and
@@ -65,5 +66,6 @@ __all__ = [
     "SearchResult",
     "solve",
     "validate_path",
+    "validate_polyline",
     "warm_up",
 ]

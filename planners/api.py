@@ -16,6 +16,7 @@ from planners._state import EXPANSIONS, FOUND, GENERATED, NO_PATH, STATUS
 from planners.errors import PlannerConfigError
 from planners.hybrid import SafetyCosts
 from planners.movement import MOVEMENTS
+from planners.polyline import polyline_length
 from planners.problem import Cell, make_problem, occupancy_of
 from planners.result import BUDGET_EXHAUSTED, SOLVED, SearchResult
 from planners.result import NO_PATH as NO_PATH_STATUS
@@ -60,15 +61,27 @@ class Search:
     ) -> None:
         self.spec = registry.get(planner)
         self.params = self.spec.resolve(params)
+        if self.params.get("ompl_simplifier", "none") != "none":
+            raise PlannerConfigError(
+                "ompl_simplifier needs OMPL: plan through planners.ompl (as the study does)"
+            )
         self.start, self.goal = (int(start[0]), int(start[1])), (int(goal[0]), int(goal[1]))
         self._grid = grid
         costs = self.spec.costs(grid, self.params) if self.spec.costs else SafetyCosts()
-        self._arrays = {"enter_cost": costs.enter_cost, "priority_bias": costs.priority_bias}
+        self._arrays = {
+            "enter_cost": costs.enter_cost,
+            "priority_bias": costs.priority_bias,
+            "step_scale": costs.step_scale,
+        }
         # With safety_rule="reject" the first attempt avoids the cells inside the safety
-        # distance; the map itself is the fall-back (or the only attempt).
-        self._attempts: list[GridMap | np.ndarray] = [grid]
+        # distance; the map itself is the fall-back (or the only attempt). Blocked cells (Nav2's
+        # lethal and inscribed ones) are left out of every attempt.
+        ends = (self.start, self.goal)
+        self._attempts: list[GridMap | np.ndarray] = [
+            grid if costs.blocked is None else _without(grid, costs.blocked, ends)
+        ]
         if costs.rejected is not None:
-            self._attempts.insert(0, _without(grid, costs.rejected, (self.start, self.goal)))
+            self._attempts.insert(0, _without(grid, costs.rejected, ends))
         problem = make_problem(
             self._attempts[0], start, goal, self.params["movement"], **self._arrays
         )
@@ -148,7 +161,12 @@ class Search:
             cells_idx, jumps, cost = engine.route()
             route_s = time.perf_counter() - t0  # the search's own path; not the result's tuples
             simple, junctions = _without_loops(cells_idx)
-            cells, corners, length = geometry(simple, problem.padded_width)
+            if self.spec.any_angle:
+                # The vertices of an any-angle polyline: every one is a turning point.
+                cells = corners = cells_of(simple, problem.padded_width)
+                length = polyline_length(cells)
+            else:
+                cells, corners, length = geometry(simple, problem.padded_width)
             if jumps is not None:
                 corners = cells_of(_on_path(simple, jumps, junctions), problem.padded_width)
             if junctions.size:
@@ -329,11 +347,15 @@ def _as_tuples(cells: np.ndarray) -> tuple[Cell, ...]:
 
 
 def _without(grid: GridMap | np.ndarray, cells: np.ndarray, keep: tuple[Cell, ...]) -> np.ndarray:
-    """The occupancy of ``grid`` with ``cells`` blocked as well, except the cells in ``keep``."""
-    occ = occupancy_of(grid) | cells
+    """The occupancy of ``grid`` with ``cells`` blocked as well, except the cells in ``keep``
+    (which stay as the map has them: a blocked or off-map start is still refused)."""
+    occ = occupancy_of(grid)
+    out = occ | cells
+    h, w = occ.shape
     for x, y in keep:
-        occ[y, x] = False
-    return occ
+        if 0 <= x < w and 0 <= y < h:
+            out[y, x] = occ[y, x]
+    return out
 
 
 def _without_loops(path: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -6,8 +6,10 @@ and stops when the goal is taken off the open list. With a consistent heuristic 
 is never reopened.
 
 Hooks for later planners: a per-cell ``enter_cost`` charged in ``g`` when a cell is entered
-(the heuristic stays admissible because it is non-negative) and a per-cell ``priority_bias``
-added to the key only. Both are empty arrays by default and then cost nothing.
+(the heuristic stays admissible because it is non-negative), a per-cell ``step_scale`` that
+multiplies the length of a move into the cell (admissible because it is at least 1) and a
+per-cell ``priority_bias`` added to the key only. All are empty arrays by default and then
+cost nothing.
 """
 
 from __future__ import annotations
@@ -40,8 +42,8 @@ from planners.problem import GridProblem
 @jit
 def astar_expand(
     free, wp, dx, dy, delta, cost, side_a, side_b, strict, hmode, tx, ty, ox, oy, w_to, w_from,
-    forward, enter_cost, bias, st, nodes, keys, gs, touched, n_touched, size, u, other,
-    first_meeting,
+    forward, enter_cost, step_scale, bias, st, nodes, keys, gs, touched, n_touched, size, u,
+    other, first_meeting,
 ):  # fmt: skip
     """Relax the moves out of ``u`` (a ``uint64``, already taken off the open list).
 
@@ -55,6 +57,7 @@ def astar_expand(
     first_hit)``; ``meet`` and ``first_hit`` are -1 when there is none.
     """
     has_enter = enter_cost.size > 0
+    has_scale = step_scale.size > 0
     has_bias = bias.size > 0
     bidirectional = other.size > 0
     gu = st[u].g
@@ -69,7 +72,10 @@ def astar_expand(
             continue
         if strict and side_a[k] != 0 and not (free[u + side_a[k]] and free[u + side_b[k]]):
             continue
-        ng = gu + cost[k]
+        step = cost[k]
+        if has_scale:
+            step *= step_scale[v] if forward else step_scale[u]
+        ng = gu + step
         if has_enter:
             ng += enter_cost[v] if forward else enter_cost[u]
         node = st[v]
@@ -105,7 +111,8 @@ def astar_expand(
 @jit
 def _astar_kernel(
     free, wp, goal, hmode, dx, dy, delta, cost, side_a, side_b, strict,
-    enter_cost, bias, st, nodes, keys, gs, touched, n_touched, counters, budget, no_other,
+    enter_cost, step_scale, bias, st, nodes, keys, gs, touched, n_touched, counters, budget,
+    no_other,
 ):  # fmt: skip
     size = counters[SIZE_F]
     expansions = counters[EXPANSIONS]
@@ -128,8 +135,8 @@ def _astar_kernel(
             break
         size, gen, _, _, _ = astar_expand(
             free, wp, dx, dy, delta, cost, side_a, side_b, strict, hmode, tx, ty, 0, 0, 1.0,
-            0.0, True, enter_cost, bias, st, nodes, keys, gs, touched, n_touched, size, u,
-            no_other, False,
+            0.0, True, enter_cost, step_scale, bias, st, nodes, keys, gs, touched, n_touched,
+            size, u, no_other, False,
         )  # fmt: skip
         generated += gen
     counters[SIZE_F] = size
@@ -158,7 +165,7 @@ class AStarEngine:
         p, m, side = self.problem, self.problem.moves, self.side
         return _astar_kernel(
             p.free, p.padded_width, p.goal, self._hmode, m.dx, m.dy, m.delta, m.cost,
-            m.side_a, m.side_b, m.strict, p.enter_cost, p.priority_bias,
+            m.side_a, m.side_b, m.strict, p.enter_cost, p.step_scale, p.priority_bias,
             side.state, side.nodes, side.keys, side.gs, side.touched, side.n_touched,
             self.counters, budget, NO_OTHER,
         )  # fmt: skip

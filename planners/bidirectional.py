@@ -69,7 +69,7 @@ def proven(mu, lower_bound):
 @jit
 def _bidirectional_kernel(
     free, wp, start, goal, hmode, dx, dy, delta, cost, side_a, side_b, strict, enter_cost,
-    bias, balanced, first_meeting,
+    step_scale, bias, balanced, first_meeting,
     st_f, nodes_f, keys_f, gs_f, touched_f, nt_f,
     st_b, nodes_b, keys_b, gs_b, touched_b, nt_b,
     counters, mu_box, budget,
@@ -101,15 +101,15 @@ def _bidirectional_kernel(
             u, size_f = pop(nodes_f, keys_f, gs_f, st_f, size_f)
             size_f, gen, cand, node, hit = astar_expand(
                 free, wp, dx, dy, delta, cost, side_a, side_b, strict, hmode, tx, ty, sx, sy,
-                w_to, w_from, True, enter_cost, bias, st_f, nodes_f, keys_f, gs_f, touched_f,
-                nt_f, size_f, u, st_b, first_meeting,
+                w_to, w_from, True, enter_cost, step_scale, bias, st_f, nodes_f, keys_f, gs_f,
+                touched_f, nt_f, size_f, u, st_b, first_meeting,
             )  # fmt: skip
         else:
             u, size_b = pop(nodes_b, keys_b, gs_b, st_b, size_b)
             size_b, gen, cand, node, hit = astar_expand(
                 free, wp, dx, dy, delta, cost, side_a, side_b, strict, hmode, sx, sy, tx, ty,
-                w_to, w_from, False, enter_cost, bias, st_b, nodes_b, keys_b, gs_b, touched_b,
-                nt_b, size_b, u, st_f, first_meeting,
+                w_to, w_from, False, enter_cost, step_scale, bias, st_b, nodes_b, keys_b, gs_b,
+                touched_b, nt_b, size_b, u, st_f, first_meeting,
             )  # fmt: skip
         turn = 1 - turn
         generated += gen
@@ -152,9 +152,10 @@ class BidirectionalAStarEngine:
         p, m, f, b = self.problem, self.problem.moves, self.forward, self.backward
         return _bidirectional_kernel(
             p.free, p.padded_width, p.start, p.goal, m.heuristic, m.dx, m.dy, m.delta, m.cost,
-            m.side_a, m.side_b, m.strict, p.enter_cost, p.priority_bias, self._balanced,
-            self._first_meeting, f.state, f.nodes, f.keys, f.gs, f.touched, f.n_touched,
-            b.state, b.nodes, b.keys, b.gs, b.touched, b.n_touched, self.counters, self.mu, budget,
+            m.side_a, m.side_b, m.strict, p.enter_cost, p.step_scale, p.priority_bias,
+            self._balanced, self._first_meeting, f.state, f.nodes, f.keys, f.gs, f.touched,
+            f.n_touched, b.state, b.nodes, b.keys, b.gs, b.touched, b.n_touched, self.counters,
+            self.mu, budget,
         )  # fmt: skip
 
     def route(self) -> tuple[np.ndarray, None, float]:

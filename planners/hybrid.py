@@ -78,11 +78,19 @@ class SafetyCosts:
         ``m · d`` added to a node's key only (``penalty="paper"``, formula (6)).
     rejected : ndarray of bool or None
         Cells inside the safety distance, not to be entered first (``safety_rule="reject"``).
+    step_scale : ndarray or None
+        The factor a move's length is multiplied by in each cell (Nav2's inflation cost,
+        :mod:`planners.inflation`).
+    blocked : ndarray of bool or None
+        Cells never entered, other than the start and the goal (Nav2's lethal and inscribed
+        cells); there is no fall-back.
     """
 
     enter_cost: np.ndarray | None = None
     priority_bias: np.ndarray | None = None
     rejected: np.ndarray | None = None
+    step_scale: np.ndarray | None = None
+    blocked: np.ndarray | None = None
 
 
 def safety_costs(grid: GridMap | np.ndarray, params: Mapping[str, Any]) -> SafetyCosts:

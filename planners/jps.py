@@ -225,8 +225,9 @@ def _jps_kernel(
 
 
 def reject_enter_cost(problem: GridProblem, planner: str = "JPS") -> None:
-    """Jumps assume uniform cell costs: refuse a per-cell ``enter_cost`` rather than ignore it."""
-    if problem.enter_cost.size:
+    """Jumps assume uniform cell costs: refuse a per-cell ``enter_cost`` (or ``step_scale``)
+    rather than ignore it."""
+    if problem.enter_cost.size or problem.step_scale.size:
         raise PlannerConfigError(
             f"{planner} assumes uniform cell costs and does not support a per-cell enter_cost"
         )

@@ -46,3 +46,13 @@ def menger_curvatures(points) -> np.ndarray:
     denom = ab * bc * ca
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.where(denom > 0, 2.0 * cross / denom, 0.0)
+
+
+def polyline_length(points) -> float:
+    """The Euclidean length of the polyline through ``points``.
+
+    >>> polyline_length([(0, 0), (3, 4), (3, 5)])
+    6.0
+    """
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    return float(np.hypot(*np.diff(pts, axis=0).T).sum())

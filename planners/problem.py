@@ -47,6 +47,9 @@ class GridProblem:
     priority_bias : numpy.ndarray of float
         Extra key of each padded cell in the open lists (changes the order, not the cost), or
         empty for none.
+    step_scale : numpy.ndarray of float
+        Factor (at least 1) by which a move's length is multiplied when it enters each padded
+        cell, or empty for none: Nav2's Smac Planner 2D charges ``step · (1 + m · c / 252)``.
     """
 
     free: np.ndarray
@@ -58,6 +61,7 @@ class GridProblem:
     moves: MoveTable
     enter_cost: np.ndarray = field(default_factory=lambda: _EMPTY)
     priority_bias: np.ndarray = field(default_factory=lambda: _EMPTY)
+    step_scale: np.ndarray = field(default_factory=lambda: _EMPTY)
 
     @property
     def padded_width(self) -> int:
@@ -160,6 +164,7 @@ def make_problem(
     *,
     enter_cost: np.ndarray | None = None,
     priority_bias: np.ndarray | None = None,
+    step_scale: np.ndarray | None = None,
 ) -> GridProblem:
     """Check a query and put it in kernel form.
 
@@ -171,7 +176,7 @@ def make_problem(
         Cells ``(x, y)``; each must be a free cell of the map.
     movement : str
         One of :data:`planners.movement.MOVEMENTS`.
-    enter_cost, priority_bias : array_like of float, shape (H, W), optional
+    enter_cost, priority_bias, step_scale : array_like of float, shape (H, W), optional
         See :class:`GridProblem`.
 
     Raises
@@ -201,4 +206,5 @@ def make_problem(
         moves=move_table(movement, width_p),
         enter_cost=_per_cell(enter_cost, "enter_cost", occ.shape),
         priority_bias=_per_cell(priority_bias, "priority_bias", occ.shape),
+        step_scale=_per_cell(step_scale, "step_scale", occ.shape),
     )

@@ -4,7 +4,10 @@ Examples
 --------
 >>> list(PLANNERS)  # doctest: +NORMALIZE_WHITESPACE
 ['dijkstra', 'astar', 'bidirectional-astar', 'jps', 'jps-plus', 'bidirectional-jps',
- 'safe-astar', 'improved-hybrid-astar']
+ 'safe-astar', 'improved-hybrid-astar', 'theta-star', 'lazy-theta-star', 'nav2-smac-2d',
+ 'nav2-theta-star']
+>>> PLANNERS["theta-star"].any_angle, PLANNERS["theta-star"].cost_model
+(True, 'Euclidean length')
 >>> spec = PLANNERS["bidirectional-jps"]
 >>> spec.resolve({"stop": "first-meeting"})  # doctest: +NORMALIZE_WHITESPACE
 {'movement': '8', 'stop': 'first-meeting', 'scan': 'block', 'smooth': False,
@@ -31,12 +34,20 @@ from planners.hybrid import (
     safe_astar_is_optimal,
     safety_costs,
 )
+from planners.inflation import (
+    NAV2_COST_SCALING_FACTOR,
+    NAV2_INFLATION_RADIUS_M,
+    NAV2_ROBOT_RADIUS_M,
+    smac_2d_costs,
+    theta_star_costs,
+)
 from planners.jps import JPSEngine, reject_enter_cost
 from planners.movement import DEFAULT_MOVEMENT, MOVEMENTS
 from planners.params import ParamSpec
 from planners.problem import GridProblem
 from planners.security import PAPER_SAFETY_DISTANCE_CELLS, PAPER_SAFETY_FACTOR
 from planners.smoothers import DEFAULT_MIN_TURN_RADIUS_CELLS, DEFAULT_SMOOTHER, SMOOTHERS
+from planners.theta_star import ThetaStarEngine
 
 
 @dataclass(frozen=True)
@@ -65,6 +76,12 @@ class PlannerSpec:
     uniform_cost : bool
         Whether the planner assumes that every cell costs the same (jumps over cells): a
         problem with a per-cell ``enter_cost`` is refused.
+    cost_model : str
+        The cost that ``optimal`` (and the result's ``cost``) refers to.
+    any_angle : bool
+        Whether the path is a polyline between cell centres whose segments may cross any
+        number of cells (validated by :func:`planners.validation.validate_polyline`), rather
+        than a chain of the movement model's moves.
     """
 
     # A grid planner searches the map's graph; it returns at its first complete answer.
@@ -79,6 +96,8 @@ class PlannerSpec:
     not_optimal_when: Mapping[str, tuple[Any, ...]] = field(default_factory=dict)
     costs: Callable[..., SafetyCosts] | None = field(default=None, repr=False)
     uniform_cost: bool = False
+    cost_model: str = "length"
+    any_angle: bool = False
 
     @property
     def param_names(self) -> tuple[str, ...]:
@@ -167,6 +186,17 @@ SMOOTHER_PARAMS = (
         engine=False,
     ),
 )
+# OMPL's og.PathSimplifier on the run's path: applied by planners.ompl's adapter, the one place
+# that has OMPL's SpaceInformation; planners.solve refuses it.
+OMPL_SIMPLIFIER = ParamSpec(
+    "ompl_simplifier",
+    str,
+    "none",
+    "inside OMPL only: 'simplify-max', the run's path is the cell path simplified by "
+    "og.PathSimplifier.simplifyMax (as OMPL's Benchmark simplifies)",
+    choices=("none", "simplify-max"),
+    engine=False,
+)
 STOP = ParamSpec(
     "stop",
     str,
@@ -247,6 +277,60 @@ SAFETY_PARAMS = (
         engine=False,
     ),
 )
+# Nav2's inflation layer (planners.inflation): the robot and the decay, in metres.
+INFLATION_PARAMS = (
+    ParamSpec(
+        "robot_radius_m",
+        float,
+        NAV2_ROBOT_RADIUS_M,
+        "the robot's inscribed radius in metres (cells within it cost 253 and are not entered); "
+        "converted with the map's resolution",
+        bounds=(0.0, None),
+        engine=False,
+    ),
+    ParamSpec(
+        "inflation_radius_m",
+        float,
+        NAV2_INFLATION_RADIUS_M,
+        "how far from obstacles the inflation cost reaches, in metres (at least robot_radius_m)",
+        bounds=(0.0, None),
+        engine=False,
+    ),
+    ParamSpec(
+        "cost_scaling_factor",
+        float,
+        NAV2_COST_SCALING_FACTOR,
+        "decay of the inflation cost, per metre: 252 * exp(-factor * (d - robot_radius_m))",
+        bounds=(0.0, None),
+        engine=False,
+    ),
+)
+COST_TRAVEL_MULTIPLIER = ParamSpec(
+    "cost_travel_multiplier",
+    float,
+    2.0,
+    "Smac Planner 2D: a move costs its length * (1 + multiplier * cost / 252)",
+    bounds=(0.0, None),
+    engine=False,
+)
+THETA_STAR_WEIGHTS = (
+    ParamSpec(
+        "w_euc_cost",
+        float,
+        1.0,
+        "Nav2 Theta*: weight of a segment's length",
+        bounds=(0.0, None),
+        engine=False,
+    ),
+    ParamSpec(
+        "w_traversal_cost",
+        float,
+        2.0,
+        "Nav2 Theta*: weight of (cost / 252)^2 per unit length in each cell a segment crosses",
+        bounds=(0.0, None),
+        engine=False,
+    ),
+)
 HYBRID_SWITCHES = (
     ParamSpec("bidirectional", bool, True, "search from both ends (OpenList1/OpenList2)"),
     ParamSpec("jps", bool, True, "expand jump points only (Jump Point Search)"),
@@ -279,7 +363,7 @@ PLANNERS: dict[str, PlannerSpec] = {
         PlannerSpec(
             "astar",
             "A*, f = g + h (the paper's traditional A*, eq. 1)",
-            (MOVEMENT, SMOOTH, KEEP_CLEARANCE),
+            (MOVEMENT, SMOOTH, KEEP_CLEARANCE, OMPL_SIMPLIFIER),
             AStarEngine,
         ),
         PlannerSpec(
@@ -335,6 +419,49 @@ PLANNERS: dict[str, PlannerSpec] = {
             hybrid_engine,
             optimal=hybrid_is_optimal,
             costs=safety_costs,
+            cost_model="length + m*d per cell entered (penalty='cost'), else length",
+        ),
+        PlannerSpec(
+            "theta-star",
+            "Theta* (Nash, Daniel, Koenig & Felner, JAIR 2010): any-angle A*, exact line of "
+            "sight; not optimal, never longer than the grid optimum",
+            (MOVEMENT,),
+            lambda problem: ThetaStarEngine(problem, lazy=False),
+            optimal=False,
+            cost_model="Euclidean length",
+            any_angle=True,
+        ),
+        PlannerSpec(
+            "lazy-theta-star",
+            "Lazy Theta* (Nash, Koenig & Tovey, AAAI 2010): line of sight checked on expansion; "
+            "not optimal, not bounded by the grid optimum",
+            (MOVEMENT,),
+            lambda problem: ThetaStarEngine(problem, lazy=True),
+            optimal=False,
+            cost_model="Euclidean length",
+            any_angle=True,
+        ),
+        PlannerSpec(
+            "nav2-smac-2d",
+            "A* over Nav2's inflation cost as Smac Planner 2D charges it (nav2_smac_planner "
+            "Node2D); optimal for that cost",
+            (MOVEMENT, *INFLATION_PARAMS, COST_TRAVEL_MULTIPLIER, SMOOTH, KEEP_CLEARANCE),
+            AStarEngine,
+            costs=smac_2d_costs,
+            cost_model="sum of step * (1 + cost_travel_multiplier * c / 252), c of the cell "
+            "entered; cells of cost >= 253 not entered",
+        ),
+        PlannerSpec(
+            "nav2-theta-star",
+            "cost-aware Lazy Theta* over Nav2's inflation cost as Nav2's Theta* planner charges "
+            "it; not optimal",
+            (MOVEMENT, *INFLATION_PARAMS, *THETA_STAR_WEIGHTS),
+            lambda problem: ThetaStarEngine(problem, lazy=True),
+            optimal=False,
+            costs=theta_star_costs,
+            cost_model="sum over segments of (w_euc_cost + w_traversal_cost * (c / 252)^2) * "
+            "length inside each cell; cells of cost >= 253 not entered",
+            any_angle=True,
         ),
     )
 }

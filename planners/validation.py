@@ -11,6 +11,7 @@ from maps.grid import GridMap
 from planners.errors import PathValidationError
 from planners.movement import MOVEMENTS, SQRT2
 from planners.problem import occupancy_of
+from planners.traversal import colliding_segments
 
 Cell = tuple[int, int]
 
@@ -123,3 +124,66 @@ def validate_path(
 
 def _cell(cells: np.ndarray, i: int) -> Cell:
     return (int(cells[i, 0]), int(cells[i, 1]))
+
+
+def validate_polyline(
+    grid: GridMap | np.ndarray,
+    vertices: Sequence[Cell],
+    *,
+    movement: str = "8",
+    start: Cell | None = None,
+    goal: Cell | None = None,
+    cost: float | None = None,
+    rel_tol: float = 1e-9,
+) -> float:
+    """Check an any-angle path (a polyline between cell centres) on ``grid``; return its length.
+
+    Checks: the path is non-empty, starts at ``start`` and ends at ``goal`` (when given), every
+    vertex is a free cell of the map, every segment between consecutive centres is exactly free
+    under the movement model's corner rule (:func:`planners.traversal.segment_is_free`; only
+    ``"8-corner-cutting"`` allows single-point contact with a blocked cell), and the
+    Euclidean length equals ``cost`` (when given) within ``rel_tol``.
+
+    Raises
+    ------
+    PathValidationError
+        Naming the first offending vertex or segment.
+
+    Examples
+    --------
+    >>> grid = np.array([[0, 0, 0], [0, 1, 0], [0, 0, 0]], dtype=bool)
+    >>> round(validate_polyline(grid, [(0, 0), (2, 0), (2, 2)]), 6)
+    4.0
+    >>> validate_polyline(grid, [(0, 0), (2, 2)])
+    Traceback (most recent call last):
+    ...
+    planners.errors.PathValidationError: segment 0 (0, 0) -> (2, 2) meets a blocked cell
+    """
+    if movement not in MOVEMENTS:
+        raise PathValidationError(f"unknown movement model {movement!r}")
+    occ = np.ascontiguousarray(occupancy_of(grid), dtype=np.bool_)
+    cells = np.asarray(vertices)
+    if cells.size == 0:
+        raise PathValidationError("the path is empty")
+    if cells.ndim != 2 or cells.shape[1] != 2 or not np.issubdtype(cells.dtype, np.integer):
+        raise PathValidationError("a path must be a sequence of integer cells (x, y)")
+    for what, cell, i in (("starts", start, 0), ("ends", goal, -1)):
+        if cell is not None and tuple(cells[i]) != tuple(cell):
+            raise PathValidationError(f"the path {what} at {tuple(cells[i])}, not at {tuple(cell)}")
+    h, w = occ.shape
+    for i, (x, y) in enumerate(cells.tolist()):
+        if not (0 <= x < w and 0 <= y < h):
+            raise PathValidationError(f"vertex {i} {(x, y)} is outside the {w}x{h} map")
+        if occ[y, x]:
+            raise PathValidationError(f"vertex {i} {(x, y)} is blocked")
+    centres = cells + 0.5
+    hit = colliding_segments(occ, centres, movement == "8-corner-cutting")
+    if hit.any():
+        i = int(np.argmax(hit))
+        raise PathValidationError(
+            f"segment {i} {_cell(cells, i)} -> {_cell(cells, i + 1)} meets a blocked cell"
+        )
+    total = float(np.hypot(*np.diff(centres, axis=0).T).sum())
+    if cost is not None and not math.isclose(cost, total, rel_tol=rel_tol, abs_tol=1e-12):
+        raise PathValidationError(f"reported length {cost!r} differs from the path's {total!r}")
+    return total

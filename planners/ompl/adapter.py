@@ -3,7 +3,14 @@
 One class serves the whole registry: it maps OMPL's start and goal states to cells, runs the
 compiled search in slices of ``slice_expansions`` expansions and polls OMPL's termination
 condition between slices (OMPL does not pre-empt a Python planner), and returns the cell path
-— or, with ``smooth``, the smoothed curve — as an ``og.PathGeometric``.
+— or, with ``smooth``, the smoothed curve — as an ``og.PathGeometric``. With the parameter
+``ompl_simplifier="simplify-max"`` the returned path is that path simplified by OMPL's
+``og.PathSimplifier.simplifyMax``: vertex reduction, shortcutting and, last, ``smoothBSpline`` —
+the simplification OMPL's Benchmark applies and the study's ``simplified …`` columns measure
+(the 2.0.1 binding has no ``shortcutPath`` of its own to call separately). The simplifier
+checks motions with the problem's exact validator, but its result is checked again
+with the exact grid check: an invalid one is returned as it is, with :attr:`GridPlanner.error`
+naming the first bad segment, so that the run never counts as a valid path.
 
 What the OMPL 2.0.1 binding requires, and why the code looks as it does:
 
@@ -27,7 +34,9 @@ from ompl import geometric as og
 from maps.grid import GridMap
 from planners import registry
 from planners.api import Search
+from planners.problem import occupancy_of
 from planners.result import SearchResult
+from planners.traversal import colliding_segments
 
 logger = logging.getLogger(__name__)
 
@@ -55,6 +64,10 @@ class GridPlanner(ob.Planner):
 
     Attributes
     ----------
+    params : dict
+        The search's parameters (every one but ``ompl_simplifier``), checked.
+    simplifier : str
+        ``ompl_simplifier``: ``"none"`` or ``"simplify-max"``.
     last_result : SearchResult or None
         The last run's result (also after a time-out: its status says "budget-exhausted").
     error : str or None
@@ -72,7 +85,11 @@ class GridPlanner(ob.Planner):
         **params: Any,
     ) -> None:
         spec = registry.get(planner)
-        self.params = spec.resolve(params)
+        resolved = spec.resolve(params)
+        self.simplifier = resolved.pop("ompl_simplifier", "none")
+        # The search's own parameters: planners.solve reruns the same search with them (the
+        # simplifier needs OMPL, so planners.solve refuses it).
+        self.params = resolved
         super().__init__(si, name or planner)
         self.planner = spec.name
         self._grid = grid
@@ -116,8 +133,24 @@ class GridPlanner(ob.Planner):
             return ob.PlannerStatus(ob.PlannerStatus.INFEASIBLE)
         points = result.smoothed if result.smoothed is not None else np.add(result.path, 0.5)
         path = self._path(start_state, points, goal_state)
+        if self.simplifier != "none":
+            self._simplify(path)
         self.getProblemDefinition().addSolutionPath(path, False, 0.0, self.getName())
         return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION)
+
+    def _simplify(self, path: og.PathGeometric) -> None:
+        """Simplify ``path`` in place with OMPL's simplifier, then check it exactly."""
+        og.PathSimplifier(self.getSpaceInformation()).simplifyMax(path)
+        points = np.array([(s[0], s[1]) for s in path.getStates()], dtype=np.float64)
+        occupancy = occupancy_of(self._grid)
+        corner_cutting = self.params["movement"] == "8-corner-cutting"
+        bad = np.flatnonzero(colliding_segments(occupancy, points, corner_cutting))
+        if bad.size:
+            self.error = (
+                f"the {self.simplifier} simplified path is invalid: segment {int(bad[0])} "
+                f"{points[bad[0]].tolist()} -> {points[bad[0] + 1].tolist()} meets a blocked cell"
+            )
+            logger.warning("%s: %s", self.getName(), self.error)
 
     def _path(self, start_state, points: np.ndarray, goal_state) -> og.PathGeometric:
         """The OMPL path through ``points``, from the exact start state to the exact goal state.

@@ -36,6 +36,17 @@ planners:
   safe-astar-cost: {planner: safe-astar, penalty: cost}
   improved-hybrid-astar: {planner: improved-hybrid-astar}
   hybrid-optimal-stop: {planner: improved-hybrid-astar, stop: optimal}
+  # The baselines a robotics reviewer expects (see paper.yaml). The Nav2 planners plan for a
+  # real hotel delivery robot: Pudu BellaBot, 565 x 537 x 1290 mm ("Robot dimensions", BellaBot
+  # support manual, HUTECH Robotics, https://chat.hutechrobotics.com/bellabot.html), so an
+  # inscribed radius of 537 / 2 = 0.27 m (Nav2's cost 253 is the inscribed radius; the same
+  # page's minimum travel width of 70 cm leaves it room). Nav2's default inflation: 0.55 m,
+  # cost_scaling_factor 10.
+  theta-star: {planner: theta-star}
+  lazy-theta-star: {planner: lazy-theta-star}
+  nav2-smac-2d: {planner: nav2-smac-2d, robot_radius_m: 0.27}
+  nav2-theta-star: {planner: nav2-theta-star, robot_radius_m: 0.27}
+  astar-ompl-simplified: {planner: astar, ompl_simplifier: simplify-max}
   ompl-rrtconnect: {planner: ompl-rrtconnect}
   ompl-rrtstar: {planner: ompl-rrtstar}
   ompl-prm: {planner: ompl-prm}

@@ -47,6 +47,16 @@ planners:
   hybrid-safety-reject: {planner: improved-hybrid-astar, safety_rule: reject, smoother: paper}
   safe-astar-paper: {planner: safe-astar, penalty: paper}
   safe-astar-cost: {planner: safe-astar, penalty: cost}
+  # The baselines a robotics reviewer expects: any-angle Theta* and Lazy Theta* (Nash et al.
+  # 2010), A* over Nav2's inflation cost as Smac Planner 2D charges it, Nav2's cost-aware Theta*,
+  # and A* whose run's path is OMPL's own simplification of it (og.PathSimplifier.simplifyMax).
+  # The Nav2 planners' robot is the indoor experiment's hotel robot (radius 0.27 m, see
+  # indoor.yaml), with Nav2's default inflation (0.55 m, cost_scaling_factor 10).
+  theta-star: {planner: theta-star}
+  lazy-theta-star: {planner: lazy-theta-star}
+  nav2-smac-2d: {planner: nav2-smac-2d, robot_radius_m: 0.27}
+  nav2-theta-star: {planner: nav2-theta-star, robot_radius_m: 0.27}
+  astar-ompl-simplified: {planner: astar, ompl_simplifier: simplify-max}
   # OMPL's planners, on the same exact grid validity checker and motion validator.
   ompl-rrtconnect: {planner: ompl-rrtconnect}
   ompl-rrtstar: {planner: ompl-rrtstar}

@@ -16,18 +16,25 @@ from scipy.sparse.csgraph import dijkstra
 
 from planners import PLANNERS
 
+# The planners whose paths are chains of the movement model's moves, and those that smooth.
+# The any-angle planners (polylines) have their own oracle tests (``test_theta_star.py``).
+CELL_PATH_PLANNERS = [name for name, spec in PLANNERS.items() if not spec.any_angle]
+SMOOTHING_PLANNERS = [name for name, spec in PLANNERS.items() if "smooth" in spec.param_names]
+
 
 def configurations() -> list[tuple[str, dict[str, str]]]:
-    """Every length-cost planner with every combination of its parameters' values (movement
-    aside). The safety-aware planners, whose cost model adds the paper's penalty, have their
-    own oracle tests (``test_safety_planners.py``)."""
+    """Every length-cost grid-path planner with every combination of its parameters' values
+    (movement aside). The safety-aware planners, whose cost model adds the paper's penalty or
+    Nav2's inflation cost, have their own oracle tests (``test_safety_planners.py``,
+    ``test_nav2_cost_planners.py``)."""
     out = []
     for name, spec in PLANNERS.items():
-        if spec.costs is not None:
+        if spec.costs is not None or spec.any_angle:
             continue
         combos: list[dict[str, str]] = [{}]
         for p in spec.params:
-            if p.name != "movement" and p.choices:
+            # ompl_simplifier works inside OMPL only (tests/planners/test_ompl.py tests it)
+            if p.name not in ("movement", "ompl_simplifier") and p.choices:
                 combos = [{**c, p.name: v} for c in combos for v in p.choices]
         out += [(name, c) for c in combos]
     return out

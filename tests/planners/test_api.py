@@ -21,6 +21,7 @@ from planners import (
     SearchResult,
     solve,
     validate_path,
+    validate_polyline,
 )
 
 
@@ -41,12 +42,19 @@ def test_registry_names_are_the_public_api():
         "bidirectional-jps",
         "safe-astar",
         "improved-hybrid-astar",
+        "theta-star",
+        "lazy-theta-star",
+        "nav2-smac-2d",
+        "nav2-theta-star",
     ]
+    # Not optimal with their defaults: the paper's two safety planners as the paper defines
+    # them, and the any-angle planners (their parents are restricted to the search tree).
+    not_optimal = {"safe-astar", "improved-hybrid-astar"} | {
+        name for name, spec in PLANNERS.items() if spec.any_angle
+    }
     for spec in PLANNERS.values():
         assert spec.param_names[0] == "movement"
-        # only the paper's two safety planners are not optimal as the paper defines them
-        paper_method = spec.name in ("safe-astar", "improved-hybrid-astar")
-        assert spec.is_optimal(spec.resolve({})) is not paper_method
+        assert spec.is_optimal(spec.resolve({})) is (spec.name not in not_optimal)
 
 
 def test_guarantees_are_data():
@@ -299,8 +307,10 @@ def test_warm_up_reports_seconds():
 
 def test_validate_path_accepts_what_planners_return():
     occ = open_grid()
-    for name in PLANNERS:
+    for name, spec in PLANNERS.items():
         result = solve(name, occ, (0, 0), (14, 11), movement="8-corner-cutting")
-        assert validate_path(
-            occ, result.path, movement="8-corner-cutting", cost=result.cost
-        ) == pytest.approx(result.length_cells)
+        validate = validate_polyline if spec.any_angle else validate_path
+        cost = result.cost if spec.costs is None else None
+        assert validate(occ, result.path, movement="8-corner-cutting", cost=cost) == pytest.approx(
+            result.length_cells
+        )

@@ -9,7 +9,7 @@ import pytest
 
 import planners
 from planners import MOVEMENTS, PLANNERS, validate_path
-from tests.planners.reference import CONFIGS, IDS
+from tests.planners.reference import CELL_PATH_PLANNERS, CONFIGS, IDS
 
 R2 = math.sqrt(2.0)
 
@@ -98,7 +98,7 @@ def test_exact_costs(case, name, params):
             assert result.cost >= cost - 1e-12
 
 
-@pytest.mark.parametrize("name", list(PLANNERS))
+@pytest.mark.parametrize("name", CELL_PATH_PLANNERS)
 def test_unique_paths(name):
     # Under "8" every diagonal here passes a blocked cell, so the only path walks around the
     # obstacle cell by cell. Cutting corners, three diagonals replace six steps (the last two
@@ -114,7 +114,7 @@ def test_unique_paths(name):
         assert cut.cost == pytest.approx(4 + 3 * R2, abs=1e-12)
 
 
-@pytest.mark.parametrize("name", list(PLANNERS))
+@pytest.mark.parametrize("name", CELL_PATH_PLANNERS)
 def test_straight_line_path_and_waypoints(name):
     occ = np.zeros((1, 6), dtype=bool)
     result = solve_checked(name, occ, (0, 0), (5, 0))

@@ -10,7 +10,7 @@ from planners import PLANNERS, PlannerConfigError, validate_path
 from planners._paths import geometry
 from planners._state import FOUND
 from planners.problem import make_problem
-from tests.planners.reference import distances
+from tests.planners.reference import CELL_PATH_PLANNERS, distances
 
 ENTER_COST_PLANNERS = [
     ("dijkstra", {}),
@@ -57,7 +57,7 @@ def test_enter_cost_gives_the_weighted_optimum(name, params, movement):
         assert checked == pytest.approx(ref, rel=1e-9)
 
 
-@pytest.mark.parametrize("name", list(PLANNERS))
+@pytest.mark.parametrize("name", CELL_PATH_PLANNERS)
 def test_priority_bias_changes_the_order_not_the_cost_model(name):
     for seed in range(6):
         rng, occ, s, g = random_case(seed)

@@ -10,6 +10,7 @@ import time
 import numpy as np
 import pytest
 from ompl import base as ob
+from ompl import geometric as og
 
 import maps
 from planners import PLANNERS, PlannerConfigError, solve
@@ -136,3 +137,53 @@ def test_one_lookup_serves_both_kinds_of_planner():
     assert with_movement("jps", {"movement": "4"}, "4") == {"movement": "4"}
     with pytest.raises(PlannerConfigError, match="movement '4' differs from the study's '8'"):
         with_movement("jps", {"movement": "4"}, "8")
+
+
+def test_the_simplified_path_is_the_runs_path_and_checked():
+    grid = maps.load("paper-50x50")
+    q = maps.entry("paper-50x50").queries(grid)[0]
+    lengths = {}
+    for simplifier in ("none", "simplify-max"):
+        ss = make_setup(grid, q.start, q.goal)
+        planner = make_ompl_planner(
+            "astar", ss.getSpaceInformation(), grid, ompl_simplifier=simplifier
+        )
+        ss.setPlanner(planner)
+        assert bool(ss.solve(5.0)) and planner.error is None
+        path = ss.getSolutionPath()
+        points = np.array([(s[0], s[1]) for s in path.getStates()])
+        assert not colliding_segments(grid.occupancy, points, False).any()
+        lengths[simplifier] = path.length()
+    assert lengths["simplify-max"] < lengths["none"] - 1.0
+    with pytest.raises(PlannerConfigError, match="ompl_simplifier needs OMPL"):
+        solve("astar", grid, q.start, q.goal, ompl_simplifier="simplify-max")
+
+
+def test_an_invalid_simplified_path_is_never_reported_valid(monkeypatch):
+    # A simplifier that joins start and goal straight through the wall: the adapter's exact
+    # check names the segment, and the study's own check finds the path invalid.
+    occ = np.zeros((7, 7), dtype=bool)
+    occ[0:6, 3] = True
+
+    class ThroughTheWall:
+        def __init__(self, si):
+            self.si = si
+
+        def simplifyMax(self, path):
+            last = path.getStateCount() - 1
+            ends = [(path.getState(i)[0], path.getState(i)[1]) for i in (0, last)]
+            path.clear()
+            for x, y in ends:
+                state = self.si.allocState()
+                state[0], state[1] = x, y
+                path.append(state)
+
+    monkeypatch.setattr(og, "PathSimplifier", ThroughTheWall)
+    ss = make_setup(occ, (0, 0), (6, 0))
+    si = ss.getSpaceInformation()
+    planner = make_ompl_planner("astar", si, occ, ompl_simplifier="simplify-max")
+    ss.setPlanner(planner)
+    ss.solve(5.0)
+    assert planner.error is not None and "segment 0" in planner.error
+    points = np.array([(s[0], s[1]) for s in ss.getSolutionPath().getStates()])
+    assert colliding_segments(occ, points, False).any()

@@ -8,7 +8,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import planners
-from planners import MOVEMENTS, PLANNERS, validate_path
+from planners import MOVEMENTS, PLANNERS, validate_path, validate_polyline
 
 # Each example runs every planner on one grid; 150 examples keep the file near two seconds
 # while still covering odd shapes (1 x n, n x 1) and full or empty grids.
@@ -32,13 +32,13 @@ def queries(draw):
 def test_every_planner_returns_a_legal_path_or_none(query):
     occ, start, goal, movement = query
     solved = set()
-    for name in PLANNERS:
+    for name, spec in PLANNERS.items():
         result = planners.solve(name, occ, start, goal, movement=movement)
         assert result.status in ("solved", "no-path")
         if result.solved:
-            validate_path(
-                occ, result.path, movement=movement, start=start, goal=goal, cost=result.cost
-            )
+            validate = validate_polyline if spec.any_angle else validate_path
+            cost = result.cost if spec.costs is None else None
+            validate(occ, result.path, movement=movement, start=start, goal=goal, cost=cost)
         solved.add(result.solved)
     assert len(solved) == 1  # all find a path, or none does
 

@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from scipy.interpolate import CubicSpline
 
 import maps
-from planners import PLANNERS, solve
+from planners import solve
 from planners.arcs import smooth_shortcut_arcs
 from planners.errors import PlannerConfigError
 from planners.nav2_simple import smooth_nav2_simple
@@ -20,6 +20,7 @@ from planners.smoothers import tight_turns
 from planners.smoothing import smooth_cells, turning_indices
 from planners.traversal import colliding_segments
 from study.metrics import path_metrics
+from tests.planners.reference import SMOOTHING_PLANNERS
 
 
 def check_smoothed(occ, cells, smoothed, corner_cutting, step=0.1):
@@ -164,7 +165,7 @@ def test_the_default_smoother_is_shortcut_arcs_and_the_papers_is_named():
     assert np.array_equal(
         paper.smoothed, smooth_cells(grid.occupancy, paper.path, keep_clearance=True).points
     )
-    for planner in PLANNERS:
+    for planner in SMOOTHING_PLANNERS:
         result = solve(planner, grid, q.start, q.goal, smooth=True)
         assert result.params["smoother"] == "shortcut-arcs"
         expected = smooth_shortcut_arcs(grid.occupancy, result.path)
@@ -176,7 +177,7 @@ def test_the_default_smoother_is_shortcut_arcs_and_the_papers_is_named():
 def test_nav2_simple_is_a_smoother_of_every_grid_planner():
     grid = maps.load("paper-20x20")
     q = maps.entry("paper-20x20").queries(grid)[0]
-    for planner in PLANNERS:
+    for planner in SMOOTHING_PLANNERS:
         result = solve(planner, grid, q.start, q.goal, smooth=True, smoother="nav2-simple")
         expected = smooth_nav2_simple(grid.occupancy, result.path, resolution_m=grid.resolution_m)
         assert np.array_equal(result.smoothed, expected.points)
