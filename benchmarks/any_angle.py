@@ -9,8 +9,9 @@ must be the file's optimum.
 
 Reported per map and planner: the median, smallest and largest ratio of the path's length to
 the file's 8-connected optimum (no corner cutting, the ``"8"`` model), how many queries were
-longer than that optimum, and the median over queries of the best-of-repeats search time
-(``SearchResult.time_s``, the search alone) with its ratio to A*'s.
+longer than that optimum (beyond the files' rounding to 6 significant digits), and the median
+over queries of the best-of-repeats search time (``SearchResult.time_s``, the search alone)
+with its ratio to A*'s.
 
 Run with ``python -m benchmarks.any_angle`` from the repository root.
 """
@@ -89,7 +90,8 @@ def main(argv: list[str] | None = None) -> int:
         for name in PLANNERS:
             ratios, ms = out[name]["ratio"], statistics.median(out[name]["time"]) * 1e3
             all_ratios[name] += ratios
-            longer = sum(r > 1 + 1e-9 for r in ratios)
+            # The files round the optimum to 6 significant digits: longer means beyond that.
+            longer = sum(r > 1 + 1e-5 for r in ratios)
             print(
                 f"| {entry.name} | {name} | {len(ratios)} | {statistics.median(ratios):.4f} "
                 f"| {min(ratios):.4f} | {max(ratios):.4f} | {longer} | {ms:.3f} "

@@ -217,8 +217,10 @@ class ThetaStarEngine:
         # The padded map as the line-of-sight test reads it: its border is blocked, like the
         # space off a map.
         self._blocked = ~problem.free.reshape(problem.height + 2, wp)
+        # The cheapest factor of a free cell: the heuristic's weight (the padding's zeros are
+        # not cells a path crosses).
         scale = problem.step_scale
-        self._h_weight = float(scale.min()) if scale.size else 1.0
+        self._h_weight = float(scale[problem.free].min()) if scale.size else 1.0
         s, t = problem.start, problem.goal
         h = math.hypot(s % wp - t % wp, s // wp - t // wp)
         bias = problem.priority_bias
