@@ -119,6 +119,8 @@ def _move_is_legal(free, u, k, delta, side_a, side_b, strict):
     return not (strict and side_a[k] != 0 and not (free[u + side_a[k]] and free[u + side_b[k]]))
 
 
+# Kept in step with planners.astar._astar_kernel: the same driver loop (pop, budget, goal);
+# numba would make a shared loop cost a call per expansion.
 @jit
 def _theta_kernel(
     free, blocked, wp, goal, delta, side_a, side_b, strict, corner_cutting, scale, bias,

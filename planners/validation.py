@@ -11,7 +11,6 @@ from maps.grid import GridMap
 from planners.errors import PathValidationError
 from planners.movement import MOVEMENTS, SQRT2
 from planners.problem import occupancy_of
-from planners.traversal import colliding_segments
 
 Cell = tuple[int, int]
 
@@ -159,6 +158,10 @@ def validate_polyline(
     ...
     planners.errors.PathValidationError: segment 0 (0, 0) -> (2, 2) meets a blocked cell
     """
+    # Imported here: the exact segment check is compiled (numba), and readers of results that
+    # validate nothing import this module without it.
+    from planners.traversal import colliding_segments
+
     if movement not in MOVEMENTS:
         raise PathValidationError(f"unknown movement model {movement!r}")
     occ = np.ascontiguousarray(occupancy_of(grid), dtype=np.bool_)
