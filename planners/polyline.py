@@ -181,3 +181,13 @@ def window_curvature(points, window: float) -> float:
     # the stretch starting at corner i holds corners i .. last[i] - 1
     last = np.searchsorted(at, at + (window - ARC_EPS), side="left")
     return float((total[last] - total[:-1]).max()) / window
+
+
+def polyline_length(points) -> float:
+    """The Euclidean length of the polyline through ``points``.
+
+    >>> polyline_length([(0, 0), (3, 4), (3, 5)])
+    6.0
+    """
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    return float(np.hypot(*np.diff(pts, axis=0).T).sum())
