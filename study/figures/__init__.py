@@ -18,6 +18,7 @@ one column, `style.PAGE_IN` for the full width), with fonts of 7–8 pt.
 """
 
 from study.figures.ablation import ablation_figure
+from study.figures.convergence import convergence_figure
 from study.figures.distributions import box_figure, ecdf_figure
 from study.figures.layout import save_figure
 from study.figures.maps import (
@@ -27,13 +28,16 @@ from study.figures.maps import (
     safety_figure,
     search_figure,
 )
+from study.figures.pareto import pareto_figure
 
 __all__ = [
     "ablation_figure",
     "box_figure",
     "comparison_figure",
+    "convergence_figure",
     "draw_map",
     "ecdf_figure",
+    "pareto_figure",
     "paths_figure",
     "safety_figure",
     "save_figure",

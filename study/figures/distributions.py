@@ -25,6 +25,8 @@ from study.figures.style import (
     TINY_PT,
     _natural_key,
     _styles,
+    configurations,
+    lineup,
 )
 
 BOX_HEIGHT = 0.6
@@ -55,8 +57,8 @@ def ecdf_figure(
     metric : str
         The metric column.
     planners : sequence of str, optional
-        Configurations, in the legend's order; by default every one in ``runs``, in the
-        order they first appear.
+        Configurations, in the legend's order; by default every one in ``runs``, grouped
+        (`style.lineup`).
     log : bool
         A logarithmic x axis (symmetric-logarithmic if some value is 0).
     by : {"map", "map_family"}
@@ -68,7 +70,7 @@ def ecdf_figure(
         One axes per panel.
     """
     panels, names = _distribution_data(runs, metric, planners, by)
-    styles = _styles(names)
+    styles = _styles(names, configurations(runs))
     # The legend goes below several panels; beside a single one, which is too narrow for it.
     column_in = max(_text_width_in(n, TINY_PT) for n in names) + LEGEND_HANDLE_IN
     panel_h = 1.6
@@ -145,7 +147,7 @@ def box_figure(
         One axes per panel.
     """
     panels, names = _distribution_data(runs, metric, planners, by)
-    styles = _styles(names)
+    styles = _styles(names, configurations(runs))
     label_in = max(_text_width_in(n, TINY_PT) for n in names)
     fig, axes = _panel_figure(
         len(panels), panel_h_in=0.12 * len(names) + 0.1, left_in=label_in + 0.15, row_labels=True
@@ -179,7 +181,7 @@ def _distribution_data(
     if by == "map_family":
         family = runs.drop_duplicates("map").set_index("map")["map_family"]
         values = values.assign(map_family=values["map"].map(family))
-    present = [str(p) for p in runs["planner_config"].unique()]  # in order of appearance
+    present = lineup(runs)  # grouped, as every figure and table orders them
     order = present if planners is None else list(dict.fromkeys(planners))
     unknown = [p for p in order if p not in present]
     if unknown:

@@ -449,7 +449,8 @@ def paths_figure(
     """
     rows = list(records.to_dict("records") if isinstance(records, pd.DataFrame) else records)
     labelled = [(str(r.get("planner_config", f"path {i}")), r) for i, r in enumerate(rows)]
-    styles = _styles([name for name, _ in labelled])
+    planners = {name: str(r.get("planner", name)) for name, r in labelled}
+    styles = _styles(list(planners), planners)
     points = {name: _record_points(r) for name, r in labelled}
     solved = [name for name in points if len(points[name])]
     ends = points[solved[0]] if solved else np.zeros((0, 2))

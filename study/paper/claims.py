@@ -25,11 +25,14 @@ from study.stats import Rule
 
 @dataclass(frozen=True)
 class ClaimCheck:
-    """One of the paper's claims, what we measured, and the verdict."""
+    """One of the paper's claims, what we measured, and the verdict: ``metric`` of
+    ``candidate`` against traditional A* is what it was decided on."""
 
     claim: str
     measured: list[str]
     verdict: str
+    metric: str = ""
+    candidate: str = IMPROVED
 
 
 def _pair(runs: pd.DataFrame, metric: str, map_name: str, lower_is_better: bool) -> pd.Series:
@@ -113,7 +116,7 @@ def _difference_claim(
     if verdict == "holds" and not all(sized):
         off = ", ".join(m for m, ok in zip(maps, sized, strict=True) if not ok)
         verdict = f"holds in direction; not in size on {off}"
-    return ClaimCheck(claim, measured, verdict)
+    return ClaimCheck(claim, measured, verdict, metric)
 
 
 def _paper_query_reduction(runs: pd.DataFrame, metric: str, map_name: str) -> float:
@@ -210,6 +213,8 @@ def paper_claims(runs: pd.DataFrame, rule: Rule = Rule()) -> list[ClaimCheck]:
             "The method finds an optimum path while ensuring safety (§III.B).",
             measured,
             _verdict(hits),
+            "length_cells",
+            searched,
         )
     )
     return checks

@@ -17,6 +17,7 @@ from study.paper import (
     TABLE_II,
     TRADITIONAL,
 )
+from study.report import human
 
 
 def _median(runs: pd.DataFrame, map_name: str, config: str, metric: str) -> float:
@@ -94,36 +95,39 @@ def table2(runs: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-# The readable Table II: heading, our column, the paper's column, digits.
+# The readable Table II: heading, our column, the paper's column, how a value reads.
+def _ms(value: float) -> str:
+    return human.duration(value / 1e3)
+
+
 _TABLE2_PAIRS = (
-    ("search time ms, A* (paper)", "A* time ms", "paper A* time ms", 3),
-    ("search time ms, hybrid (paper)", "hybrid time ms", "paper hybrid time ms", 3),
-    ("time reduction % (paper)", "time reduction %", "paper time reduction %", 0),
-    ("nodes, A* (paper)", "A* nodes", "paper A* nodes", 0),
-    ("nodes, hybrid (paper)", "hybrid nodes", "paper hybrid nodes", 0),
-    ("node reduction % (paper)", "node reduction %", "paper node reduction %", 0),
-    ("length, A* (paper)", "A* length", "paper A* length", 2),
-    ("length, hybrid (paper)", "hybrid length", "paper hybrid length", 2),
+    ("search time, A* (paper)", "A* time ms", "paper A* time ms", _ms),
+    ("search time, hybrid (paper)", "hybrid time ms", "paper hybrid time ms", _ms),
+    ("time reduction (paper)", "time reduction %", "paper time reduction %", human.percent),
+    ("nodes, A* (paper)", "A* nodes", "paper A* nodes", human.count),
+    ("nodes, hybrid (paper)", "hybrid nodes", "paper hybrid nodes", human.count),
+    ("node reduction (paper)", "node reduction %", "paper node reduction %", human.percent),
+    ("length, A* (paper)", "A* length", "paper A* length", human.sig),
+    ("length, hybrid (paper)", "hybrid length", "paper hybrid length", human.sig),
 )
 
 
 def table2_markdown(table: pd.DataFrame) -> pd.DataFrame:
-    """Table II for reading: ours and the paper's side by side in one cell each."""
+    """Table II for reading: ours and the paper's side by side in one cell each, in human
+    units (lengths and clearances in cells)."""
     out = pd.DataFrame({"map": table["map"]})
-    for heading, ours, paper, digits in _TABLE2_PAIRS:
+    for heading, ours, paper, fmt in _TABLE2_PAIRS:
         out[heading] = [
-            f"{a:.{digits}f} ({b:.{digits}f})" if not math.isnan(a) else "—"
+            f"{fmt(a)} ({fmt(b)})" if not human.missing(a) else human.NO_VALUE
             for a, b in zip(table[ours], table[paper], strict=True)
         ]
-    out["hybrid search + smoothing ms"] = [
-        f"{v:.3f}" for v in table["hybrid search + smoothing ms"]
-    ]
-    out["min clearance, A* / hybrid"] = [
-        f"{a:.2f} / {b:.2f}"
+    out["hybrid search + smoothing"] = [_ms(v) for v in table["hybrid search + smoothing ms"]]
+    out["min clearance, A* / hybrid (cells)"] = [
+        f"{human.sig(a)} / {human.sig(b)}"
         for a, b in zip(table["A* min clearance"], table["hybrid min clearance"], strict=True)
     ]
-    out["node reduction %, all queries (95 % CI)"] = [
-        f"{p:.0f} ({lo:.0f}–{hi:.0f}), n = {n}"
+    out["node reduction, all queries (95 % CI)"] = [
+        f"{human.percent(p)} ({human.percent(lo)} to {human.percent(hi)}), n = {n}"
         for p, lo, hi, n in zip(
             table["node reduction % all queries"],
             table["node reduction % all queries low"],

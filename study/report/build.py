@@ -1,10 +1,16 @@
 """The report as a pure function of results: tables and words from the numbers, figures as
 functions that a writer draws (:mod:`study.report.write`).
 
-Every number comes from a results folder written by ``study run`` (its runs and paths tables);
-nothing runs a planner. Statistics are per query (the median of a query's solved runs): a
-deterministic planner's repeated runs are timing samples of one query, never independent
-observations (:mod:`study.stats`).
+Every number comes from a results folder written by ``study run`` (its runs and paths tables,
+and the database's progress table); nothing runs a planner. Statistics are per query (the
+median of a query's solved runs): a deterministic planner's repeated runs are timing samples
+of one query, never independent observations (:mod:`study.stats`).
+
+The first screen answers the study's questions: the paper's claims one line each, Table II
+beside the paper's, and the figures (time against path quality per map, the anytime planners'
+convergence, the ablation). Everything else — full tables, every comparison, the distribution
+and path figures — is in the appendix's collapsible sections and in CSV files beside the
+report. Every sentence of interpretation is made here from the numbers it states.
 """
 
 from __future__ import annotations
@@ -14,22 +20,43 @@ from functools import partial
 
 import pandas as pd
 
-from study import figures
-from study.columns import REPORT_METRICS, words
+from study import figures, stats
+from study.columns import REPORT_METRICS, label, words
+from study.figures.convergence import convergence_curves
+from study.figures.pareto import QUALITY_METRICS, TIME_METRIC, pareto_points
+from study.figures.style import budget_bound, configurations, planner_styles
 from study.paper import IMPROVED, TABLE_II, TRADITIONAL
 from study.paper.claims import paper_claims
 from study.paper.figures import PAPER_FIGURES
 from study.paper.tables import ablation_table, table2, table2_markdown
+from study.report import human
 from study.report.document import Document
+from study.report.notmeasured import not_measured
 from study.report.tables import (
+    comparison_frame,
     comparison_table,
     family_view,
+    map_order,
+    pairwise_frame,
+    resolutions,
     success_comparison_table,
+    success_frame,
+    success_overview,
     success_table,
+    summary_frame,
     summary_table,
+    time_table,
 )
 from study.stats import Rule
 from study.units import row_map
+
+# The metrics compared pair by pair in the CSV files (every pair of configurations, per map;
+# on time, the pairs of configurations whose time is a time to solution).
+PAIRWISE_METRICS = ("ompl_time_s", "length_cells", "min_clearance_cells")
+
+_NO_PROGRESS = pd.DataFrame(
+    columns=["map", "query_id", "planner_config", "run_id", "time_s", "best_cost"]
+)
 
 
 @dataclass
@@ -42,41 +69,164 @@ class Report:
     table2_document: Document | None = None
 
 
-def _distribution_figures(drawn: list[tuple], runs: pd.DataFrame) -> None:
-    for metric in ("search_time_s", "ompl_time_s", "expanded_nodes", "length_cells"):
-        if runs[metric].notna().any():
-            what = words(metric)
-            drawn.append(
-                (
-                    f"ecdf-{metric}",
-                    f"ECDF of {what} over queries",
-                    partial(figures.ecdf_figure, runs, metric),
-                )
-            )
-            drawn.append(
-                (
-                    f"box-{metric}",
-                    f"Box plot of {what} over queries",
-                    partial(figures.box_figure, runs, metric),
-                )
-            )
-
-
-def _indoor_figures(drawn: list[tuple], runs: pd.DataFrame, paths: pd.DataFrame) -> None:
-    """Each planner's path on each map of a building family (the first query of each map)."""
-    for map_name in sorted(set(runs.loc[runs["map_family"].isin(("ros", "rmf")), "map"])):
-        query = sorted(set(paths.loc[paths["map"] == map_name, "query_id"]))[0]
-        records = paths[(paths["map"] == map_name) & (paths["query_id"] == query)]
-        title = f"{map_name}, query {query}: every planner's path"
-        draw = partial(figures.paths_figure, row_map(runs, map_name), records, title=title)
-        drawn.append((f"paths-{map_name}", title, draw))
-
-
 def _grouping(runs: pd.DataFrame) -> tuple[pd.DataFrame, str]:
     """Per map for a handful of maps; per map family (queries pooled) beyond that."""
     if runs["map"].nunique() <= 6:
         return runs, "map"
     return family_view(runs), "map family"
+
+
+def _short(claim: str) -> str:
+    """A claim's statement without its source and explanation (what precedes " (")."""
+    return claim.split(" (")[0].rstrip(".:")
+
+
+def claims_table(runs: pd.DataFrame, rule: Rule = Rule()) -> tuple[pd.DataFrame, list]:
+    """One line per claim of :func:`study.paper.claims.paper_claims`: its verdict, the claim,
+    the change of the metric it was decided on from A* to the paper's method on each paper
+    map (the median per-query ratio as a percentage, with its 95 % interval and the number
+    of queries), and what it was measured on; and the checks themselves."""
+    checks = paper_claims(runs, rule)
+    rows = []
+    for check in checks:
+        row = {"verdict": check.verdict, "claim": _short(check.claim)}
+        for paper in TABLE_II:
+            r = stats.reduction(
+                runs, check.metric, TRADITIONAL, check.candidate, map=paper.map_name
+            )
+            row[f"change on {paper.map_name} (95 % CI)"] = (
+                f"{human.percent(-r.percent)} ({human.percent(-r.high)} to "
+                f"{human.percent(-r.low)}), n = {r.n}"
+            )
+        row["measured on"] = f"{label(check.metric)} of `{check.candidate}` against `{TRADITIONAL}`"
+        rows.append(row)
+    return pd.DataFrame(rows), checks
+
+
+def _pareto_words(points: pd.DataFrame, bound: frozenset[str], res: float | None) -> str:
+    """What one map's Pareto figure shows, in numbers."""
+    timed = points[~points.index.isin(bound)]
+    fastest = timed[TIME_METRIC].idxmin() if len(timed) else None
+    shortest = points["length_cells"].idxmin()
+    widest = points["min_clearance_cells"].idxmax()
+
+    def budget(name: str) -> str:
+        return " — its time is its budget" if name in bound else ""
+
+    parts = []
+    if fastest is not None:
+        parts.append(
+            f"fastest to a solution: `{fastest}` "
+            f"({human.duration(timed.loc[fastest, TIME_METRIC])})"
+        )
+    parts.append(
+        f"shortest path: `{shortest}` ({human.cells(points.loc[shortest, 'length_cells'], res)}"
+        f"{budget(shortest)})"
+    )
+    parts.append(
+        f"largest minimum clearance: `{widest}` "
+        f"({human.cells(points.loc[widest, 'min_clearance_cells'], res)}{budget(widest)})"
+    )
+    return "Medians over queries: " + "; ".join(parts) + "."
+
+
+def _pareto_section(doc: Document, grouped: pd.DataFrame, unit: str) -> None:
+    doc.heading("Which planner: time against path quality")
+    doc.paragraph(
+        f"Per {unit}: every configuration's median time to solution (OMPL's clock, the same "
+        "for every planner) against its median path length and minimum clearance; a hollow "
+        "marker is a budget-bound time (an anytime planner runs to its time limit), the dashed "
+        "line the front of the others."
+    )
+    bound = budget_bound(grouped)
+    metres = resolutions(grouped)
+    for map_name in map_order(grouped):
+        on_map = grouped[grouped["map"] == map_name]
+        points = pareto_points(on_map, (TIME_METRIC, *QUALITY_METRICS))
+        if points.empty:
+            continue
+        doc.figure(
+            f"pareto-{map_name}",
+            f"{map_name}: time to solution against path length and minimum clearance",
+            partial(figures.pareto_figure, grouped, map_name),
+        )
+        doc.paragraph(_pareto_words(points, bound, metres.get(map_name)))
+
+
+def _convergence_section(doc: Document, progress: pd.DataFrame, runs: pd.DataFrame) -> None:
+    curves, normalised_by = convergence_curves(progress, runs, normaliser=IMPROVED)
+    if not any(curves.values()):
+        return
+    doc.heading("Convergence of the anytime planners")
+    doc.paragraph(
+        f"OMPL's progress table: each run's best cost over time divided by {normalised_by} on "
+        "its query, so that queries combine; the median over every run of every query of the "
+        "map, the interquartile range as a band, and the grid planners as points at their "
+        "median time and length."
+    )
+    doc.figure(
+        "convergence",
+        "The anytime planners' best cost over time, per map",
+        partial(figures.convergence_figure, progress, runs, normaliser=IMPROVED),
+    )
+    sentences = []
+    for map_name, by_planner in curves.items():
+        for name, curve in by_planner.items():
+            final = curve.median[-1]
+            reached = curve.first_at_or_below(1.0)
+            when = (
+                f"at or below 1 from {human.duration(reached)} on"
+                if reached == reached
+                else "never at or below 1"
+            )
+            sentences.append(
+                f"{map_name}, `{name}` ({curve.runs} runs): median {human.sig(final)} at "
+                f"{human.duration(curve.times_s[-1])}, {when}"
+            )
+    doc.bullets(sentences)
+
+
+def _ablation_section(doc: Document, runs: pd.DataFrame, paths: pd.DataFrame) -> None:
+    plan, caption = PAPER_FIGURES["ablation"]
+    draw = plan(runs, paths)
+    table = ablation_table(runs)
+    if draw is None or table.empty:
+        return
+    doc.heading("Ablation: each component's contribution")
+    doc.paragraph(
+        "The median per-query ratio of the method without one component to the full method "
+        "(above 1: the component reduces the metric)."
+    )
+    doc.figure("ablation", caption, draw)
+    readable = table.copy()
+    for column in [c for c in table.columns if c.endswith(" ratio")]:
+        readable[column] = [human.ratio(v) for v in table[column]]
+    doc.table(
+        readable.rename(
+            columns={
+                c: f"{label(c.removesuffix(' ratio'))}: ratio"
+                for c in readable.columns
+                if c.endswith(" ratio")
+            }
+        )
+    )
+
+
+def _lead(manifest: dict, runs: pd.DataFrame) -> str:
+    looks = planner_styles(configurations(runs))
+    groups: dict[str, int] = {}
+    for look in looks.values():
+        groups[look.group.title] = groups.get(look.group.title, 0) + 1
+    grouped = ", ".join(f"{n} {title}" for title, n in groups.items())
+    maps = map_order(runs)
+    shown = ", ".join(maps[:6]) + (f" and {len(maps) - 6} more" if len(maps) > 6 else "")
+    return (
+        f"{runs['unit_key'].nunique()} queries on {len(maps)} maps ({shown}); "
+        f"{len(looks)} planner configurations ({grouped}); {len(runs)} runs. "
+        f"Machine `{manifest.get('provenance', {}).get('host')}`, run "
+        f"{manifest.get('started_at')}. Full tables and every comparison: the appendix "
+        "and the CSV files it links."
+    )
 
 
 def _provenance_bullets(manifest: dict, runs: pd.DataFrame) -> list[str]:
@@ -99,99 +249,211 @@ def _provenance_bullets(manifest: dict, runs: pd.DataFrame) -> list[str]:
     ]
 
 
-def build_report(
-    runs: pd.DataFrame, paths: pd.DataFrame, manifest: dict, rule: Rule = Rule()
-) -> Report:
-    """The report of a results folder's tables (:func:`study.results.load_results`).
+def _method_paragraph(rule: Rule) -> str:
+    return (
+        "Statistics are per query: a query's value is the median of its solved runs. The grid "
+        "planners are deterministic, so their repeated runs are timing samples of one query, "
+        "never independent observations; the sampling planners' runs are independent samplings "
+        "of it. A median's interval is the distribution-free 95 % interval over queries, or the "
+        "range where there are too few queries for one; a ratio is the Hodges–Lehmann estimate "
+        "of the per-query log-ratios with its interval, from the same Wilcoxon test that gives "
+        "p, so the two never disagree (success: Wilson intervals over the effective number of "
+        "trials). Each pair of planners is compared on the queries both solved. Two planners "
+        f"are called different only when the paired Wilcoxon test gives p < {rule.alpha:g} "
+        "after Holm's correction (over the three maps of a claim; over the pairs of a table) "
+        f"and the ratio is beyond {100 * rule.threshold:g} %; 'inconclusive' where the queries "
+        "were too few for the test to reach that p at all. 'Paired dominance' is the share of "
+        "queries on which the second planner's value is larger minus the share on which it is "
+        "smaller."
+    )
 
-    For results of the paper's maps it has Table II, the paper's claims, the ablation and the
-    paper's figures; for every experiment, success rates, summaries, comparisons and the
-    distributions. Nothing is drawn: figures are :class:`~study.report.document.FigureBlock`
-    entries of the document.
+
+def _appendix(
+    doc: Document,
+    runs: pd.DataFrame,
+    paths: pd.DataFrame,
+    grouped: pd.DataFrame,
+    unit: str,
+    checks: list,
+    against: dict[str, pd.DataFrame],
+    rule: Rule,
+) -> None:
+    doc.heading("Appendix: every table and figure")
+    metrics = [m for m in REPORT_METRICS if m in grouped.columns]
+    summary = summary_frame(grouped, metrics)
+    links = [
+        doc.attach("tables/metrics.csv", summary),
+        doc.attach("tables/success.csv", success_frame(grouped)),
+    ]
+    for metric in PAIRWISE_METRICS:
+        if metric in grouped.columns and grouped[metric].notna().any():
+            links.append(
+                doc.attach(
+                    f"tables/pairs-{metric}.csv", partial(pairwise_frame, grouped, metric, rule)
+                )
+            )
+    for metric, frame in against.items():
+        if len(frame):
+            links.append(doc.attach(f"tables/against-{IMPROVED}-{metric}.csv", frame))
+    doc.paragraph(
+        "CSV files beside this report (every digit; every pair of configurations per "
+        f"{unit}, Holm over the pairs of a {unit}): " + ", ".join(links) + "."
+    )
+    doc.paragraph(_method_paragraph(rule))
+    if checks:
+        doc.details("How each of the paper's claims was decided")
+        for check in checks:
+            doc.paragraph(f"**{check.verdict}** — {check.claim}")
+            doc.bullets(check.measured)
+        doc.end_details()
+    doc.details(f"Success per {unit} and planner, with Wilson 95 % intervals")
+    doc.table(success_table(grouped))
+    doc.end_details()
+    doc.details(f"Metrics per {unit} and planner: median [interquartile range] over queries")
+    doc.table(summary_table(grouped, metrics, summary))
+    doc.end_details()
+    if IMPROVED in set(grouped["planner_config"]):
+        successes = success_comparison_table(grouped, IMPROVED, rule)
+        if len(successes):
+            doc.details(f"Success against {IMPROVED}, query by query")
+            doc.table(successes)
+            doc.end_details()
+        for metric in PAIRWISE_METRICS:
+            table = comparison_table(grouped, metric, IMPROVED, rule, against.get(metric))
+            if len(table):
+                doc.details(f"Every planner against {IMPROVED}: {words(metric)}")
+                doc.table(table)
+                doc.end_details()
+    doc.details("Distributions over queries (ECDF and box plots)")
+    for metric in ("search_time_s", "ompl_time_s", "expanded_nodes", "length_cells"):
+        if grouped[metric].notna().any():
+            what = words(metric)
+            doc.figure(
+                f"ecdf-{metric}",
+                f"ECDF of {what} over queries",
+                partial(figures.ecdf_figure, grouped, metric),
+            )
+            doc.figure(
+                f"box-{metric}",
+                f"Box plot of {what} over queries",
+                partial(figures.box_figure, grouped, metric),
+            )
+    doc.end_details()
+    paper_figures = [
+        (name, caption, plan(runs, paths))
+        for name, (plan, caption) in PAPER_FIGURES.items()
+        if name != "ablation"
+    ]
+    paper_figures = [f for f in paper_figures if f[2] is not None]
+    if paper_figures:
+        doc.details("The paper's figures, regenerated (Figs. 1–4, 7–9)")
+        for name, caption, draw in paper_figures:
+            doc.figure(name, caption, draw)
+        doc.end_details()
+    buildings = sorted(set(runs.loc[runs["map_family"].isin(("ros", "rmf")), "map"]))
+    if buildings:
+        doc.details("Every planner's path on each building map (its first query)")
+        for map_name in buildings:
+            query = sorted(set(paths.loc[paths["map"] == map_name, "query_id"]))[0]
+            records = paths[(paths["map"] == map_name) & (paths["query_id"] == query)]
+            title = f"{map_name}, query {query}: every planner's path"
+            draw = partial(figures.paths_figure, row_map(runs, map_name), records, title=title)
+            doc.figure(f"paths-{map_name}", title, draw)
+        doc.end_details()
+
+
+def build_report(
+    runs: pd.DataFrame,
+    paths: pd.DataFrame,
+    manifest: dict,
+    rule: Rule = Rule(),
+    progress: pd.DataFrame | None = None,
+) -> Report:
+    """The report of a results folder's tables (:func:`study.results.load_results`) and its
+    progress rows (:func:`study.report.progress.load_progress`; none: no convergence figure).
+
+    For results of the paper's maps it has the paper's claims, Table II and the ablation; for
+    every experiment, the time-against-quality figures, the convergence of the anytime
+    planners, times to solution, success, what was not measured, and the appendix. Nothing is
+    drawn: figures are :class:`~study.report.document.FigureBlock` entries of the document.
     """
+    progress = _NO_PROGRESS if progress is None else progress
     doc = Document(f"{manifest['experiment']['name']}: results")
     if not manifest.get("complete"):
         doc.paragraph(
             "**Incomplete results**: the run was interrupted, is still going, or had units "
             "that failed twice; the statistics below cover the committed units only."
         )
-    doc.heading("Provenance")
-    doc.bullets(_provenance_bullets(manifest, runs))
-    if manifest.get("failures"):
-        doc.heading("Failed units (no rows in the results)")
-        doc.bullets([f"`{f['benchmark']}`: {f['error']}" for f in manifest["failures"]])
-    doc.paragraph(
-        "Statistics are per query: a query's value is the median of its solved runs. The grid "
-        "planners are deterministic, so their repeated runs are timing samples of one query, "
-        "never independent observations; the sampling planners' runs are independent samplings "
-        "of it. A median's interval is the distribution-free 95 % interval over queries, or the "
-        "range where there are too few queries for one (it says which); a ratio is the "
-        "Hodges–Lehmann estimate of the per-query log-ratios with its interval, from the "
-        "same Wilcoxon test that gives p, so the two never disagree (success: Wilson intervals "
-        "over the effective number of trials). Each pair of planners is compared on the "
-        "queries both solved. Two planners are called different only when the paired "
-        f"Wilcoxon test gives p < {rule.alpha:g} after Holm's correction (over the three maps "
-        "of a claim; over the pairs of a table) and the ratio is beyond "
-        f"{100 * rule.threshold:g} %; 'inconclusive' where the queries were too few for the "
-        "test to reach that p at all. 'Paired dominance' is "
-        "the share of queries on which the second planner's value is larger minus the share "
-        "on which it is smaller."
-    )
+    doc.paragraph(_lead(manifest, runs))
+    doc.contents()
     report = Report(doc)
-    # (name, caption, drawer) of each figure, all shown at the end
-    drawn: list[tuple] = []
     paper_maps = {p.map_name for p in TABLE_II}
-    if paper_maps <= set(runs["map"]) and {TRADITIONAL, IMPROVED} <= set(runs["planner_config"]):
+    checks: list = []
+    is_paper = paper_maps <= set(runs["map"]) and {TRADITIONAL, IMPROVED} <= set(
+        runs["planner_config"]
+    )
+    if is_paper:
+        claims, checks = claims_table(runs, rule)
+        doc.heading("The paper's claims")
+        doc.paragraph(
+            "One line per claim: the verdict; the change from traditional A* to the paper's "
+            "method on each of the paper's three maps as reconstructed here (the median "
+            "per-query ratio as a percentage, with its 95 % interval; a range where the "
+            "queries are too few for an interval); what it was measured on. How each was "
+            "decided is in the appendix."
+        )
+        doc.table(claims)
         report.table2 = table2(runs)
-        doc.heading("Table II")
+        readable = table2_markdown(report.table2)
+        doc.heading("Table II beside the paper's")
         doc.paragraph(
             "The paper's query on each map; ours first, the paper's in parentheses. Times: the "
-            "search's own timer in ms (the paper's MATLAB times in s × 1000). The last column "
-            "pools every query of the map."
+            "search's own timer (the paper's MATLAB times, which include its smoothing). The "
+            "last column pools every query of the map."
         )
-        readable = table2_markdown(report.table2)
         doc.table(readable)
         report.table2_document = Document("Table II, regenerated")
         report.table2_document.paragraph(
             "Ours on the reconstructed maps and the paper's query, the paper's value in "
-            "parentheses; times are the search's own timer in ms, median over the query's runs."
+            "parentheses; times are the search's own timer, median over the query's runs."
         )
         report.table2_document.table(readable)
-        doc.heading("The paper's claims")
-        for check in paper_claims(runs, rule):
-            doc.paragraph(f"**{check.verdict}** — {check.claim}")
-            doc.bullets(check.measured)
-        ablations = ablation_table(runs)
-        if len(ablations):
-            doc.heading("Ablation: each component's contribution")
-            doc.paragraph(
-                "Median per-query ratio of the method without one component to the full "
-                "method (above 1: the component reduces the metric)."
-            )
-            doc.table(ablations)
-        for name, (plan, caption) in PAPER_FIGURES.items():
-            draw = plan(runs, paths)
-            if draw is not None:
-                drawn.append((name, caption, draw))
     grouped, unit = _grouping(runs)
+    _pareto_section(doc, grouped, unit)
+    _convergence_section(doc, progress, runs)
+    if is_paper:
+        _ablation_section(doc, runs, paths)
+    doc.heading("Time to solution")
+    bound = sorted(budget_bound(grouped))
+    reference = IMPROVED if IMPROVED in set(grouped["planner_config"]) else None
+    limits = sorted(set(grouped["time_limit_s"])) if "time_limit_s" in grouped else []
+    doc.paragraph(
+        "Median over queries of OMPL's time per run (the same clock for every planner), with "
+        f"its ratio to `{reference}` and the verdict of the paired test; the grid planners' "
+        "own search timer is in the appendix's metrics table. "
+        + (
+            f"{', '.join(f'`{b}`' for b in bound)} run until their time limit "
+            f"({', '.join(human.duration(x) for x in limits)}): their time is the budget, not "
+            "a time to solution, and no time verdict is drawn from it."
+            if bound
+            else "No configuration is budget-bound (none is an anytime planner)."
+        )
+    )
+    # Each comparison against the paper's method is made once, for its table and its CSV.
+    against = {
+        metric: comparison_frame(grouped, metric, reference, rule)
+        for metric in PAIRWISE_METRICS
+        if reference is not None
+    }
+    doc.table(time_table(grouped, reference, rule, against.get("ompl_time_s")))
     doc.heading(f"Success per {unit}")
-    doc.table(success_table(grouped))
-    doc.heading(f"Metrics per {unit} and planner")
-    doc.paragraph("Median [IQR] (95 % CI of the median, or the range) over queries.")
-    doc.table(summary_table(grouped, [m for m in REPORT_METRICS if m in grouped.columns]))
-    if IMPROVED in set(runs["planner_config"]):
-        successes = success_comparison_table(grouped, IMPROVED, rule)
-        if len(successes):
-            doc.heading(f"Success against {IMPROVED}, query by query")
-            doc.table(successes)
-        for metric in ("ompl_time_s", "length_cells", "min_clearance_cells"):
-            table = comparison_table(grouped, metric, IMPROVED, rule)
-            if len(table):
-                doc.heading(f"Every planner against {IMPROVED}: {words(metric)}")
-                doc.table(table)
-    _distribution_figures(drawn, grouped)
-    _indoor_figures(drawn, runs, paths)
-    doc.heading("Figures")
-    for name, caption, draw in drawn:
-        doc.figure(name, caption, draw)
+    doc.table(success_overview(grouped))
+    doc.heading("What was not measured")
+    doc.bullets(not_measured(runs, manifest))
+    doc.heading("Provenance")
+    doc.bullets(_provenance_bullets(manifest, runs))
+    if manifest.get("failures"):
+        doc.paragraph("Failed units (no rows in the results):")
+        doc.bullets([f"`{f['benchmark']}`: {f['error']}" for f in manifest["failures"]])
+    _appendix(doc, runs, paths, grouped, unit, checks, against, rule)
     return report

@@ -15,7 +15,7 @@ Two numbers.
 <BLANKLINE>
 | a | b |
 |---:|:---|
-| 1.5 | x |
+| 1.50 | x |
 <BLANKLINE>
 """
 
@@ -23,13 +23,15 @@ from __future__ import annotations
 
 import base64
 import html
-import math
+import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import pandas as pd
 from matplotlib.figure import Figure
+
+from study.report import human
 
 FIGURE_DIR = "figures"
 
@@ -49,11 +51,22 @@ class FigureBlock:
 
 
 def _cell(value: object) -> str:
-    if value is None or (isinstance(value, float) and math.isnan(value)) or value is pd.NA:
-        return "—"
+    # A table's numbers are formatted by its builder (study.report.human); a raw float left
+    # over is shown the same way, never in scientific notation.
+    if human.missing(value) and not isinstance(value, str):
+        return human.NO_VALUE
     if isinstance(value, float):
-        return f"{value:.4g}"
+        return human.sig(value)
     return str(value)
+
+
+def anchor(text: str) -> str:
+    """The HTML id of a heading: lower case, words joined by hyphens.
+
+    >>> anchor("Table II, beside the paper's")
+    'table-ii-beside-the-paper-s'
+    """
+    return re.sub(r"[^a-z0-9]+", "-", text.lower()).strip("-")
 
 
 @dataclass
@@ -68,13 +81,20 @@ class Document:
 
     title: str
     _blocks: list[tuple[str, object]] = field(default_factory=list)
+    # Files written beside the report (name → CSV table, or what makes it), linked from it.
+    attachments: dict[str, pd.DataFrame | Callable[[], pd.DataFrame]] = field(default_factory=dict)
 
     def heading(self, text: str, level: int = 2) -> None:
-        """A section heading (level 2 and below; the title is level 1)."""
+        """A section heading (level 2 and below; the title is level 1); level 2 headings
+        make the table of contents."""
         self._blocks.append(("heading", (level, text)))
 
+    def contents(self) -> None:
+        """The table of contents here: a link to every level-2 heading."""
+        self._blocks.append(("contents", None))
+
     def paragraph(self, text: str) -> None:
-        """A paragraph of plain text (Markdown emphasis and code spans are kept as written)."""
+        """A paragraph of plain text (Markdown emphasis, code spans and links are kept)."""
         self._blocks.append(("paragraph", text))
 
     def bullets(self, items: list[str]) -> None:
@@ -82,16 +102,34 @@ class Document:
         self._blocks.append(("bullets", list(items)))
 
     def table(self, frame: pd.DataFrame) -> None:
-        """A table; numbers are shown with four significant digits, missing values as —."""
+        """A table; its builder formats the numbers (missing values are shown as —)."""
         self._blocks.append(("table", frame.reset_index(drop=True)))
 
     def figure(self, name: str, caption: str, draw: Callable[[], Figure]) -> None:
         """A figure, drawn only by a writer: linked from the Markdown, embedded in the HTML."""
         self._blocks.append(("figure", FigureBlock(name, caption, draw)))
 
+    def details(self, summary: str) -> None:
+        """Open a collapsible section (``<details>`` in the HTML) until :meth:`end_details`."""
+        self._blocks.append(("details", summary))
+
+    def end_details(self) -> None:
+        """Close the collapsible section opened last."""
+        self._blocks.append(("end_details", None))
+
+    def attach(self, name: str, frame: pd.DataFrame | Callable[[], pd.DataFrame]) -> str:
+        """Keep ``frame`` (or a function that makes it, called only by a writer, as a figure
+        is drawn) to be written as ``name``, a CSV path relative to the report; returns a
+        Markdown link to it."""
+        self.attachments[name] = frame
+        return f"[{name}]({name})"
+
     def figures(self) -> list[FigureBlock]:
         """The figures, in order."""
         return [value for kind, value in self._blocks if kind == "figure"]
+
+    def _headings(self) -> list[str]:
+        return [v[1] for k, v in self._blocks if k == "heading" and v[0] == 2]
 
     def markdown(self) -> str:
         """The report as Markdown."""
@@ -100,13 +138,17 @@ class Document:
             if kind == "heading":
                 level, text = value
                 out += ["#" * level + " " + text, ""]
+            elif kind == "contents":
+                out += [" · ".join(f"[{h}](#{anchor(h)})" for h in self._headings()), ""]
             elif kind == "paragraph":
                 out += [value, ""]
             elif kind == "bullets":
                 out += [f"- {item}" for item in value] + [""]
             elif kind == "table":
                 out += [*_markdown_table(value), ""]
-            else:
+            elif kind == "details":
+                out += [f"### {value}", ""]
+            elif kind == "figure":
                 out += [f"![{value.caption}]({value.png})", "", f"*{value.caption}*", ""]
         return "\n".join(out)
 
@@ -117,7 +159,13 @@ class Document:
         for kind, value in self._blocks:
             if kind == "heading":
                 level, text = value
-                body.append(f"<h{level}>{html.escape(text)}</h{level}>")
+                body.append(f'<h{level} id="{anchor(text)}">{html.escape(text)}</h{level}>')
+            elif kind == "contents":
+                links = "".join(
+                    f'<li><a href="#{anchor(h)}">{html.escape(h)}</a></li>'
+                    for h in self._headings()
+                )
+                body.append(f'<nav aria-label="contents"><ol>{links}</ol></nav>')
             elif kind == "paragraph":
                 body.append(f"<p>{_inline(value)}</p>")
             elif kind == "bullets":
@@ -125,6 +173,10 @@ class Document:
                 body.append(f"<ul>{items}</ul>")
             elif kind == "table":
                 body.append(_html_table(value))
+            elif kind == "details":
+                body.append(f"<details><summary>{_inline(value)}</summary>")
+            elif kind == "end_details":
+                body.append("</details>")
             else:
                 data = base64.b64encode((Path(folder) / value.png).read_bytes()).decode()
                 caption = html.escape(value.caption)
@@ -134,7 +186,9 @@ class Document:
                 )
         return (
             "<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'>"
-            f"<title>{html.escape(self.title)}</title><style>{_CSS}</style></head><body>"
+            "<meta name='viewport' content='width=device-width, initial-scale=1'>"
+            f"<title>{html.escape(self.title)}</title><style>{_CSS}</style>"
+            f"<script>{_PRINT_OPENS_DETAILS}</script></head><body>"
             + "\n".join(body)
             + "</body></html>\n"
         )
@@ -156,28 +210,56 @@ def _markdown_table(frame: pd.DataFrame) -> list[str]:
     return [header, align, *rows]
 
 
+# A cell that starts with a number is right-aligned, so that its digits line up.
+_NUMERIC = re.compile(r"^[−+-]?[\d∞]")
+
+
+def _html_cell(value: object) -> str:
+    text = _cell(value)
+    numeric = ' class="n"' if _NUMERIC.match(text) else ""
+    return f"<td{numeric}>{_inline(text)}</td>"
+
+
 def _html_table(frame: pd.DataFrame) -> str:
     head = "".join(f"<th>{html.escape(str(c))}</th>" for c in frame.columns)
     rows = "".join(
-        "<tr>" + "".join(f"<td>{html.escape(_cell(v))}</td>" for v in row) + "</tr>"
+        "<tr>" + "".join(_html_cell(v) for v in row) + "</tr>"
         for row in frame.itertuples(index=False)
     )
     return f"<table><thead><tr>{head}</tr></thead><tbody>{rows}</tbody></table>"
 
 
 def _inline(text: str) -> str:
-    """Markdown code spans and bold as HTML; everything else escaped."""
+    """Markdown code spans, bold and links as HTML; everything else escaped."""
     parts = html.escape(text).split("`")
     text = "".join(f"<code>{p}</code>" if i % 2 else p for i, p in enumerate(parts))
     parts = text.split("**")
-    return "".join(f"<strong>{p}</strong>" if i % 2 else p for i, p in enumerate(parts))
+    text = "".join(f"<strong>{p}</strong>" if i % 2 else p for i, p in enumerate(parts))
+    return re.sub(r"\[([^\]]+)\]\(([^)\s]+)\)", r'<a href="\2">\1</a>', text)
 
 
+# Readable at 1280 px: a column of at most 72 rem, tables that wrap their cells rather than
+# widen the page (and scroll inside themselves as a last resort), figures scaled to the
+# column. In print, every collapsed section is opened and figures are kept whole.
 _CSS = (
-    "body{font-family:system-ui,sans-serif;max-width:72rem;margin:2rem auto;padding:0 1rem;"
-    "line-height:1.45}table{border-collapse:collapse;margin:1rem 0;font-size:.9rem}"
-    "th,td{border:1px solid #ccc;padding:.25rem .5rem;text-align:right}"
-    "th{background:#f3f3f3}td:first-child,th:first-child{text-align:left}"
-    "figure{margin:1.5rem 0}img{max-width:100%}figcaption{font-style:italic}"
+    "body{font-family:system-ui,sans-serif;max-width:72rem;margin:1.5rem auto;padding:0 1rem;"
+    "line-height:1.45;overflow-wrap:anywhere}"
+    "table{border-collapse:collapse;margin:.75rem 0;font-size:.85rem;display:block;"
+    "max-width:100%;overflow-x:auto}"
+    "th,td{border:1px solid #ccc;padding:.2rem .45rem;text-align:left;vertical-align:top}"
+    "th{background:#f3f3f3}td.n{text-align:right}"
+    "figure{margin:1rem 0}img{max-width:100%;height:auto}figcaption{font-style:italic}"
     "code{background:#f3f3f3;padding:0 .2rem}"
+    "nav ol{columns:3;font-size:.9rem;margin:.5rem 0}"
+    "details{margin:.5rem 0;border:1px solid #ddd;padding:.3rem .6rem}"
+    "summary{cursor:pointer;font-weight:600}"
+    "ul.claims li{margin:.25rem 0}"
+    "@media print{body{max-width:none;margin:0}nav{display:none}"
+    "details{border:none;padding:0}details::details-content{display:block;"
+    "content-visibility:visible}figure,table{break-inside:avoid}a{color:inherit}}"
+)
+# Chromium prints a closed <details> closed: open them all before printing.
+_PRINT_OPENS_DETAILS = (
+    "addEventListener('beforeprint',()=>document.querySelectorAll('details')"
+    ".forEach(d=>d.open=true))"
 )

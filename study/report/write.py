@@ -8,6 +8,7 @@ from pathlib import Path
 from study.figures import save_figure
 from study.report.build import build_report
 from study.report.document import FIGURE_DIR
+from study.report.progress import load_progress
 from study.results import load_results
 from study.stats import Rule
 
@@ -18,7 +19,8 @@ def write_report(
     """Write the report of the results folder ``folder`` into ``out`` (default: ``folder``).
 
     Returns every file written: ``table2.csv`` and ``table2.md`` for results of the paper's
-    maps, ``figures/<name>.png`` and ``.pdf``, ``report.md`` and ``report.html``.
+    maps, the report's CSV tables (``tables/*.csv``), ``figures/<name>.png`` and ``.pdf``,
+    ``report.md`` and ``report.html``.
 
     Raises
     ------
@@ -26,7 +28,7 @@ def write_report(
         ``folder`` is not a study's results, or holds no committed runs.
     """
     runs, paths, manifest = load_results(folder)
-    report = build_report(runs, paths, manifest, rule)
+    report = build_report(runs, paths, manifest, rule, progress=load_progress(folder))
     out = Path(out or folder)
     out.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
@@ -34,6 +36,11 @@ def write_report(
         report.table2.to_csv(out / "table2.csv", index=False)
         (out / "table2.md").write_text(report.table2_document.markdown())
         written += [out / "table2.csv", out / "table2.md"]
+    for name, frame in report.document.attachments.items():
+        (out / name).parent.mkdir(parents=True, exist_ok=True)
+        table = frame() if callable(frame) else frame
+        table.to_csv(out / name, index=False)
+        written.append(out / name)
     for block in report.document.figures():
         written += save_figure(block.draw(), out / FIGURE_DIR, block.name)
     (out / "report.md").write_text(report.document.markdown())
