@@ -17,7 +17,7 @@ import sys
 from maps.errors import MapFormatError
 
 # The order in which the sub-commands appear in ``study --help``.
-COMMAND_MODULES = ("maps", "solve", "run", "report", "reproduce")
+COMMAND_MODULES = ("maps", "solve", "run", "report", "reproduce", "arena")
 
 
 def build_parser() -> tuple[argparse.ArgumentParser, tuple[type[BaseException], ...]]:

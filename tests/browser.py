@@ -9,6 +9,7 @@ over the ``websockets`` client that Planner Arena's server already depends on.
 from __future__ import annotations
 
 import base64
+import contextlib
 import itertools
 import json
 import shutil
@@ -54,7 +55,10 @@ class Browser:
         port = self._devtools_port()
         with urllib.request.urlopen(f"http://127.0.0.1:{port}/json/list", timeout=10) as reply:
             pages = [t for t in json.load(reply) if t["type"] == "page"]
-        self._socket = connect(pages[0]["webSocketDebuggerUrl"], max_size=None)
+        self._stack = contextlib.ExitStack()
+        self._socket = self._stack.enter_context(
+            connect(pages[0]["webSocketDebuggerUrl"], max_size=None)
+        )
         self._ids = itertools.count(1)
         self.events: list[dict[str, Any]] = []
         self.send("Page.enable")
@@ -138,7 +142,7 @@ class Browser:
     def close(self) -> None:
         """Stop the browser and remove its profile."""
         try:
-            self._socket.close()
+            self._stack.close()
         finally:
             self._process.terminate()
             try:
