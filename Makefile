@@ -26,6 +26,7 @@ lint: $(STAMP)
 	$(VENV)/bin/ruff format --check .
 
 test: lint
+	@command -v chromium >/dev/null || command -v chromium-browser >/dev/null || echo "make test: chromium is not installed: the browser checks of report.html and Planner Arena are skipped (apt-get install -y chromium)"
 	$(PY) -m pytest
 
 # Speed against the peer libraries (benchmarks/README.md); the study never imports benchmarks/.

@@ -89,7 +89,8 @@ def claims_table(runs: pd.DataFrame, rule: Rule = Rule()) -> tuple[pd.DataFrame,
     checks = paper_claims(runs, rule)
     rows = []
     for check in checks:
-        row = {"verdict": check.verdict, "claim": _short(check.claim)}
+        # The verdict's reason ("inconclusive: too few queries …") is said below the table.
+        row = {"verdict": check.verdict.partition(": ")[0], "claim": _short(check.claim)}
         for paper in TABLE_II:
             r = stats.reduction(
                 runs, check.metric, TRADITIONAL, check.candidate, map=paper.map_name
@@ -224,8 +225,7 @@ def _lead(manifest: dict, runs: pd.DataFrame) -> str:
         f"{runs['unit_key'].nunique()} queries on {len(maps)} maps ({shown}); "
         f"{len(looks)} planner configurations ({grouped}); {len(runs)} runs. "
         f"Machine `{manifest.get('provenance', {}).get('host')}`, run "
-        f"{manifest.get('started_at')}. Full tables and every comparison: the appendix "
-        "and the CSV files it links."
+        f"{manifest.get('started_at')}."
     )
 
 
@@ -396,13 +396,17 @@ def build_report(
         claims, checks = claims_table(runs, rule)
         doc.heading("The paper's claims")
         doc.paragraph(
-            "One line per claim: the verdict; the change from traditional A* to the paper's "
-            "method on each of the paper's three maps as reconstructed here (the median "
-            "per-query ratio as a percentage, with its 95 % interval; a range where the "
-            "queries are too few for an interval); what it was measured on. How each was "
-            "decided is in the appendix."
+            "The change from traditional A* to the paper's method on the paper's maps as "
+            "reconstructed here: median per-query ratio as a percentage, 95 % interval (a "
+            "range with too few queries for one). How each was decided: the appendix."
         )
         doc.table(claims)
+        reasons = sorted({c.verdict for c in checks if ": " in c.verdict})
+        if reasons:
+            doc.paragraph(
+                "; ".join(f"*{r.partition(': ')[0]}*: {r.partition(': ')[2]}" for r in reasons)
+                + "."
+            )
         report.table2 = table2(runs)
         readable = table2_markdown(report.table2)
         doc.heading("Table II beside the paper's")
