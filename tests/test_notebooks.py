@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import base64
 import sys
 from pathlib import Path
 
@@ -10,6 +11,10 @@ import pytest
 from nbclient import NotebookClient
 
 NOTEBOOKS_DIR = Path(__file__).resolve().parents[1] / "notebooks"
+# The README shows one figure of each notebook: the first image of its cell tagged
+# "readme-figure", regenerated here from the run on the small results.
+README_FIGURES = Path(__file__).resolve().parents[1] / "docs" / "figures"
+README_TAG = "readme-figure"
 NOTEBOOKS = ["01-paper-reproduction.ipynb", "02-planner-comparison.ipynb"]
 # Appended to the executed copy only: which Python the kernel runs.
 PREFIX_PROBE = "import sys\nprint(sys.prefix)"
@@ -30,6 +35,7 @@ def test_notebook_is_saved_without_outputs(name):
     for i, cell in enumerate(code):
         assert cell.outputs == [], f"code cell {i} has saved outputs"
         assert cell.execution_count is None, f"code cell {i} has an execution count"
+    assert sum(README_TAG in cell.metadata.get("tags", []) for cell in code) == 1
     # The results folder is chosen in the first code cell, from STUDY_RESULTS.
     assert 'RESULTS = Path(os.environ.get("STUDY_RESULTS", "../results"))' in code[0].source
 
@@ -51,6 +57,15 @@ def test_notebook_runs_on_the_small_results(name, study_results, monkeypatch):
     assert not [out for out in outputs if out.output_type == "error"]
     images = [out for out in outputs if "image/png" in out.get("data", {})]
     assert len(images) >= 5, "the figures were not drawn inline"
+    (tagged,) = [c for c in nb.cells if README_TAG in c.metadata.get("tags", [])]
+    shown = [
+        out["data"]["image/png"] for out in tagged.outputs if "image/png" in out.get("data", {})
+    ]
+    assert shown, "the README's figure was not drawn"
+    README_FIGURES.mkdir(parents=True, exist_ok=True)
+    png = base64.b64decode(shown[0])
+    assert png.startswith(b"\x89PNG")
+    (README_FIGURES / name.replace(".ipynb", ".png")).write_bytes(png)
     # The kernel ran the Python running the tests (the venv's, with the project installed).
     probe = nb.cells[-1].outputs
     assert probe and probe[0]["text"].strip() == sys.prefix

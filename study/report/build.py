@@ -104,8 +104,10 @@ def claims_table(runs: pd.DataFrame, rule: Rule = Rule()) -> tuple[pd.DataFrame,
     return pd.DataFrame(rows), checks
 
 
-def _pareto_words(points: pd.DataFrame, bound: frozenset[str], res: float | None) -> str:
-    """What one map's Pareto figure shows, in numbers."""
+def pareto_words(points: pd.DataFrame, bound: frozenset[str], res: float | None) -> str:
+    """What one map's time-against-quality figure shows, in numbers: the fastest planner
+    whose time is a time to solution, the shortest path and the largest minimum clearance
+    (``points``: :func:`study.figures.pareto.pareto_points`; ``res``: metres per cell)."""
     timed = points[~points.index.isin(bound)]
     fastest = timed[TIME_METRIC].idxmin() if len(timed) else None
     shortest = points["length_cells"].idxmin()
@@ -151,7 +153,7 @@ def _pareto_section(doc: Document, grouped: pd.DataFrame, unit: str) -> None:
             f"{map_name}: time to solution against path length and minimum clearance",
             partial(figures.pareto_figure, grouped, map_name),
         )
-        doc.paragraph(_pareto_words(points, bound, metres.get(map_name)))
+        doc.paragraph(pareto_words(points, bound, metres.get(map_name)))
 
 
 def _convergence_section(doc: Document, progress: pd.DataFrame, runs: pd.DataFrame) -> None:

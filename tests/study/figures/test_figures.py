@@ -49,6 +49,11 @@ EXPANDED = [*PATH_CELLS, (1, 1), (2, 8), (3, 7), (4, 6), (5, 6), (7, 4)]
 RENDER_DPI = 200
 
 CONFIGS = ("astar", "improved-hybrid-astar", "hybrid-no-safety", "ompl-rrtstar")
+# Each configuration's registry planner: the ablation is the paper's method with a switch off.
+PLANNER = {"hybrid-no-safety": "improved-hybrid-astar"}
+# The configurations as every figure and table orders them: the paper's method and its
+# ablation, the grid baseline, the sampling planner.
+LINEUP = ("improved-hybrid-astar", "hybrid-no-safety", "astar", "ompl-rrtstar")
 
 
 def centres(cells):
@@ -94,7 +99,7 @@ def runs_table(n_queries: int = 6, repeats: int = 3) -> pd.DataFrame:
                             "map_family": family,
                             "query_id": f"q{q}",
                             "planner_config": config,
-                            "planner": config,
+                            "planner": PLANNER.get(config, config),
                             "run": run,
                             "solved": solved,
                             "status": "exact solution" if solved else "timeout",
@@ -328,7 +333,7 @@ def test_ecdf_figure_skips_planners_without_values_and_does_not_warn(runs, metri
         render(fig)
     assert len(fig.axes) == 2
     grid_only = metric != "length_cells"
-    expected = [c for c in CONFIGS if not (grid_only and c.startswith("ompl"))]
+    expected = [c for c in LINEUP if not (grid_only and c.startswith("ompl"))]
     assert labels(fig) == expected
     assert fig.axes[0].get_xscale() == "log"
     assert fig.axes[0].get_xlabel() == label(metric)
@@ -363,7 +368,7 @@ def test_box_figure_skips_planners_without_values_and_does_not_warn(runs, metric
     assert len(fig.axes) == 2
     names = [t.get_text() for t in fig.axes[0].get_yticklabels()]
     grid_only = metric == "search_time_s"
-    assert names == [c for c in CONFIGS if not (grid_only and c.startswith("ompl"))]
+    assert names == [c for c in LINEUP if not (grid_only and c.startswith("ompl"))]
     # unsafe_samples has zeros, which a log axis cannot show: symmetric-log instead.
     assert fig.axes[0].get_xscale() == ("log" if grid_only else "symlog")
     bars = fig.axes[0].patches

@@ -9,8 +9,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from planners.lookup import planner_spec
 from study.cli import build_parser, main
 from study.commands.report import rule_from
+from study.figures.style import configurations, lineup
 from study.paper import IMPROVED, TABLE_II, TRADITIONAL
 from study.paper.claims import paper_claims
 from study.paper.tables import table2
@@ -18,6 +20,7 @@ from study.report import build_report, write_report
 from study.report.document import Document
 from study.results import load_results
 from study.stats import Rule
+from tests.browser import Browser, needs_chromium
 
 PAPER_MAPS = [row.map_name for row in TABLE_II]
 PAPER_FIGURES = ["fig1", "fig2", "fig3", "fig4", "fig7", "fig8", "fig9"]
@@ -39,8 +42,99 @@ def test_reproduce_quick_writes_every_promised_file(study_results):
     promised += [f"figures/ablation.{ext}" for ext in ("png", "pdf")]
     promised += [f"figures/{kind}-ompl_time_s.png" for kind in ("ecdf", "box")]
     promised += [f"figures/{kind}-expanded_nodes.png" for kind in ("ecdf", "box")]
+    promised += [f"figures/pareto-{m}.png" for m in PAPER_MAPS] + ["figures/convergence.png"]
+    promised += [f"tables/{name}.csv" for name in ("metrics", "success", "pairs-length_cells")]
+    promised += [f"tables/against-{IMPROVED}-ompl_time_s.csv"]
     for name in promised:
         assert (out / name).stat().st_size > 0, name
+
+
+def test_the_first_screen_answers_and_the_appendix_holds_the_detail(study_results):
+    out = study_results / "paper"
+    md = (out / "report.md").read_text()
+    headings = re.findall(r"^## (.+)$", md, flags=re.M)
+    assert headings[:5] == [
+        "The paper's claims",
+        "Table II beside the paper's",
+        "Which planner: time against path quality",
+        "Convergence of the anytime planners",
+        "Ablation: each component's contribution",
+    ]
+    assert headings[-1] == "Appendix: every table and figure"
+    first, appendix = md.split("## Appendix: every table and figure")
+    assert "Every planner against" not in first and "Every planner against" in appendix
+    # Every CSV the report links is beside it, and every one written is linked.
+    linked = set(re.findall(r"\]\((tables/[^)]+\.csv)\)", md))
+    assert linked == {f"tables/{p.name}" for p in (out / "tables").glob("*.csv")}
+    html = (out / "report.html").read_text()
+    assert html.count("<details>") >= 5 and html.count("<details>") == html.count("</details>")
+    for target in re.findall(r'<a href="#([^"]+)"', html):
+        assert f'id="{target}"' in html, target
+
+
+def test_tables_a_person_reads_have_no_scientific_notation(study_results):
+    md = (study_results / "paper" / "report.md").read_text()
+    rows = [line for line in md.splitlines() if line.startswith("|")]
+    assert len(rows) > 50
+    assert not [r for r in rows if re.search(r"\d[eE][+-]?\d", r)]
+    assert any(" µs" in r for r in rows) and any(" ms" in r for r in rows)
+    assert any("cells (" in r and " m)" in r for r in rows)  # metres beside cells
+
+
+def test_budget_bound_times_say_so_and_get_no_verdict(study_results):
+    out = study_results / "paper"
+    runs = pd.read_parquet(out / "runs.parquet")
+    anytime = {c for c, p in configurations(runs).items() if planner_spec(p).anytime}
+    assert anytime
+    md = (out / "report.md").read_text()
+    times = md.split("## Time to solution")[1].split("\n## ")[0]
+    for line in [line for line in times.splitlines() if line.startswith("| ")][1:]:
+        config = line.split(" | ")[1]
+        if config in anytime:
+            assert line.count("budget-bound") == 3 and line.count("no verdict") == 3, line
+        else:
+            assert "budget-bound" not in line, line
+    # The table lists the configurations grouped, as every figure does.
+    listed = [line.split(" | ")[1] for line in times.splitlines() if line.startswith("| ")][1:]
+    assert listed == lineup(runs)
+    against = pd.read_csv(out / "tables" / f"against-{IMPROVED}-ompl_time_s.csv")
+    bound = against["planner_a"].isin(anytime) | against["planner_b"].isin(anytime)
+    assert (against.loc[bound, "verdict"] == "budget-bound").all()
+    assert not (against.loc[~bound, "verdict"] == "budget-bound").any()
+    pairs = pd.read_csv(out / "tables" / "pairs-ompl_time_s.csv")
+    assert not (pairs["planner_a"].isin(anytime) | pairs["planner_b"].isin(anytime)).any()
+
+
+@needs_chromium
+def test_report_html_as_chromium_shows_it(study_results, tmp_path):
+    html = study_results / "paper" / "report.html"
+    with Browser(width=1280, height=800) as browser:
+        browser.open(html.resolve().as_uri())
+        images = browser.evaluate(
+            "Promise.all([...document.images].map(i => i.decode().then(() => i.naturalWidth,"
+            " () => 0)))",
+            wait=True,
+        )
+        assert len(images) >= len(PAPER_FIGURES) and all(w > 0 for w in images)
+        assert browser.evaluate("document.documentElement.scrollWidth") <= 1280
+        # The claims' verdicts are on the first screen, before any scrolling.
+        verdicts = browser.evaluate(
+            "[...document.querySelectorAll('#the-paper-s-claims ~ table')][0]"
+            ".querySelectorAll('tbody tr')"
+            ".length"
+        )
+        bottoms = browser.evaluate(
+            "[...[...document.querySelectorAll('#the-paper-s-claims ~ table')][0]"
+            ".querySelectorAll('tbody td:first-child')]"
+            ".map(td => [td.innerText, td.getBoundingClientRect().bottom])"
+        )
+        assert verdicts == 7 and len(bottoms) == 7
+        assert all(text and bottom <= 800 for text, bottom in bottoms), bottoms
+        shot = browser.screenshot(tmp_path / "report.png")
+    png = shot.read_bytes()
+    assert png.startswith(b"\x89PNG")
+    width, height = int.from_bytes(png[16:20], "big"), int.from_bytes(png[20:24], "big")
+    assert width == 1280 and height > 2000  # the whole page, not one screen
 
 
 def test_table2_has_the_paper_values_beside_ours(study_results):
@@ -76,6 +170,7 @@ def test_building_and_benchmark_reports(study_results, tmp_path):
     assert all(path.stat().st_size > 0 for path in files)
     md = (tmp_path / "indoor" / "report.md").read_text()
     assert "Table II" not in md and "Success per map" in md
+    assert "## Which planner: time against path quality" in md
     indoor = pd.read_parquet(study_results / "indoor" / "runs.parquet")
     for map_name in set(indoor["map"]):
         assert (tmp_path / "indoor" / "figures" / f"paths-{map_name}.png").exists()
