@@ -11,13 +11,12 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from study import stats
-from study.figures.layout import _frozen
+from study.figures.layout import _frozen, _legend_below
 from study.figures.style import (
     FONT_PT,
     PAGE_IN,
     REFERENCE_LINE,
     SMALL_PT,
-    TINY_PT,
     _natural_key,
     configurations,
     planner_group,
@@ -197,15 +196,7 @@ def convergence_figure(
         for n in grid
         if n in shown
     ]
-    fig.legend(
-        handles=handles,
-        loc="outside lower center",
-        ncol=4,
-        fontsize=TINY_PT,
-        frameon=False,
-        handletextpad=0.3,
-        columnspacing=0.8,
-    )
+    _legend_below(fig, handles)
     fig.suptitle(
         f"best cost ÷ {words}: median (line) and IQR (band) over runs and queries; "
         "grid planners as points",

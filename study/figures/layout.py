@@ -12,7 +12,7 @@ from matplotlib.font_manager import FontProperties
 from matplotlib.textpath import text_to_path
 
 from maps.grid import GridMap
-from study.figures.style import COLUMN_IN, PAGE_IN, PNG_DPI
+from study.figures.style import COLUMN_IN, PAGE_IN, PNG_DPI, TINY_PT
 
 # Margins of the panel figures in inches: title above, tick labels and axis label below, the
 # gap between panels with their own y tick labels; a legend row.
@@ -182,3 +182,16 @@ def _frozen(fig: Figure) -> Figure:
         engine.execute(fig)
         fig.set_layout_engine("none")
     return fig
+
+
+def _legend_below(fig: Figure, handles: list, *, ncol: int = 4) -> None:
+    """A legend of many planners under a constrained-layout figure, four to a row."""
+    fig.legend(
+        handles=handles,
+        loc="outside lower center",
+        ncol=ncol,
+        fontsize=TINY_PT,
+        frameon=False,
+        handletextpad=0.3,
+        columnspacing=0.8,
+    )

@@ -12,13 +12,12 @@ from matplotlib.lines import Line2D
 
 from study import stats
 from study.columns import HIGHER_IS_BETTER, label
-from study.figures.layout import _frozen
+from study.figures.layout import _frozen, _legend_below
 from study.figures.style import (
     FONT_PT,
     PAGE_IN,
     REFERENCE_LINE,
     SMALL_PT,
-    TINY_PT,
     budget_bound,
     configurations,
     planner_styles,
@@ -107,15 +106,7 @@ def pareto_figure(runs: pd.DataFrame, map_name: str, *, title: str | None = None
         )
         for n in names
     ]
-    fig.legend(
-        handles=handles,
-        loc="outside lower center",
-        ncol=4,
-        fontsize=TINY_PT,
-        frameon=False,
-        handletextpad=0.2,
-        columnspacing=0.8,
-    )
+    _legend_below(fig, handles)
     fig.suptitle(
         title or f"{map_name}: median over queries; hollow = time is the budget",
         fontsize=FONT_PT,

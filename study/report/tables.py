@@ -28,6 +28,10 @@ from study.stats import Rule
 BUDGET_BOUND = "budget-bound"
 
 
+def _is_time(metric: str) -> bool:
+    return metric in COLUMNS and COLUMNS[metric].unit == "s"
+
+
 def family_view(runs: pd.DataFrame) -> pd.DataFrame:
     """Runs grouped by map family: the family stands in the ``map`` column, and query ids are
     made unique across the family's maps, so that statistics pool the family's queries.
@@ -102,9 +106,8 @@ def summary_table(
             return human.metric_value(metric, v, res)
 
         cell = f"{fmt(row.median)} [{fmt(row.q1)} to {fmt(row.q3)}]"
-        if row.planner_config in bound and COLUMNS.get(row.metric, None) is not None:
-            if COLUMNS[row.metric].unit == "s":
-                cell = f"{BUDGET_BOUND}: {cell}"
+        if row.planner_config in bound and _is_time(row.metric):
+            cell = f"{BUDGET_BOUND}: {cell}"
         text.append(cell)
     summary = summary.assign(value=text)
     wide = summary.pivot_table(
@@ -150,7 +153,7 @@ def comparison_frame(
     (``budget-bound``): its time is its limit, not a time to solution."""
     frames = []
     lower = metric not in HIGHER_IS_BETTER
-    timing = COLUMNS[metric].unit == "s" if metric in COLUMNS else False
+    timing = _is_time(metric)
     bound = budget_bound(runs)
     for map_name in map_order(runs):
         sub = runs[runs["map"] == map_name]
@@ -234,7 +237,7 @@ def pairwise_frame(runs: pd.DataFrame, metric: str, rule: Rule = Rule()) -> pd.D
     their limit, so no time comparison is drawn from it)."""
     frames = []
     lower = metric not in HIGHER_IS_BETTER
-    timing = COLUMNS[metric].unit == "s" if metric in COLUMNS else False
+    timing = _is_time(metric)
     bound = budget_bound(runs)
     for map_name in map_order(runs):
         sub = runs[runs["map"] == map_name]
