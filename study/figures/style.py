@@ -23,8 +23,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.colors import to_rgb
 
-from planners.errors import PlannerConfigError
-from planners.lookup import planner_spec
+from planners.baselines import BASELINES
 from study.columns import label
 
 # The paper's colours, chosen once. The paper marks its start cell green too (Fig. 3), but here
@@ -149,9 +148,10 @@ GROUP = {g.key: g for g in GROUPS}
 PAPER_METHOD = "improved-hybrid-astar"
 
 # The searches the paper builds its method from, and their exact textbook relatives: the grid
-# baselines. Any other grid planner (any-angle, Nav2-style, a planner registered later) is a
-# field baseline; a planner that is not a grid search (OMPL's) is a sampling planner. A spec
-# may name its group itself with a ``group`` attribute (one of the keys of `GROUP`).
+# baselines. OMPL's planners (`planners.baselines.BASELINES`, which needs neither OMPL nor
+# numba to read) are the sampling planners; any other planner (any-angle, Nav2-style, one
+# registered later) is a field baseline. The grid registry itself is not imported: it compiles
+# the search kernels, which a reader of results never needs.
 GRID_BASELINES = frozenset(
     (
         "dijkstra",
@@ -166,21 +166,15 @@ GRID_BASELINES = frozenset(
 
 
 def planner_group(planner: str) -> Group:
-    """The group of a registry planner name (an unknown name is a field baseline).
+    """The group of a planner's registry name (a name outside the grid baselines and OMPL's
+    planners is a field baseline).
 
     >>> planner_group("jps").key, planner_group("ompl-prm").key, planner_group("theta-star").key
     ('grid', 'sampling', 'field')
     """
     if planner == PAPER_METHOD:
         return GROUP["paper"]
-    try:
-        spec = planner_spec(planner)
-    except PlannerConfigError:
-        return GROUP["field"]
-    declared = getattr(spec, "group", None)
-    if declared in GROUP:
-        return GROUP[declared]
-    if not spec.grid:
+    if planner in BASELINES:
         return GROUP["sampling"]
     return GROUP["grid"] if planner in GRID_BASELINES else GROUP["field"]
 
@@ -253,7 +247,8 @@ def _metric_name(metric: str) -> str:
 
 def budget_bound(runs: pd.DataFrame) -> frozenset[str]:
     """The configurations whose time is the time limit, not a time to solution: the anytime
-    planners (their spec's ``anytime``), which go on improving their path until the limit.
+    planners (their spec's ``anytime``; every one is an OMPL planner), which go on improving
+    their path until the limit.
 
     A planner that is merely slow (it returns after its limit, having ignored it) keeps its
     own time: that is its time to solution.
@@ -262,11 +257,8 @@ def budget_bound(runs: pd.DataFrame) -> frozenset[str]:
     >>> sorted(budget_bound(runs))
     ['rrt*']
     """
-    bound = set()
-    for config, planner in configurations(runs).items():
-        try:
-            if planner_spec(planner).anytime:
-                bound.add(config)
-        except PlannerConfigError:
-            continue
-    return frozenset(bound)
+    return frozenset(
+        config
+        for config, planner in configurations(runs).items()
+        if planner in BASELINES and BASELINES[planner].anytime
+    )
