@@ -50,3 +50,9 @@ ABLATIONS = {
     "hybrid-no-safety": "without the security matrix",
     "hybrid-no-smoothing": "without the spline",
 }
+# The improved method under another reading of a rule the paper leaves open.
+READINGS = {
+    "hybrid-edge-free": "the map's edge as free space in the security matrix",
+    "hybrid-meeting-bound-stop": "the meeting-bound stop instead of the first meeting",
+    "hybrid-safety-reject": "cells inside the safety distance rejected, not penalised",
+}

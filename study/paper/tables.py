@@ -14,6 +14,7 @@ from study.paper import (
     CLAIMED_TIME_REDUCTION_PCT,
     IMPROVED,
     PAPER_QUERY,
+    READINGS,
     TABLE_II,
     TRADITIONAL,
 )
@@ -37,9 +38,11 @@ def _reduction_pct(before: float, after: float) -> float:
 def table2(runs: pd.DataFrame) -> pd.DataFrame:
     """Table II on the paper's query of each paper map, ours beside the paper's.
 
-    Times are in milliseconds (the paper's seconds × 1000): ours are the search's own timer,
-    the median over the runs of the query. Lengths are in cells. The last two columns give the
-    node reduction over *all* queries of the map (`study.stats.reduction`, with its 95 % interval).
+    Times are in milliseconds (the paper's seconds × 1000): ours are the search alone, timed
+    apart from the runs (:mod:`study.run.search_timing`), the median over the runs of the
+    query; beside them the one-step query's, the floor any query's time stands on. Lengths are
+    in cells. The last two columns give the node reduction over *all* queries of the map
+    (`study.stats.reduction`, with its 95 % interval).
     """
     rows = []
     for paper, claimed_time, claimed_nodes in zip(
@@ -51,6 +54,7 @@ def table2(runs: pd.DataFrame) -> pd.DataFrame:
             for config in (TRADITIONAL, IMPROVED)
             for metric in (
                 "search_time_s",
+                "floor_search_time_s",
                 "smoothing_time_s",
                 "expanded_nodes",
                 "length_cells",
@@ -65,6 +69,9 @@ def table2(runs: pd.DataFrame) -> pd.DataFrame:
                 "paper A* time ms": 1e3 * paper.time_s[0],
                 "hybrid time ms": 1e3 * ours[IMPROVED, "search_time_s"],
                 "paper hybrid time ms": 1e3 * paper.time_s[1],
+                # What any call costs on this map: a one-step query timed beside the query.
+                "A* one-step ms": 1e3 * ours[TRADITIONAL, "floor_search_time_s"],
+                "hybrid one-step ms": 1e3 * ours[IMPROVED, "floor_search_time_s"],
                 # The paper's times are its method's whole; ours with the spline as well.
                 "hybrid search + smoothing ms": 1e3
                 * (ours[IMPROVED, "search_time_s"] + ours[IMPROVED, "smoothing_time_s"]),
@@ -121,6 +128,10 @@ def table2_markdown(table: pd.DataFrame) -> pd.DataFrame:
             f"{fmt(a)} ({fmt(b)})" if not human.missing(a) else human.NO_VALUE
             for a, b in zip(table[ours], table[paper], strict=True)
         ]
+    out["one-step search, A* / hybrid"] = [
+        f"{_ms(a)} / {_ms(b)}"
+        for a, b in zip(table["A* one-step ms"], table["hybrid one-step ms"], strict=True)
+    ]
     out["hybrid search + smoothing"] = [_ms(v) for v in table["hybrid search + smoothing ms"]]
     out["min clearance, A* / hybrid (cells)"] = [
         f"{human.sig(a)} / {human.sig(b)}"
@@ -140,11 +151,12 @@ def table2_markdown(table: pd.DataFrame) -> pd.DataFrame:
 
 
 def ablation_table(runs: pd.DataFrame) -> pd.DataFrame:
-    """Each component's contribution: the median per-query ratio ablation / full method."""
+    """Each component's contribution, and each other reading's effect: the median per-query
+    ratio of the ablation (or reading) to the full method."""
     rows = []
     present = set(runs["planner_config"])
     for map_name in sorted(set(runs["map"]) & {p.map_name for p in TABLE_II}):
-        for config, label in ABLATIONS.items():
+        for config, label in {**ABLATIONS, **READINGS}.items():
             if config not in present or IMPROVED not in present:
                 continue
             row = {"map": map_name, "configuration": config, "component": label}

@@ -198,7 +198,8 @@ def _ablation_section(doc: Document, runs: pd.DataFrame, paths: pd.DataFrame) ->
     doc.heading("Ablation: each component's contribution")
     doc.paragraph(
         "The median per-query ratio of the method without one component to the full method "
-        "(above 1: the component reduces the metric)."
+        "(above 1: the component reduces the metric), and of the method under another reading "
+        "of a rule the paper leaves open."
     )
     doc.figure("ablation", caption, draw)
     readable = table.copy()
@@ -414,14 +415,22 @@ def build_report(
         doc.heading("Table II beside the paper's")
         doc.paragraph(
             "The paper's query on each map; ours first, the paper's in parentheses. Times: the "
-            "search's own timer (the paper's MATLAB times, which include its smoothing). The "
-            "last column pools every query of the map."
+            "search alone (its expansions and path reconstruction, timed apart from the runs "
+            "after an untimed warm-up; no argument checks, result building or smoothing), "
+            "beside a one-step query's on the same map, the floor under every query's time "
+            "(the paper's MATLAB times include its smoothing). The security matrix counts the "
+            "cells beyond the map's edge as obstacles (`outside: blocked`), which the paper "
+            "does not say; `hybrid-edge-free` runs the other reading. The last column pools "
+            "every query of the map."
         )
         doc.table(readable)
         report.table2_document = Document("Table II, regenerated")
         report.table2_document.paragraph(
             "Ours on the reconstructed maps and the paper's query, the paper's value in "
-            "parentheses; times are the search's own timer, median over the query's runs."
+            "parentheses; times are the search alone, timed apart from the runs, median over "
+            "the query's runs, beside a one-step query's on the same map. The security matrix "
+            "counts cells beyond the map's edge as obstacles (`outside: blocked`); "
+            "`hybrid-edge-free` runs the other reading."
         )
         report.table2_document.table(readable)
     grouped, unit = _grouping(runs)
