@@ -96,10 +96,48 @@ def _geometry(cells, turning):
     return (n - 1 - n_diagonal) + SQRT2 * n_diagonal
 
 
+# Up to this many cells a path is checked for repeats pair by pair, which costs less than
+# sorting a copy (the kernels cannot allocate one: see planners._jit).
+_PAIRWISE_MAX = 32
+
+
+@jit
+def _repeats(values, ordered):
+    """Whether a value occurs twice in ``values``; ``ordered`` is ``values`` sorted, or empty
+    if ``values`` is short enough to compare every pair."""
+    if ordered.size == 0:
+        for i in range(values.size):
+            for j in range(i):
+                if values[i] == values[j]:
+                    return True
+        return False
+    for i in range(1, ordered.size):
+        if ordered[i] == ordered[i - 1]:
+            return True
+    return False
+
+
+@jit
+def _path_form(indices, ordered, wp, cells, turning):
+    _fill_cells(indices, wp, cells)
+    return _geometry(cells, turning), _repeats(indices, ordered)
+
+
+def trace(indices: np.ndarray, wp: int) -> tuple[np.ndarray, np.ndarray, float, bool]:
+    """Map cells ``(x, y)`` of a path of padded indices, which of them are turning points (the
+    ends included), its length in cells (1 per straight move, √2 per diagonal) and whether it
+    visits a cell twice: one compiled call, since a short path's numpy steps cost more than
+    the path."""
+    indices = np.ascontiguousarray(indices, dtype=np.int64)
+    cells = np.empty((indices.size, 2), dtype=np.int64)
+    turning = np.empty(indices.size, dtype=np.bool_)
+    ordered = indices[:0] if indices.size <= _PAIRWISE_MAX else np.sort(indices)
+    length, repeats = _path_form(indices, ordered, wp, cells, turning)
+    return cells, turning, float(length), bool(repeats)
+
+
 def geometry(indices: np.ndarray, wp: int) -> tuple[np.ndarray, np.ndarray, float]:
     """Map cells ``(x, y)`` of a path of padded indices, its turning points (with its ends) and
     its length in cells (1 per straight move, √2 per diagonal)."""
-    cells = cells_of(indices, wp)
-    turning = np.empty(indices.size, dtype=np.bool_)
-    length = _geometry(cells, turning)
-    return cells, cells[turning], float(length)
+    cells, turning, length, _ = trace(indices, wp)
+    return cells, cells[turning], length

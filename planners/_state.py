@@ -15,6 +15,7 @@ are reused: each side lists the nodes it touched, and only those are reset.
 
 from __future__ import annotations
 
+import atexit
 import threading
 import weakref
 from dataclasses import dataclass
@@ -119,20 +120,33 @@ def acquire_side(n_cells: int, root: int, root_key: float) -> Side:
 def release_side(side: Side) -> None:
     """Reset ``side`` and keep it for the next search on a grid of the same size."""
     _reset(side.state, side.came, side.touched, side.n_touched)
+    n_cells = side.state.size
     with _pool_lock:
-        n_cells = side.state.size
-        idle = _pool.pop(n_cells, [])  # re-inserted last: the most recently used size
+        idle = _pool.get(n_cells)
+        if idle is None or next(reversed(_pool)) != n_cells:
+            idle = _pool.pop(n_cells, [])  # re-inserted last: the most recently used size
+            _pool[n_cells] = idle
+            while len(_pool) > _POOL_SIZES:
+                del _pool[next(iter(_pool))]
         if len(idle) < _POOL_PER_SIZE:
             idle.append(side)
-        _pool[n_cells] = idle
-        while len(_pool) > _POOL_SIZES:
-            del _pool[next(iter(_pool))]
+
+
+# The sides of every live engine, by a weak reference to the engine whose callback returns
+# them (a weakref.finalize per side cost several times as much, a large part of a short query).
+_lent: dict[weakref.ref, tuple[Side, ...]] = {}
+# Nothing is returned at interpreter exit: the references die before the modules do.
+atexit.register(_lent.clear)
+
+
+def _return_lent(ref: weakref.ref) -> None:
+    for side in _lent.pop(ref, ()):
+        release_side(side)
 
 
 def release_with(owner: object, *sides: Side) -> None:
     """Return ``sides`` to the pool once ``owner`` (the engine using them) is collected."""
-    for side in sides:
-        weakref.finalize(owner, release_side, side).atexit = False
+    _lent[weakref.ref(owner, _return_lent)] = sides
 
 
 @jit
@@ -148,10 +162,14 @@ def closed_nodes(*sides: Side) -> np.ndarray:
     return np.unique(np.concatenate(parts))
 
 
+_FRESH_COUNTERS = np.zeros(N_COUNTERS, dtype=np.int64)
+_FRESH_COUNTERS[MEET] = -1
+
+
 def new_counters(open_forward: int, open_backward: int = 0) -> np.ndarray:
     """Counters with the given open-list sizes and nothing expanded yet."""
-    counters = np.zeros(N_COUNTERS, dtype=np.int64)
-    counters[SIZE_F], counters[SIZE_B], counters[MEET] = open_forward, open_backward, -1
+    counters = _FRESH_COUNTERS.copy()
+    counters[SIZE_F], counters[SIZE_B] = open_forward, open_backward
     return counters
 
 

@@ -4,14 +4,16 @@ from __future__ import annotations
 
 import logging
 import time
-from collections.abc import Iterable
+import weakref
+from collections.abc import Iterable, Mapping
 from typing import Any, NamedTuple
 
 import numpy as np
 
 from maps.grid import GridMap
 from planners import registry
-from planners._paths import cells_of, geometry
+from planners._paths import cells_of, geometry, trace
+from planners._records import frozen_record
 from planners._state import EXPANSIONS, FOUND, GENERATED, NO_PATH, STATUS
 from planners.errors import PlannerConfigError
 from planners.hybrid import SafetyCosts
@@ -27,6 +29,27 @@ logger = logging.getLogger(__name__)
 _UNLIMITED = 2**62
 
 _warm: set[str] = set()
+
+_STATUS_NAMES = {FOUND: SOLVED, NO_PATH: NO_PATH_STATUS}
+_NO_COSTS = SafetyCosts()
+
+
+class _Config(NamedTuple):
+    """A planner's resolved parameters and its guarantee with them."""
+
+    spec: registry.PlannerSpec
+    params: dict[str, Any]
+    optimal: bool
+
+
+# Resolved configurations by planner and given parameters (their types too: ``smooth=1`` is
+# refused where ``smooth=True`` is not, yet ``1 == True``); bounded, cleared when full.
+_CONFIGS: dict[tuple, _Config] = {}
+_MAX_CONFIGS = 256
+# The safety costs of a planner configuration on an immutable map, made once per map.
+_COSTS: weakref.WeakKeyDictionary[GridMap, dict[tuple, tuple[_Config, SafetyCosts]]] = (
+    weakref.WeakKeyDictionary()
+)
 
 
 class Search:
@@ -59,10 +82,12 @@ class Search:
         self, planner: str, grid: GridMap | np.ndarray, start: Cell, goal: Cell, **params: Any
     ) -> None:
         self.spec = registry.get(planner)
-        self.params = self.spec.resolve(params)
+        config, key = _configuration(self.spec, params)
+        self.params = dict(config.params)
+        self._optimal = config.optimal
         self.start, self.goal = (int(start[0]), int(start[1])), (int(goal[0]), int(goal[1]))
         self._grid = grid
-        costs = self.spec.costs(grid, self.params) if self.spec.costs else SafetyCosts()
+        costs = _safety_costs(config, key, grid)
         self._arrays = {"enter_cost": costs.enter_cost, "priority_bias": costs.priority_bias}
         # With safety_rule="reject" the first attempt avoids the cells inside the safety
         # distance; the map itself is the fall-back (or the only attempt).
@@ -73,7 +98,7 @@ class Search:
             self._attempts[0], start, goal, self.params["movement"], **self._arrays
         )
         _ensure_compiled(self.spec.name)
-        self._earlier_counts = np.zeros(2, dtype=np.int64)  # expansions, generated
+        self._earlier_counts = [0, 0]  # expansions, generated
         self._earlier_expanded: list[np.ndarray] = []
         self.safety_fallback = False
         # The engine's map-sized arrays are allocated (once per map size, then pooled) before
@@ -133,7 +158,8 @@ class Search:
     def _fall_back(self) -> None:
         """The safety-distance attempt found no path: search the map itself (same budget)."""
         counters = self._engine.counters
-        self._earlier_counts += (int(counters[EXPANSIONS]), int(counters[GENERATED]))
+        self._earlier_counts[0] += int(counters[EXPANSIONS])
+        self._earlier_counts[1] += int(counters[GENERATED])
         problem = self._engine.problem
         self._earlier_expanded.append(cells_of(self._engine.expanded(), problem.padded_width))
         self._attempts.pop(0)
@@ -164,16 +190,23 @@ class Search:
         cost = length = float("inf")
         if self._status == FOUND:
             cells_idx, jumps, cost = self._found_route()[:3]
-            simple, junctions = _without_loops(cells_idx)
-            cells, corners, length = geometry(simple, problem.padded_width)
-            if jumps is not None:
-                corners = cells_of(_on_path(simple, jumps, junctions), problem.padded_width)
-            if junctions.size:
+            wp = problem.padded_width
+            cells, turning, length, repeats = trace(cells_idx, wp)
+            simple, junctions = cells_idx, cells_idx[:0]
+            if repeats:
+                simple, junctions = _without_loops(cells_idx)
+                cells, turning, length, _ = trace(simple, wp)
                 # The loop the two halves made where they met is gone: so is its cost.
                 extra = problem.enter_cost[simple[1:]].sum() if problem.enter_cost.size else 0.0
                 cost = length + float(extra)
-            path, waypoints = _as_tuples(cells), _as_tuples(corners)
-        status = {FOUND: SOLVED, NO_PATH: NO_PATH_STATUS}.get(self._status, BUDGET_EXHAUSTED)
+            path = _as_tuples(cells)
+            if jumps is None:
+                waypoints = tuple(
+                    [cell for cell, t in zip(path, turning.tolist(), strict=True) if t]
+                )
+            else:
+                waypoints = _as_tuples(cells_of(_on_path(simple, jumps, junctions), wp))
+        status = _STATUS_NAMES.get(self._status, BUDGET_EXHAUSTED)
         time_s = self.search_time_s()
         expanded = None
         if return_expanded:
@@ -192,27 +225,30 @@ class Search:
             smoothed, repairs = smoothing.points, smoothing.repairs
             tight = tight_turns(smoothed, smoothing_args["min_turn_radius"])
             smoothed.setflags(write=False)
-        counters = engine.counters
-        return SearchResult(
-            planner=self.spec.name,
-            params=dict(self.params),
-            optimal=self.spec.is_optimal(self.params),
-            start=self.start,
-            goal=self.goal,
-            status=status,
-            path=path,
-            waypoints=waypoints,
-            cost=cost,
-            length_cells=length,
-            expansions=int(counters[EXPANSIONS] + self._earlier_counts[0]),
-            generated=int(counters[GENERATED] + self._earlier_counts[1]),
-            time_s=time_s,
-            expanded=expanded,
-            smoothed=smoothed,
-            smoothing_repairs=repairs,
-            smoothing_tight_turns=tight,
-            smoothing_time_s=smoothing_time_s,
-            safety_fallback=self.safety_fallback,
+        counters = engine.counters.tolist()  # Python ints, read once
+        return frozen_record(
+            SearchResult,
+            {
+                "planner": self.spec.name,
+                "params": dict(self.params),
+                "optimal": self._optimal,
+                "start": self.start,
+                "goal": self.goal,
+                "status": status,
+                "path": path,
+                "waypoints": waypoints,
+                "cost": cost,
+                "length_cells": length,
+                "expansions": counters[EXPANSIONS] + self._earlier_counts[0],
+                "generated": counters[GENERATED] + self._earlier_counts[1],
+                "time_s": time_s,
+                "expanded": expanded,
+                "smoothed": smoothed,
+                "smoothing_repairs": repairs,
+                "smoothing_tight_turns": tight,
+                "smoothing_time_s": smoothing_time_s,
+                "safety_fallback": self.safety_fallback,
+            },
         )
 
     def _smoothing_args(self) -> dict[str, Any]:
@@ -351,7 +387,45 @@ def _ensure_smoother_compiled(args: dict[str, Any]) -> None:
 
 
 def _as_tuples(cells: np.ndarray) -> tuple[Cell, ...]:
-    return tuple(zip(cells[:, 0].tolist(), cells[:, 1].tolist(), strict=True))
+    """The rows of an ``(n, 2)`` array as ``(x, y)`` tuples of ints (one ``tolist``)."""
+    flat = iter(cells.reshape(-1).tolist())
+    return tuple(zip(flat, flat, strict=True))
+
+
+def _configuration(spec: registry.PlannerSpec, given: Mapping[str, Any]) -> tuple[_Config, tuple]:
+    """``spec``'s resolved parameters and guarantee for ``given``, and their cache key."""
+    try:
+        key = (id(spec), *((name, type(v), v) for name, v in given.items()))
+        hit = _CONFIGS.get(key)
+    except TypeError:  # an unhashable value: resolve() says what is wrong with it
+        key, hit = None, None
+    if hit is not None and hit.spec is spec:  # the entry holds spec, so its id is not reused
+        return hit, key
+    params = spec.resolve(given)
+    config = _Config(spec, params, spec.is_optimal(params))
+    if key is not None:
+        if len(_CONFIGS) >= _MAX_CONFIGS:
+            _CONFIGS.clear()
+        _CONFIGS[key] = config
+    return config, key
+
+
+def _safety_costs(config: _Config, key: tuple | None, grid: GridMap | np.ndarray) -> SafetyCosts:
+    """The planner's per-cell safety arrays on ``grid``; cached per :class:`GridMap` (which
+    cannot change), made again for a plain array (which can)."""
+    if config.spec.costs is None:
+        return _NO_COSTS
+    if key is None or not isinstance(grid, GridMap):
+        return config.spec.costs(grid, config.params)
+    per_map = _COSTS.get(grid)
+    if per_map is None:
+        per_map = _COSTS[grid] = {}
+    hit = per_map.get(key)
+    if hit is not None and hit[0].spec is config.spec:
+        return hit[1]
+    costs = config.spec.costs(grid, config.params)
+    per_map[key] = (config, costs)
+    return costs
 
 
 def _without(grid: GridMap | np.ndarray, cells: np.ndarray, keep: tuple[Cell, ...]) -> np.ndarray:
@@ -364,15 +438,13 @@ def _without(grid: GridMap | np.ndarray, cells: np.ndarray, keep: tuple[Cell, ..
 
 def _without_loops(path: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``path`` with every loop cut out (from a cell's first visit straight on from its last),
-    and the cells where loops were cut.
+    and the cells where loops were cut (a path that visits a cell twice; see :func:`trace`).
 
     A bidirectional search joins two tree paths at a meeting node; when the searches met
     beyond the point where their paths first touch (as the paper's first-meeting rule allows),
     the joined path runs into a dead end and back. Cutting the loop keeps every move legal
     and only shortens the path.
     """
-    if np.unique(path).size == path.size:
-        return path, path[:0]
     last = {cell: i for i, cell in enumerate(path.tolist())}
     keep, junctions, i = [], [], 0
     while i < path.size:

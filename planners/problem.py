@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from maps.grid import GridMap
+from planners._records import frozen_record
 from planners.errors import PlannerConfigError, QueryError
 from planners.movement import MOVEMENTS, MoveTable, move_table
 
@@ -21,8 +22,10 @@ Cell = tuple[int, int]
 _EMPTY = np.zeros(0, dtype=np.float64)
 _EMPTY.setflags(write=False)
 
-# Padded grids of immutable maps, computed once per map object.
-_PADDED: weakref.WeakKeyDictionary[GridMap, np.ndarray] = weakref.WeakKeyDictionary()
+# The occupancy, padded free grid and name of immutable maps, made once per map object.
+_FORMS: weakref.WeakKeyDictionary[GridMap, tuple[np.ndarray, np.ndarray, str]] = (
+    weakref.WeakKeyDictionary()
+)
 
 
 @dataclass(frozen=True, eq=False)
@@ -79,9 +82,14 @@ def occupancy_of(grid: GridMap | np.ndarray) -> np.ndarray:
     return occ
 
 
-def _padded_free(grid: GridMap | np.ndarray) -> np.ndarray:
+def _map_form(grid: GridMap | np.ndarray) -> tuple[np.ndarray, np.ndarray, str]:
+    """The occupancy of ``grid``, its padded ``free`` array and its name for messages.
+
+    Cached for a :class:`GridMap`, which cannot change; a plain array may change between two
+    queries, so it is read again each time.
+    """
     if isinstance(grid, GridMap):
-        cached = _PADDED.get(grid)
+        cached = _FORMS.get(grid)
         if cached is not None:
             return cached
     occ = occupancy_of(grid)
@@ -89,12 +97,24 @@ def _padded_free(grid: GridMap | np.ndarray) -> np.ndarray:
     np.logical_not(occ, out=free[1:-1, 1:-1])
     flat = free.reshape(-1)
     flat.setflags(write=False)
-    if isinstance(grid, GridMap):
-        _PADDED[grid] = flat
-    return flat
+    if not isinstance(grid, GridMap):
+        return occ, flat, ""
+    form = (occ, flat, f" {grid.name!r}" if grid.name else "")
+    _FORMS[grid] = form
+    return form
 
 
 def _check_cell(what: str, cell: object, occ: np.ndarray, name: str) -> Cell:
+    if type(cell) is tuple and len(cell) == 2:  # the usual case, checked without conversions
+        x, y = cell
+        if (
+            type(x) is int
+            and type(y) is int
+            and 0 <= y < occ.shape[0]
+            and 0 <= x < occ.shape[1]
+            and not occ[y, x]
+        ):
+            return cell
     try:
         x, y = cell  # type: ignore[misc]
     except (TypeError, ValueError):
@@ -185,20 +205,22 @@ def make_problem(
         raise PlannerConfigError(
             f"unknown movement model {movement!r}; valid: {', '.join(MOVEMENTS)}"
         )
-    occ = occupancy_of(grid)
-    name = f" {grid.name!r}" if isinstance(grid, GridMap) and grid.name else ""
+    occ, free, name = _map_form(grid)
     s = _check_cell("start", start, occ, name)
     g = _check_cell("goal", goal, occ, name)
     h, w = occ.shape
     width_p = w + 2
-    return GridProblem(
-        free=_padded_free(grid),
-        height=h,
-        width=w,
-        start=(s[1] + 1) * width_p + s[0] + 1,
-        goal=(g[1] + 1) * width_p + g[0] + 1,
-        movement=movement,
-        moves=move_table(movement, width_p),
-        enter_cost=_per_cell(enter_cost, "enter_cost", occ.shape),
-        priority_bias=_per_cell(priority_bias, "priority_bias", occ.shape),
+    return frozen_record(
+        GridProblem,
+        {
+            "free": free,
+            "height": h,
+            "width": w,
+            "start": (s[1] + 1) * width_p + s[0] + 1,
+            "goal": (g[1] + 1) * width_p + g[0] + 1,
+            "movement": movement,
+            "moves": move_table(movement, width_p),
+            "enter_cost": _per_cell(enter_cost, "enter_cost", occ.shape),
+            "priority_bias": _per_cell(priority_bias, "priority_bias", occ.shape),
+        },
     )

@@ -1,0 +1,159 @@
+"""The fixed cost of one :func:`planners.solve` call, beside pyastar2d's call on the same map.
+
+On tiny empty maps (3×3, 10×10, 20×20) the search itself is a few expansions, so a call's time
+is almost all fixed cost: argument checks, the problem's set-up, the engine's pooled arrays,
+the kernel's dispatch and the building of the :class:`planners.SearchResult`. Two queries per
+map: the one-step query ``(0, 0) → (1, 0)`` and a short one ``(0, 0) → (n - 1, n - 1)``
+(the diagonal; 2 cells on 3×3).
+
+Per map and query, every solver is called ``--calls`` times, the solvers taking turns call by
+call so that machine load hits them alike; each call is timed alone with ``perf_counter``
+and the garbage collector paused, as :mod:`timeit` does. Before the clocks, ``--warm-up``
+calls of every solver, untimed (our kernels are compiled by then too). Printed per solver:
+
+* ``call µs`` — the median time of the whole call;
+* ``/ pyastar2d`` — that median over pyastar2d's median on the same map and query;
+* ``search µs`` — the median of the result's ``time_s`` (= :meth:`planners.Search.search_time_s`,
+  the expansions and the path's reconstruction, the part the study records);
+* ``fixed µs`` — the median over calls of ``call − time_s``: everything but the search.
+
+pyastar2d (C++) searches an easier graph (corner cutting, diagonals of cost 1) and returns a
+bare array: it is the floor a Python call to a compiled search can reach, not a like-for-like
+search. Ours: ``astar``, ``jps``, ``improved-hybrid-astar`` with ``smooth=False`` and
+``bidirectional-astar``, on a :class:`maps.GridMap` (``--array`` passes the raw ndarray
+instead, for which nothing per map can be cached).
+
+Run with ``python -m benchmarks.solve_overhead [--calls N] [--warm-up N] [--array]`` from the
+repository root.
+"""
+
+from __future__ import annotations
+
+import argparse
+import gc
+import statistics
+import sys
+import time
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+import pyastar2d
+
+import planners
+from maps.grid import GridMap
+
+SIZES = (3, 10, 20)
+OURS: dict[str, dict[str, Any]] = {
+    "astar": {},
+    "jps": {},
+    "improved-hybrid-astar": {"smooth": False},
+    "bidirectional-astar": {},
+}
+PEER = "pyastar2d"
+
+
+def queries(n: int) -> dict[str, tuple[tuple[int, int], tuple[int, int]]]:
+    """The one-step and the short query on an ``n × n`` map."""
+    return {"one-step": ((0, 0), (1, 0)), "diagonal": ((0, 0), (n - 1, n - 1))}
+
+
+def callers(
+    grid: GridMap | np.ndarray, start: tuple[int, int], goal: tuple[int, int]
+) -> dict[str, Callable[[], Any]]:
+    """One argument-free call per solver; ours return a SearchResult."""
+    occupancy = grid.occupancy if isinstance(grid, GridMap) else grid
+    weights = np.where(occupancy, np.inf, 1.0).astype(np.float32)
+    rc_start, rc_goal = (start[1], start[0]), (goal[1], goal[0])
+    calls: dict[str, Callable[[], Any]] = {
+        PEER: lambda: pyastar2d.astar_path(weights, rc_start, rc_goal, allow_diagonal=True)
+    }
+    for name, params in OURS.items():
+        calls[name] = lambda name=name, params=params: planners.solve(
+            name, grid, start, goal, **params
+        )
+    return calls
+
+
+def measure(calls: dict[str, Callable[[], Any]], n_calls: int, n_warm: int) -> dict[str, dict]:
+    """Per solver: call times and (ours) search times, solvers interleaved call by call."""
+    for _ in range(n_warm):
+        for call in calls.values():
+            call()
+    times: dict[str, list[float]] = {name: [] for name in calls}
+    searches: dict[str, list[float]] = {name: [] for name in calls}
+    clock = time.perf_counter
+    for _ in range(n_calls):
+        for name, call in calls.items():
+            gc.disable()
+            try:
+                t0 = clock()
+                answer = call()
+                elapsed = clock() - t0
+            finally:
+                gc.enable()
+            times[name].append(elapsed)
+            if name != PEER:
+                searches[name].append(answer.time_s)
+    return {
+        name: {
+            "call": statistics.median(times[name]),
+            "search": statistics.median(searches[name]) if searches[name] else None,
+            "fixed": (
+                statistics.median(t - s for t, s in zip(times[name], searches[name], strict=True))
+                if searches[name]
+                else None
+            ),
+        }
+        for name in calls
+    }
+
+
+def check(calls: dict[str, Callable[[], Any]]) -> None:
+    """Every solver of ours finds a path (a benchmark of failures would time nothing)."""
+    for name, call in calls.items():
+        if name != PEER and not call().solved:
+            raise SystemExit(f"{name} found no path: nothing to time")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--calls", type=int, default=3000, help="timed calls per solver")
+    parser.add_argument("--warm-up", type=int, default=200, help="untimed calls per solver first")
+    parser.add_argument("--array", action="store_true", help="pass a raw ndarray, not a GridMap")
+    args = parser.parse_args(argv)
+    if args.calls < 1 or args.warm_up < 1:
+        parser.error("--calls and --warm-up must be at least 1")
+    t0 = time.perf_counter()
+    planners.warm_up(list(OURS))
+    print(f"kernels compiled or loaded in {time.perf_counter() - t0:.2f} s (not timed below)")
+    kind = "raw ndarray" if args.array else "GridMap"
+    print(
+        f"{kind} input; medians over {args.calls} calls per solver, interleaved, "
+        f"after {args.warm_up} untimed warm-up calls each\n"
+    )
+    print("| map | query | solver | call µs | / pyastar2d | search µs | fixed µs |")
+    print("|---|---|---|---:|---:|---:|---:|")
+    for n in SIZES:
+        occupancy = np.zeros((n, n), dtype=bool)
+        grid: GridMap | np.ndarray = (
+            occupancy if args.array else GridMap(occupancy, name=f"{n}x{n}")
+        )
+        for label, (start, goal) in queries(n).items():
+            calls = callers(grid, start, goal)
+            check(calls)
+            stats = measure(calls, args.calls, args.warm_up)
+            peer = stats[PEER]["call"]
+            for name, s in stats.items():
+                search = "—" if s["search"] is None else f"{1e6 * s['search']:.1f}"
+                fixed = "—" if s["fixed"] is None else f"{1e6 * s['fixed']:.1f}"
+                print(
+                    f"| {n}x{n} | {label} | {name} | {1e6 * s['call']:.1f} | "
+                    f"{s['call'] / peer:.2f} | {search} | {fixed} |"
+                )
+            sys.stdout.flush()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

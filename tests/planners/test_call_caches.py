@@ -1,0 +1,115 @@
+"""What :func:`planners.solve` keeps between calls must never give a stale answer.
+
+Per :class:`~maps.grid.GridMap` (immutable) the padded grid, its name and the safety costs are
+kept; per planner and given parameters, their resolution. A plain array may change between two
+calls, so nothing of it is kept.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from maps.grid import GridMap
+from planners import PLANNERS, PlannerConfigError, Search, SearchResult, solve, validate_path
+from planners._paths import trace
+from planners._records import frozen_record
+from planners.problem import GridProblem, make_problem
+
+from .reference import distances
+
+# Smoothing is beside the point here and slow; every other planner runs with its defaults.
+PARAMS = {name: {"smooth": False} for name in PLANNERS}
+
+
+def two_maps() -> tuple[np.ndarray, np.ndarray]:
+    """Two 9 × 9 maps of one shape: a wall with its gap at the top, and at the bottom."""
+    a = np.zeros((9, 9), dtype=bool)
+    a[1:, 4] = True
+    b = np.zeros((9, 9), dtype=bool)
+    b[:-1, 4] = True
+    return a, b
+
+
+def checked(grid, occ: np.ndarray, planner: str, start, goal) -> SearchResult:
+    """``planner``'s answer on ``grid``, validated on ``occ`` (and optimal where promised)."""
+    result = solve(planner, grid, start, goal, **PARAMS[planner])
+    assert result.solved
+    length_cost = PLANNERS[planner].costs is None
+    cost = result.cost if length_cost else None
+    validate_path(occ, result.path, start=start, goal=goal, cost=cost)
+    if result.optimal and length_cost:
+        best = distances(occ, "8", start)[goal[1], goal[0]]
+        assert result.cost == pytest.approx(best, rel=1e-9)
+    return result
+
+
+@pytest.mark.parametrize("planner", list(PLANNERS))
+def test_two_maps_of_one_shape_do_not_share_what_is_kept(planner):
+    a, b = two_maps()
+    map_a, map_b = GridMap(a, name="gap-top"), GridMap(b, name="gap-bottom")
+    start, goal = (0, 4), (8, 4)
+    first = [checked(m, occ, planner, start, goal) for m, occ in ((map_a, a), (map_b, b))]
+    again = [checked(m, occ, planner, start, goal) for m, occ in ((map_b, b), (map_a, a))]
+    assert first == again[::-1]
+    assert first[0].path != first[1].path
+    # The same answer as on a map never searched before (nothing kept yet).
+    assert first[0] == checked(GridMap(a, name="gap-top"), a, planner, start, goal)
+
+
+@pytest.mark.parametrize("planner", list(PLANNERS))
+def test_an_array_changed_between_calls_is_read_again(planner):
+    a, b = two_maps()
+    occ = a.copy()
+    start, goal = (0, 4), (8, 4)
+    top = checked(occ, a, planner, start, goal)
+    occ[:] = b  # the same array object, other cells
+    bottom = checked(occ, b, planner, start, goal)
+    assert top.path != bottom.path
+    occ[:] = a
+    assert checked(occ, a, planner, start, goal) == top
+
+
+def test_given_parameters_are_resolved_by_type_and_value():
+    occ = np.zeros((5, 5), dtype=bool)
+    assert solve("astar", occ, (0, 0), (4, 4), smooth=True).smoothed is not None
+    with pytest.raises(PlannerConfigError, match="must be a bool"):
+        solve("astar", occ, (0, 0), (4, 4), smooth=1)  # 1 == True, yet not a bool
+    four = solve("astar", occ, (0, 0), (4, 4), movement="4")
+    eight = solve("astar", occ, (0, 0), (4, 4), movement="8")
+    assert (four.cost, eight.cost) == (8.0, pytest.approx(4 * 2**0.5))
+
+
+def test_a_search_s_parameters_are_its_own():
+    occ = np.zeros((5, 5), dtype=bool)
+    search = Search("astar", occ, (0, 0), (4, 4))
+    search.params["movement"] = "4"
+    assert Search("astar", occ, (0, 0), (4, 4)).params["movement"] == "8"
+    result = solve("astar", occ, (0, 0), (4, 4))
+    result.params["movement"] = "4"
+    assert solve("astar", occ, (0, 0), (4, 4)).params["movement"] == "8"
+
+
+def test_records_equal_those_their_constructor_makes():
+    result = solve("bidirectional-astar", np.zeros((6, 6), dtype=bool), (0, 0), (5, 3))
+    values = {f.name: getattr(result, f.name) for f in dataclasses.fields(SearchResult)}
+    made = SearchResult(**values)
+    assert made == result and hash(made) == hash(result) and repr(made) == repr(result)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        result.cost = 0.0  # type: ignore[misc]
+    del values["cost"]
+    with pytest.raises(TypeError, match="SearchResult takes the fields"):
+        frozen_record(SearchResult, values)
+    problem = make_problem(np.zeros((3, 4), dtype=bool), (0, 0), (3, 2), "4")
+    fields = {f.name: getattr(problem, f.name) for f in dataclasses.fields(GridProblem)}
+    assert repr(GridProblem(**fields)) == repr(problem)
+
+
+@pytest.mark.parametrize("n", [1, 2, 5, 32, 33, 200])
+def test_trace_finds_every_repeated_cell(n):
+    rng = np.random.default_rng(n)
+    for _ in range(200):
+        cells = rng.integers(0, 3 * n, size=n)
+        assert trace(cells, 7)[3] == (len(set(cells.tolist())) < n)
