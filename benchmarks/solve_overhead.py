@@ -23,6 +23,12 @@ search. Ours: ``astar``, ``jps``, ``improved-hybrid-astar`` with ``smooth=False`
 ``bidirectional-astar``, on a :class:`maps.GridMap` (``--array`` passes the raw ndarray
 instead, for which nothing per map can be cached).
 
+Then, for each of ours on the 10×10 one-step query, where the fixed cost goes: one call of
+:func:`planners.solve` taken apart into its stages, each timed in turn within the same call
+(``Search(...)``, ``step``, ``result()``, dropping the search, which returns its pooled
+arrays), and the parts of ``Search(...)`` timed alone on the same query (the problem's set-up,
+the engine's construction with its release).
+
 Run with ``python -m benchmarks.solve_overhead [--calls N] [--warm-up N] [--array]`` from the
 repository root.
 """
@@ -42,6 +48,8 @@ import pyastar2d
 
 import planners
 from maps.grid import GridMap
+from planners import registry
+from planners.problem import make_problem
 
 SIZES = (3, 10, 20)
 OURS: dict[str, dict[str, Any]] = {
@@ -109,6 +117,59 @@ def measure(calls: dict[str, Callable[[], Any]], n_calls: int, n_warm: int) -> d
     }
 
 
+def stages(
+    planner: str, params: dict[str, Any], grid: GridMap | np.ndarray, n_calls: int, n_warm: int
+) -> dict[str, float]:
+    """Median seconds of each stage of one solve() call, and of the parts of its set-up."""
+    start, goal = queries(10)["one-step"]
+    spec = registry.get(planner)
+    resolved = spec.resolve(params)
+    costs = spec.costs(grid, resolved) if spec.costs else None
+    arrays = {
+        "enter_cost": None if costs is None else costs.enter_cost,
+        "priority_bias": None if costs is None else costs.priority_bias,
+    }
+    problem = make_problem(grid, start, goal, resolved["movement"], **arrays)
+    clock = time.perf_counter
+    times: dict[str, list[float]] = {}
+
+    def one_call() -> list[tuple[str, float]]:
+        t0 = clock()
+        search = planners.Search(planner, grid, start, goal, **params)
+        t1 = clock()
+        search.step(2**62)
+        searching = search.search_time_s()  # reconstructs the route (on its own clock)
+        t2 = clock()
+        search.result()
+        t3 = clock()
+        del search
+        t4 = clock()
+        make_problem(grid, start, goal, resolved["movement"], **arrays)
+        t5 = clock()
+        spec.make_engine(problem, resolved)  # built and dropped: its arrays go back
+        t6 = clock()
+        return [
+            ("Search(...)", t1 - t0),
+            ("step and route, outside their clocks", t2 - t1 - searching),
+            ("result()", t3 - t2),
+            ("dropping the Search (pool release)", t4 - t3),
+            ("search_time_s: the search itself", searching),
+            ("within Search(...): make_problem", t5 - t4),
+            ("within Search(...): make_engine and its release", t6 - t5),
+        ]
+
+    for i in range(n_warm + n_calls):
+        gc.disable()
+        try:
+            row = one_call()
+        finally:
+            gc.enable()
+        if i >= n_warm:
+            for label, value in row:
+                times.setdefault(label, []).append(value)
+    return {label: statistics.median(values) for label, values in times.items()}
+
+
 def check(calls: dict[str, Callable[[], Any]]) -> None:
     """Every solver of ours finds a path (a benchmark of failures would time nothing)."""
     for name, call in calls.items():
@@ -152,6 +213,16 @@ def main(argv: Sequence[str] | None = None) -> int:
                     f"{s['call'] / peer:.2f} | {search} | {fixed} |"
                 )
             sys.stdout.flush()
+    print("\nWhere a call's time goes: 10x10 one-step query, medians of each stage (µs)\n")
+    names = list(OURS)
+    grid = np.zeros((10, 10), dtype=bool)
+    grid = grid if args.array else GridMap(grid, name="10x10")
+    table = {name: stages(name, OURS[name], grid, args.calls, args.warm_up) for name in names}
+    print("| stage | " + " | ".join(names) + " |")
+    print("|---|" + "---:|" * len(names))
+    for label in table[names[0]]:
+        cells = " | ".join(f"{1e6 * table[name][label]:.1f}" for name in names)
+        print(f"| {label} | {cells} |")
     return 0
 
 
