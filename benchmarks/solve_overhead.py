@@ -44,7 +44,6 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
-import pyastar2d
 
 import planners
 from maps.grid import GridMap
@@ -70,6 +69,8 @@ def callers(
     grid: GridMap | np.ndarray, start: tuple[int, int], goal: tuple[int, int]
 ) -> dict[str, Callable[[], Any]]:
     """One argument-free call per solver; ours return a SearchResult."""
+    import pyastar2d  # the optional 'bench' extra; main() checks that it is there
+
     occupancy = grid.occupancy if isinstance(grid, GridMap) else grid
     weights = np.where(occupancy, np.inf, 1.0).astype(np.float32)
     rc_start, rc_goal = (start[1], start[0]), (goal[1], goal[0])
@@ -185,6 +186,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.calls < 1 or args.warm_up < 1:
         parser.error("--calls and --warm-up must be at least 1")
+    try:
+        import pyastar2d  # noqa: F401
+    except ImportError:
+        parser.error("pyastar2d is not installed: pip install -e '.[bench]'")
     t0 = time.perf_counter()
     planners.warm_up(list(OURS))
     print(f"kernels compiled or loaded in {time.perf_counter() - t0:.2f} s (not timed below)")
