@@ -406,7 +406,7 @@ def build_report(
         reasons = sorted({c.verdict for c in checks if ": " in c.verdict})
         if reasons:
             doc.paragraph(
-                "; ".join(f"*{r.partition(': ')[0]}*: {r.partition(': ')[2]}" for r in reasons)
+                "; ".join(f"**{r.partition(': ')[0]}**: {r.partition(': ')[2]}" for r in reasons)
                 + "."
             )
         report.table2 = table2(runs)
