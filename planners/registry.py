@@ -365,6 +365,8 @@ PLANNERS: dict[str, PlannerSpec] = {
             "A*, f = g + h (the paper's traditional A*, eq. 1)",
             (MOVEMENT, SMOOTH, KEEP_CLEARANCE, OMPL_SIMPLIFIER),
             AStarEngine,
+            # The simplified path is no longer a path of the grid's graph, let alone its best.
+            not_optimal_when={"ompl_simplifier": ("simplify-max",)},
         ),
         PlannerSpec(
             "bidirectional-astar",

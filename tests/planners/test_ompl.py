@@ -155,6 +155,8 @@ def test_the_simplified_path_is_the_runs_path_and_checked():
         assert not colliding_segments(grid.occupancy, points, False).any()
         lengths[simplifier] = path.length()
     assert lengths["simplify-max"] < lengths["none"] - 1.0
+    spec = PLANNERS["astar"]
+    assert not spec.is_optimal(spec.resolve({"ompl_simplifier": "simplify-max"}))
     with pytest.raises(PlannerConfigError, match="ompl_simplifier needs OMPL"):
         solve("astar", grid, q.start, q.goal, ompl_simplifier="simplify-max")
 
