@@ -30,15 +30,16 @@ MARGIN = 2e-3
 
 
 def oracle_cells(points, step=ORACLE_STEP):
-    """The cells of the polyline's points every ``step`` cell, in order, each once (a sample
-    exactly on a grid vertex, a single point of four cells, is left out)."""
+    """The cells of the polyline's points every ``step`` cell, in order, each once (a sample on
+    a grid vertex, a single point of four cells, is left out; within 1e-9, because rounding of
+    the interpolation puts a sample meant for the vertex a hair into one of them)."""
     samples = [points[:1]]
     for a, b in itertools.pairwise(points):
         n = max(1, int(np.ceil(np.hypot(*(b - a)) / step)))
         t = np.linspace(0.0, 1.0, n + 1)[1:, None]
         samples.append(a + t * (b - a))
     samples = np.concatenate(samples)
-    samples = samples[~np.all(samples == np.round(samples), axis=1)]
+    samples = samples[~np.all(np.abs(samples - np.round(samples)) < 1e-9, axis=1)]
     cells = np.floor(samples).astype(np.int64)
     _, first = np.unique(cells, axis=0, return_index=True)
     return cells[np.sort(first)]
