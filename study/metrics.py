@@ -122,7 +122,8 @@ def path_metrics(
     safety_factor : float
         The paper's ``d`` (5 by default).
     outside_blocked : bool
-        Whether cells off the map count as obstacles for the safety cost.
+        Whether cells off the map count as obstacles for the safety cost and the unsafe cells
+        (the clearances always count them).
 
     Examples
     --------
