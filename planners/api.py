@@ -355,7 +355,8 @@ def solve(
 
 
 def warm_up(planners: Iterable[str] | None = None) -> float:
-    """Compile (or load from numba's cache) the kernels of ``planners`` (default: all).
+    """Compile (or load from numba's cache) the kernels of ``planners`` (default: all), and the
+    smoothers' when one of them smooths.
 
     Every timed run does this implicitly before its clock starts; call it to pay the cost up
     front and to know it.
@@ -371,6 +372,17 @@ def warm_up(planners: Iterable[str] | None = None) -> float:
     t0 = time.perf_counter()
     for name in names:
         _ensure_compiled(name)
+    # The smoothers too, so that a planner's first smoothed run does not load them in its time.
+    if any("smooth" in registry.PLANNERS[name].param_names for name in names):
+        for corner_cutting in (False, True):
+            _ensure_smoother_compiled(
+                {
+                    "corner_cutting": corner_cutting,
+                    "keep_clearance": True,
+                    "min_turn_radius": 0.5,
+                    "resolution_m": 1.0,
+                }
+            )
     elapsed = time.perf_counter() - t0
     logger.info("warm-up of %s took %.3f s", ", ".join(names), elapsed)
     return elapsed
@@ -403,7 +415,8 @@ def _ensure_smoother_compiled(args: dict[str, Any]) -> None:
         return
     grid = np.zeros((3, 3), dtype=bool)
     for smoother in SMOOTHERS:
-        smooth_path(smoother, grid, [(0, 0), (1, 0), (2, 1), (2, 2)], **args)
+        smoothed = smooth_path(smoother, grid, [(0, 0), (1, 0), (2, 1), (2, 2)], **args)
+        tight_turns(smoothed.points, args["min_turn_radius"])
     _warm.add(key)
 
 

@@ -21,7 +21,7 @@ from functools import partial
 import pandas as pd
 
 from study import figures, stats
-from study.columns import REPORT_METRICS, label, words
+from study.columns import BUDGETS_MS, REPORT_METRICS, label, length_at, words
 from study.figures.convergence import convergence_curves
 from study.figures.pareto import QUALITY_METRICS, TIME_METRIC, pareto_points
 from study.figures.style import budget_bound, configurations, planner_styles
@@ -31,7 +31,7 @@ from study.paper.figures import PAPER_FIGURES
 from study.paper.tables import ablation_table, table2, table2_markdown
 from study.report import human
 from study.report.document import Document
-from study.report.notmeasured import not_measured
+from study.report.notmeasured import checker_handicap, not_measured
 from study.report.tables import (
     comparison_frame,
     comparison_table,
@@ -213,6 +213,27 @@ def _ablation_section(doc: Document, runs: pd.DataFrame, paths: pd.DataFrame) ->
                 if c.endswith(" ratio")
             }
         )
+    )
+
+
+def _first_solutions(runs: pd.DataFrame, anytime: list[str]) -> str | None:
+    """What the budget-bound planners' times hide: when they first had a path, and its
+    length after the longest budget their limit reached (the ``progress`` columns)."""
+    if not anytime or "first_solution_time_s" not in runs:
+        return None
+    budgets = [ms for ms in BUDGETS_MS if ms / 1000 <= runs["time_limit_s"].min()]
+    parts = []
+    for config in anytime:
+        rows = runs[runs["planner_config"] == config]
+        first = rows["first_solution_time_s"].median()
+        text = f"`{config}` {human.duration(first)}"
+        if budgets:
+            at = rows[length_at(budgets[-1])].median()
+            text += f" (path {human.sig(at)} cells after {budgets[-1]} ms)"
+        parts.append(text)
+    return (
+        "The anytime planners' median time to a first solution, from OMPL's progress samples "
+        f"(every 5 ms): {'; '.join(parts)}."
     )
 
 
@@ -461,6 +482,12 @@ def build_report(
         if reference is not None
     }
     doc.table(time_table(grouped, reference, rule, against.get("ompl_time_s")))
+    anytime = _first_solutions(grouped, bound)
+    if anytime:
+        doc.paragraph(anytime)
+    handicap = checker_handicap(runs)
+    if handicap:
+        doc.paragraph(handicap)
     doc.heading(f"Success per {unit}")
     doc.table(success_overview(grouped))
     doc.heading("What was not measured")

@@ -26,28 +26,29 @@ def _maps_bullet(runs: pd.DataFrame) -> str | None:
     )
 
 
-def _checkers_bullet(runs: pd.DataFrame) -> str | None:
-    """The sampling planners' Python checkers: their cost is inside every time, never apart."""
+def checker_handicap(runs: pd.DataFrame) -> str | None:
+    """The sampling planners' Python checkers in numbers: the share of their runs spent inside
+    them and the checks a run made (the ``work`` columns), or ``None`` without them."""
     pairs = configurations(runs)
     sampling = [c for c, p in pairs.items() if planner_group(p).key == "sampling"]
-    if not sampling:
+    if not sampling or "checker_share" not in runs:
         return None
     rows = runs[runs["planner_config"].isin(sampling)]
-    counts = [
-        f"{c.removesuffix('_checks').replace('_', ' ')} checks {human.count(rows[c].median())}"
-        for c in sorted(runs.columns)
-        if c.endswith("_checks") and rows[c].notna().any()
-    ]
-    counted = (
-        f" The planners that report them made a median of {', '.join(counts)} per run."
-        if counts
-        else ""
-    )
+    share = rows["checker_share"].dropna()
+    if share.empty:
+        return None
+    checks = rows["state_checks"] + rows["motion_checks"]
+    per_check = (rows["checker_time_s"] / checks.where(checks > 0)).median()
     return (
         "The sampling planners check states and motions through this study's exact grid "
-        "checkers, written in Python: every check crosses from OMPL's C++ into Python, and "
-        "that cost is inside their times; it is not measured apart, so their times are "
-        "those of OMPL with Python checkers, not with native ones." + counted
+        "checkers, written in Python: a median "
+        f"{human.percent(100 * share.median())} of each of their runs went inside them "
+        f"({human.count(rows['motion_checks'].median())} motion and "
+        f"{human.count(rows['state_checks'].median())} state checks a run, "
+        f"{human.count(rows['cells_examined'].median())} cells examined, "
+        f"{human.duration(per_check)} a check), and more in the C++ → Python crossing of "
+        "every check, which no timer sees; compiled checkers would give them more iterations "
+        "in the same time, so their times and lengths are those of OMPL with Python checkers."
     )
 
 
@@ -72,7 +73,7 @@ def _machine_bullet(runs: pd.DataFrame, manifest: dict) -> str:
 
 def not_measured(runs: pd.DataFrame, manifest: dict) -> list[str]:
     """The limits of the measurement, each from the results that have it."""
-    bullets = [_maps_bullet(runs), _checkers_bullet(runs), _machine_bullet(runs, manifest)]
+    bullets = [_maps_bullet(runs), checker_handicap(runs), _machine_bullet(runs, manifest)]
     narrowing = manifest.get("narrowing")
     if narrowing and any(v for v in narrowing.values()):
         given = ", ".join(f"{k} {v}" for k, v in narrowing.items() if v)
