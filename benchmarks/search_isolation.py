@@ -28,7 +28,8 @@ from study.experiment import load_experiment
 from study.experiment.expand import expand
 from study.run.unit import run_unit
 
-CONFIGS = ("improved-hybrid-astar", "hybrid-no-smoothing", "astar")
+# In the experiment's order: A* before the hybrid, the identical search without the spline after.
+CONFIGS = ("astar", "improved-hybrid-astar", "hybrid-no-smoothing")
 PAIRS = (
     ("improved-hybrid-astar", "hybrid-no-smoothing"),
     ("improved-hybrid-astar", "astar"),

@@ -4,15 +4,17 @@ Inside OMPL's Benchmark a run's search follows the previous run's post-processin
 path, smoothing, the metrics), which evicts the caches the search works in: two configurations
 whose searches are identical measured 1.3–1.4× apart there, the one that smooths being slower.
 So the study times the searches here, in the unit's process, before its Benchmark starts, with
-nothing between two clocks but the set-up of the next search (its problem and tables):
+nothing between two clocks but searches and their set-up (problem and tables):
 
 1. every grid configuration first searches the query once, untimed: a warm-up, never a
    sample; its time is kept (the first configuration's is the query's cold run, caches empty of
    it; a later one's follows the configurations before it);
 2. ``runs`` rounds follow, each timing every configuration's search once, round robin (each
-   round starting one configuration later), so that a drift in the machine's load and the
-   position in a round fall on all configurations alike; run ``i`` of a configuration gets
-   round ``i``'s time;
+   round starting one configuration later), so that a drift in the machine's load falls on all
+   configurations alike; run ``i`` of a configuration gets round ``i``'s time. Each timed search
+   directly follows an untimed run of the same search, so that it finds the caches as its own
+   search leaves them: without that, a search timed after another configuration's measured up
+   to 15 % slower than the same search timed after its own kind;
 3. the same, warm-up included, for the *floor* query: from the start to a free 4-neighbour, one
    step, which times what any call costs on this map whatever the query (on the paper's 10×10
    and 20×20 maps most of a search's time).
@@ -116,10 +118,13 @@ def _rounds(
         shift = round_index % len(names)
         for name in names[shift:] + names[:shift]:
             planner, params = configs[name]
-            ok = not math.isnan(warm_up[name])
-            times[name].append(
-                _timed_search(planner, grid, start, goal, params, limit) if ok else math.nan
-            )
+            if math.isnan(warm_up[name]):
+                times[name].append(math.nan)
+                continue
+            # The same search once more first, untimed: the timed one then finds the caches
+            # as its own search leaves them, whichever configuration ran before it.
+            _timed_search(planner, grid, start, goal, params, limit)
+            times[name].append(_timed_search(planner, grid, start, goal, params, limit))
     return warm_up, times
 
 

@@ -59,7 +59,8 @@ def test_rounds_rotate_so_that_no_configuration_is_always_first(monkeypatch):
     configs = {"a": ("a", {}), "b": ("b", {}), "c": ("c", {})}
     grid = GridMap(np.zeros((1, 1), bool))  # no 4-neighbour: no floor rounds
     times = time_searches(configs, grid, (0, 0), (0, 0), runs=3, time_limit_s=1.0)
-    assert order == ["a", "b", "c", "a", "b", "c", "b", "c", "a", "c", "a", "b"]
+    # The warm-ups, then each round, every timed search after an untimed one of its own.
+    assert order == ["a", "b", "c", *"aabbcc", *"bbccaa", *"ccaabb"]
     assert all(math.isnan(v) for t in times.values() for v in t.floor)
 
 
@@ -89,5 +90,6 @@ def test_a_search_stops_at_the_first_slice_past_the_time_limit(monkeypatch):
     monkeypatch.setattr(Search, "step", counted)
     grid = GridMap(np.zeros((300, 300), bool))  # Dijkstra needs far more than one slice here
     time_searches({"d": ("dijkstra", {})}, grid, (0, 0), (299, 299), runs=2, time_limit_s=0.0)
-    # Warm-up and two runs of the query, one slice each; the floor query ends in its first.
-    assert steps == [search_timing.SLICE_EXPANSIONS] * 6
+    # Warm-up and two (untimed, timed) pairs of the query, one slice each; the floor query's
+    # searches end in their first.
+    assert steps == [search_timing.SLICE_EXPANSIONS] * 10
