@@ -9,12 +9,13 @@ nothing between two clocks but searches and their set-up (problem and tables):
 1. every grid configuration first searches the query once, untimed: a warm-up, never a
    sample; its time is kept (the first configuration's is the query's cold run, caches empty of
    it; a later one's follows the configurations before it);
-2. ``runs`` rounds follow, each timing every configuration's search once, round robin (each
-   round starting one configuration later), so that a drift in the machine's load falls on all
-   configurations alike; run ``i`` of a configuration gets round ``i``'s time. Each timed search
-   directly follows an untimed run of the same search, so that it finds the caches as its own
-   search leaves them: without that, a search timed after another configuration's measured up
-   to 15 % slower than the same search timed after its own kind;
+2. ``runs`` rounds follow, each timing every configuration's search once, in an order of its
+   own (a seeded shuffle), so that a drift in the machine's load falls on all configurations
+   alike and none always follows the same one; run ``i`` of a configuration gets round ``i``'s
+   time. Each timed search directly follows an untimed run of the same search. Both matter:
+   over the paper experiment, the search timed right after A*'s measured 13–15 % slower than
+   the identical search elsewhere in the round, and still 5 % slower with the untimed run
+   before it, whichever configuration it was;
 3. the same, warm-up included, for the *floor* query: from the start to a free 4-neighbour, one
    step, which times what any call costs on this map whatever the query (on the paper's 10×10
    and 20×20 maps most of a search's time).
@@ -26,8 +27,10 @@ Benchmark's runs search exactly what is timed here.
 
 from __future__ import annotations
 
+import gc
 import logging
 import math
+import random
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -85,9 +88,17 @@ def _timed_search(
 ) -> float:
     """One search's time, stopped like the Benchmark's run at the time limit."""
     search = Search(planner, grid, start, goal, **params)
-    while not search.step(SLICE_EXPANSIONS):
-        if search.search_time_s() >= limit:
-            break
+    # No collection inside the clock: where one falls depends on what ran before (the order of
+    # the configurations), not on the search (timeit pauses the collector alike).
+    collecting = gc.isenabled()
+    gc.disable()
+    try:
+        while not search.step(SLICE_EXPANSIONS):
+            if search.search_time_s() >= limit:
+                break
+    finally:
+        if collecting:
+            gc.enable()
     return search.search_time_s()
 
 
@@ -114,9 +125,9 @@ def _rounds(
     times: dict[str, list[float]] = {name: [] for name in configs}
     names = list(configs)
     for round_index in range(runs):
-        # Each round starts one configuration later, so that none is always first.
-        shift = round_index % len(names)
-        for name in names[shift:] + names[:shift]:
+        # Each round in another order (seeded: the same every time), so that no configuration
+        # always follows the same one.
+        for name in random.Random(round_index).sample(names, len(names)):
             planner, params = configs[name]
             if math.isnan(warm_up[name]):
                 times[name].append(math.nan)

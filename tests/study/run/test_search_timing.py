@@ -48,7 +48,7 @@ def test_every_configuration_gets_one_time_per_run_and_a_floor():
         assert all(v > 0 and math.isfinite(v) for v in (*t.runs, *t.floor, t.warm_up_s))
 
 
-def test_rounds_rotate_so_that_no_configuration_is_always_first(monkeypatch):
+def test_rounds_pair_each_timed_search_with_its_own_and_change_the_order(monkeypatch):
     order = []
 
     def fake(planner, grid, start, goal, params, limit):
@@ -56,11 +56,22 @@ def test_rounds_rotate_so_that_no_configuration_is_always_first(monkeypatch):
         return 1.0
 
     monkeypatch.setattr(search_timing, "_timed_search", fake)
-    configs = {"a": ("a", {}), "b": ("b", {}), "c": ("c", {})}
+    names = [f"c{i}" for i in range(6)]
+    configs = {n: (n, {}) for n in names}
     grid = GridMap(np.zeros((1, 1), bool))  # no 4-neighbour: no floor rounds
-    times = time_searches(configs, grid, (0, 0), (0, 0), runs=3, time_limit_s=1.0)
-    # The warm-ups, then each round, every timed search after an untimed one of its own.
-    assert order == ["a", "b", "c", *"aabbcc", *"bbccaa", *"ccaabb"]
+    times = time_searches(configs, grid, (0, 0), (0, 0), runs=4, time_limit_s=1.0)
+    assert order[:6] == names  # the warm-ups, in the given order
+    rounds = [order[6 + 12 * r : 6 + 12 * (r + 1)] for r in range(4)]
+    for searches in rounds:
+        assert searches[0::2] == searches[1::2]  # an untimed search, then the same timed
+        assert sorted(searches[0::2]) == names  # every configuration once a round
+    followers = {tuple(searches[0::2]) for searches in rounds}
+    assert len(followers) == 4  # every round in another order
+    # ... and the same orders every time (seeded).
+    again = []
+    monkeypatch.setattr(search_timing, "_timed_search", lambda p, *a: again.append(p) or 1.0)
+    time_searches(configs, grid, (0, 0), (0, 0), runs=4, time_limit_s=1.0)
+    assert again == order
     assert all(math.isnan(v) for t in times.values() for v in t.floor)
 
 
@@ -93,3 +104,26 @@ def test_a_search_stops_at_the_first_slice_past_the_time_limit(monkeypatch):
     # Warm-up and two (untimed, timed) pairs of the query, one slice each; the floor query's
     # searches end in their first.
     assert steps == [search_timing.SLICE_EXPANSIONS] * 10
+
+
+def test_no_collection_runs_inside_the_clock(monkeypatch):
+    import gc
+
+    seen = []
+    step = Search.step
+
+    def watched(self, max_expansions):
+        seen.append(gc.isenabled())
+        return step(self, max_expansions)
+
+    monkeypatch.setattr(Search, "step", watched)
+    assert gc.isenabled()
+    time_searches(
+        {"a": ("astar", {})},
+        GridMap(np.zeros((5, 5), bool)),
+        (0, 0),
+        (4, 4),
+        runs=1,
+        time_limit_s=1.0,
+    )
+    assert seen and not any(seen) and gc.isenabled()
