@@ -174,7 +174,7 @@ def paper_claims(runs: pd.DataFrame, rule: Rule = Rule()) -> list[ClaimCheck]:
         _difference_claim(
             runs,
             "The path keeps the safety distance (one cell) from obstacles: the share of the "
-            "path (samples 0.1 cell apart) inside it.",
+            "path's length inside it.",
             "unsafe_fraction",
             want="better",
             rule=rule,
@@ -182,8 +182,8 @@ def paper_claims(runs: pd.DataFrame, rule: Rule = Rule()) -> list[ClaimCheck]:
         _difference_claim(
             runs,
             "The path is smoother (§III.B, conclusion): the total turning along the path (the "
-            "sum of absolute heading changes, which compares a polyline with a curve; peak "
-            "curvature does not, a polyline's corner having none).",
+            "sum of absolute heading changes, the same for a curve whatever its vertices; the "
+            "maximum curvature, per one-cell stretch, is in the report's tables).",
             "total_turning_rad",
             want="better",
             rule=rule,
