@@ -22,6 +22,8 @@ from study.report import human
 
 
 def _median(runs: pd.DataFrame, map_name: str, config: str, metric: str) -> float:
+    if metric not in runs:  # results of code that did not measure it
+        return math.nan
     rows = runs[
         (runs["map"] == map_name)
         & (runs["query_id"] == PAPER_QUERY)
