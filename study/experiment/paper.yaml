@@ -14,9 +14,9 @@ runs: 5
 # The maps are at most 50 x 50 cells: RRT-Connect and the grid planners answer in milliseconds,
 # and RRT*, PRM, PRM*, BIT* and Informed RRT* have converged close to the optimum well within
 # this. Those five use their whole limit on every run, so the limit sets the study's cost. In
-# the results/paper of `make reproduce` at 1c4301c their median ompl_time_s is 0.33 s and a
-# unit (23 configurations x 5 runs) takes a median unit_wall_s of 11.1 s: 63 units / 2 cores,
-# 7 min 49 s with the report (`time make reproduce`).
+# the results/paper of `make reproduce` at 8ed34d4 their median ompl_time_s is 0.33 s and a
+# unit (29 configurations x 5 runs) takes a median unit_wall_s of 13.0 s: 63 units / 2 cores,
+# 9 min 20 s with the report (`time make reproduce`).
 time_limit_s: 0.25
 memory_limit_mb: 4096
 simplify: false
