@@ -19,6 +19,7 @@ from study.paper import (
     TRADITIONAL,
 )
 from study.report import human
+from study.report.tables import resolutions
 
 
 def _median(runs: pd.DataFrame, map_name: str, config: str, metric: str) -> float:
@@ -47,6 +48,7 @@ def table2(runs: pd.DataFrame) -> pd.DataFrame:
     (`study.stats.reduction`, with its 95 % interval).
     """
     rows = []
+    per_cell = resolutions(runs)
     for paper, claimed_time, claimed_nodes in zip(
         TABLE_II, CLAIMED_TIME_REDUCTION_PCT, CLAIMED_NODE_REDUCTION_PCT, strict=True
     ):
@@ -99,6 +101,7 @@ def table2(runs: pd.DataFrame) -> pd.DataFrame:
                 "node reduction % all queries low": everywhere.low,
                 "node reduction % all queries high": everywhere.high,
                 "queries": everywhere.n,
+                "resolution m": per_cell.get(m),
             }
         )
     return pd.DataFrame(rows)
@@ -116,28 +119,51 @@ _TABLE2_PAIRS = (
     ("nodes, A* (paper)", "A* nodes", "paper A* nodes", human.count),
     ("nodes, hybrid (paper)", "hybrid nodes", "paper hybrid nodes", human.count),
     ("node reduction (paper)", "node reduction %", "paper node reduction %", human.percent),
-    ("length, A* (paper)", "A* length", "paper A* length", human.sig),
-    ("length, hybrid (paper)", "hybrid length", "paper hybrid length", human.sig),
 )
+# Lengths: ours in cells and metres, the paper's as its table gives them (grid units).
+_TABLE2_LENGTHS = (
+    ("length, A* (paper)", "A* length", "paper A* length"),
+    ("length, hybrid (paper)", "hybrid length", "paper hybrid length"),
+)
+
+
+def _cells_and_metres(value: float, resolution_m: float | None) -> str:
+    """``15.1 cells, 7.54 m`` (the metres where the resolution is known)."""
+    if human.missing(resolution_m):
+        return f"{human.sig(value)} cells"
+    return f"{human.sig(value)} cells, {human.sig(value * resolution_m)} m"
 
 
 def table2_markdown(table: pd.DataFrame) -> pd.DataFrame:
     """Table II for reading: ours and the paper's side by side in one cell each, in human
-    units (lengths and clearances in cells)."""
+    units (lengths and clearances in cells and, where the runs recorded the map's resolution,
+    metres; the paper's lengths as its table gives them)."""
     out = pd.DataFrame({"map": table["map"]})
     for heading, ours, paper, fmt in _TABLE2_PAIRS:
         out[heading] = [
             f"{fmt(a)} ({fmt(b)})" if not human.missing(a) else human.NO_VALUE
             for a, b in zip(table[ours], table[paper], strict=True)
         ]
+    for heading, ours, paper in _TABLE2_LENGTHS:
+        out[heading] = [
+            f"{_cells_and_metres(a, r)} ({human.sig(b)})"
+            if not human.missing(a)
+            else human.NO_VALUE
+            for a, b, r in zip(table[ours], table[paper], table["resolution m"], strict=True)
+        ]
     out["one-step search, A* / hybrid"] = [
         f"{_ms(a)} / {_ms(b)}"
         for a, b in zip(table["A* one-step ms"], table["hybrid one-step ms"], strict=True)
     ]
     out["hybrid search + smoothing"] = [_ms(v) for v in table["hybrid search + smoothing ms"]]
-    out["min clearance, A* / hybrid (cells)"] = [
-        f"{human.sig(a)} / {human.sig(b)}"
-        for a, b in zip(table["A* min clearance"], table["hybrid min clearance"], strict=True)
+    out["min clearance, A* / hybrid"] = [
+        f"{human.sig(a)} / {human.cells(b, r)}"
+        for a, b, r in zip(
+            table["A* min clearance"],
+            table["hybrid min clearance"],
+            table["resolution m"],
+            strict=True,
+        )
     ]
     out["node reduction, all queries (95 % CI)"] = [
         f"{human.percent(p)} ({human.percent(lo)} to {human.percent(hi)}), n = {n}"

@@ -15,7 +15,7 @@ from study.commands.report import rule_from
 from study.figures.style import configurations, lineup
 from study.paper import IMPROVED, TABLE_II, TRADITIONAL
 from study.paper.claims import paper_claims
-from study.paper.tables import table2
+from study.paper.tables import table2, table2_markdown
 from study.report import build_report, write_report
 from study.report.document import Document
 from study.results import load_results
@@ -294,3 +294,14 @@ def test_an_incomplete_run_says_so_and_lists_its_failures(study_results):
     manifest = {**manifest, "complete": False, "failures": failures}
     md = build_report(runs, paths, manifest).document.markdown()
     assert "**Incomplete results**" in md and "`paper/paper-10x10/random-9`: lost" in md
+
+
+def test_table2_gives_lengths_and_clearances_in_metres_where_the_runs_know_them():
+    runs = planted().assign(query_id="paper")
+    runs = runs.assign(length_m=runs["length_cells"] * 0.25)
+    readable = table2_markdown(table2(runs))
+    length = readable["length, A* (paper)"].iloc[0]
+    assert length.endswith(")") and " cells, " in length and " m (" in length
+    assert readable["min clearance, A* / hybrid"].iloc[0].endswith(" m)")
+    without = table2_markdown(table2(runs.drop(columns=["length_m"])))
+    assert " m" not in without["length, A* (paper)"].iloc[0]
