@@ -10,7 +10,7 @@ Our columns, added to every planner's runs (grid planners and OMPL's alike, so t
   Benchmark with nothing but searches between the clocks, :mod:`study.run.search_timing`; OMPL's
   ``time`` also holds about 1–4 ms of framework overhead, which dominates on small maps),
   ``search time in run`` (the same search timed inside the Benchmark's run, after the previous
-  run's post-processing: kept to show the difference), ``warm-up search time``, ``floor search
+  run's post-processing: kept to show the difference), ``warm up search time``, ``floor search
   time`` (a one-step query), ``expanded nodes``, ``generated nodes``, ``smoothing repairs``,
   ``smoothing time``, ``safety fallback``; ``graph states`` is replaced by the expansions (OMPL
   records 0 for a Python planner). Empty — NULL in the database — for OMPL's planners.
