@@ -159,9 +159,7 @@ def comparison_frame(
         sub = runs[runs["map"] == map_name]
         if reference not in set(sub["planner_config"]) or sub[metric].notna().sum() == 0:
             continue
-        with_values = [
-            c for c in lineup(sub) if sub.loc[sub["planner_config"] == c, metric].notna().any()
-        ]
+        with_values = _measured(sub, metric)
         if reference not in with_values or len(with_values) < 2:
             continue
         result = stats.compare(
@@ -231,6 +229,11 @@ def comparison_table(
     return _ordered(table, runs)
 
 
+def _measured(runs: pd.DataFrame, metric: str) -> list[str]:
+    """The configurations of ``runs`` with a value of ``metric``, in the report's order."""
+    return [c for c in lineup(runs) if runs.loc[runs["planner_config"] == c, metric].notna().any()]
+
+
 def pairwise_frame(runs: pd.DataFrame, metric: str, rule: Rule = Rule()) -> pd.DataFrame:
     """Every pair of configurations on ``metric``, per map (Holm over the pairs of a map), as
     numbers; on a time metric, the budget-bound configurations are left out (their time is
@@ -241,12 +244,7 @@ def pairwise_frame(runs: pd.DataFrame, metric: str, rule: Rule = Rule()) -> pd.D
     bound = budget_bound(runs)
     for map_name in map_order(runs):
         sub = runs[runs["map"] == map_name]
-        names = [
-            c
-            for c in lineup(sub)
-            if sub.loc[sub["planner_config"] == c, metric].notna().any()
-            and not (timing and c in bound)
-        ]
+        names = [c for c in _measured(sub, metric) if not (timing and c in bound)]
         if len(names) < 2:
             continue
         result = stats.compare(

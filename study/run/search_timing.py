@@ -13,9 +13,10 @@ nothing between two clocks but searches and their set-up (problem and tables):
    own (a seeded shuffle), so that a drift in the machine's load falls on all configurations
    alike and none always follows the same one; run ``i`` of a configuration gets round ``i``'s
    time. Each timed search directly follows an untimed run of the same search. Both matter:
-   over the paper experiment, the search timed right after A*'s measured 13–15 % slower than
-   the identical search elsewhere in the round, and still 5 % slower with the untimed run
-   before it, whichever configuration it was;
+   in the paper experiment's ablation table (``make reproduce`` at commits 4b6616f and
+   961dd6d, which had the one and then the other fault), the search timed right after A*'s
+   read 12–19 % slower than the identical search elsewhere in the round, and still 5–6 % slower
+   with the untimed run before it;
 3. the same, warm-up included, for the *floor* query: from the start to a free 4-neighbour, one
    step, which times what any call costs on this map whatever the query (on the paper's 10×10
    and 20×20 maps most of a search's time).
