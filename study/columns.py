@@ -44,7 +44,7 @@ class Column:
         check), ``"simplified"`` (OMPL's simplifier, when an experiment asks) or
         ``"derived"`` (computed when results are read).
     unit : str
-        ``"s"``, ``"cells"``, ``"m"``, ``"rad"``, ``"1/cell"``, ``"count"`` or empty.
+        ``"s"``, ``"cells"``, ``"m"``, ``"rad"``, ``"1/cell"``, ``"1/m"``, ``"count"`` or empty.
     label : str
         The axis label, with the unit.
     description : str
@@ -402,6 +402,40 @@ _ALL = (
     ),
     Column("ompl_solved", dtype="bool", group="ompl", log_name="solved"),
     Column("status_code", dtype="int", group="ompl", log_name="status"),
+    # The grid and the robot the runs planned for (the experiment's settings).
+    Column(
+        "cell_size_m",
+        dtype="float",
+        group="unit",
+        unit="m",
+        label="cell size (m)",
+        description="metres per cell of the grid the runs planned on",
+    ),
+    Column("robot", dtype="str", group="unit", description="the robot the experiment plans for"),
+    Column(
+        "robot_radius_m",
+        dtype="float",
+        group="unit",
+        unit="m",
+        label="robot radius (m)",
+        description="the robot's inscribed radius (m)",
+    ),
+    Column(
+        "inflation_radius_m",
+        dtype="float",
+        group="unit",
+        unit="m",
+        label="inflation radius (m)",
+        description="how far Nav2's inflation cost reaches from obstacles (m)",
+    ),
+    Column(
+        "cost_scaling_factor",
+        dtype="float",
+        group="unit",
+        unit="1/m",
+        label="cost scaling factor (1/m)",
+        description="the decay of Nav2's inflation cost per metre",
+    ),
     # When and how long, per unit and run.
     Column("started_at", dtype="str", group="unit", timing=True),
     Column("unit_warm_up_s", dtype="float", group="unit", unit="s", timing=True),

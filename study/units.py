@@ -108,6 +108,11 @@ class Unit:
     simplify : bool
         Whether OMPL also simplifies each solution (its ``simplified *`` columns); off by
         default, because the simplifier turns a grid path into a different path.
+    robot : str
+        The robot the experiment plans for (its name), empty if none.
+    robot_radius_m, inflation_radius_m, cost_scaling_factor : float or None
+        That robot's inscribed radius and Nav2's inflation around it (the experiment's
+        ``robot``); ``None`` without one.
     reference_length : float or None
         A known optimal length in cells (a Moving AI ``.scen`` query's), recorded with the runs.
     metrics : tuple of str
@@ -131,6 +136,10 @@ class Unit:
     safety_distance_cells: int = DEFAULT_SAFETY_DISTANCE_CELLS
     safety_factor: float = DEFAULT_SAFETY_FACTOR
     simplify: bool = False
+    robot: str = ""
+    robot_radius_m: float | None = None
+    inflation_radius_m: float | None = None
+    cost_scaling_factor: float | None = None
     reference_length: float | None = None
     metrics: tuple[str, ...] = ()
 

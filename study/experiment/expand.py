@@ -18,7 +18,7 @@ from study.units import (
 )
 
 if TYPE_CHECKING:
-    from study.experiment.spec import Experiment, MapRef, SafetySettings
+    from study.experiment.spec import Experiment, MapRef, RobotSettings, SafetySettings
 
 
 def _is_int(value: Any) -> bool:
@@ -30,11 +30,16 @@ def _with_experiment_values(
     params: Mapping[str, Any],
     safety: SafetySettings,
     cells: int,
+    robot: RobotSettings | None = None,
 ) -> dict[str, Any]:
-    """A configuration's parameters plus the experiment's safety defaults (the movement model
-    is set when the unit runs: :func:`planners.lookup.with_movement`)."""
+    """A configuration's parameters plus the experiment's safety and robot defaults (the
+    movement model is set when the unit runs: :func:`planners.lookup.with_movement`)."""
     names = set(planner_spec(planner).param_names)
     result = dict(params)
+    if robot is not None:
+        for name, value in robot.planner_params().items():
+            if name in names:
+                result.setdefault(name, value)
     if "safety_distance" in names and not {"safety_distance", "safety_distance_m"} & set(params):
         result["safety_distance"] = cells
     if "d" in names:
@@ -124,6 +129,14 @@ def expand(
                     safety_distance_cells=cells,
                     safety_factor=experiment.safety.d,
                     simplify=experiment.simplify,
+                    robot=experiment.robot.name if experiment.robot else "",
+                    robot_radius_m=experiment.robot.radius_m if experiment.robot else None,
+                    inflation_radius_m=(
+                        experiment.robot.inflation_radius_m if experiment.robot else None
+                    ),
+                    cost_scaling_factor=(
+                        experiment.robot.cost_scaling_factor if experiment.robot else None
+                    ),
                     reference_length=reference,
                     metrics=experiment.metrics,
                 )
@@ -161,5 +174,7 @@ def _load(experiment: Experiment, ref: MapRef) -> tuple[GridMap, GridMap]:
 
 
 def _configure(experiment: Experiment, config: PlannerConfig, cells: int) -> PlannerConfig:
-    params = _with_experiment_values(config.planner, config.param_dict, experiment.safety, cells)
+    params = _with_experiment_values(
+        config.planner, config.param_dict, experiment.safety, cells, experiment.robot
+    )
     return PlannerConfig(config.name, config.planner, params)

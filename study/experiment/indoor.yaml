@@ -16,7 +16,14 @@ memory_limit_mb: 4096
 simplify: false
 # A 10 cm grid: fine enough for doorways, coarse enough to keep a query in milliseconds.
 resolution_m: 0.1
-# A service robot of 0.25 m radius plus a 5 cm margin: 3 cells on the 0.1 m grid.
+# The robot: a hotel delivery robot, the Pudu BellaBot, 565 x 537 x 1290 mm ("Robot
+# dimensions", BellaBot support manual, HUTECH Robotics,
+# https://chat.hutechrobotics.com/bellabot.html), so an inscribed radius of 537 / 2 = 0.27 m
+# (the same page's minimum travel width of 70 cm leaves it room). The Nav2 planners inflate
+# obstacles around it with Nav2's defaults (0.55 m, cost_scaling_factor 10); every row records
+# the robot, and the report compares each path's clearance with its radius.
+robot: {name: Pudu BellaBot, radius_m: 0.27, inflation_radius_m: 0.55, cost_scaling_factor: 10}
+# The paper's security matrix: the robot's radius plus a 3 cm margin, 3 cells on the 0.1 m grid.
 safety: {distance_m: 0.3, d: 5, penalty: paper}
 maps:
   - aws-hospital
@@ -38,16 +45,12 @@ planners:
   # Bidirectional search's meeting-bound stop (stop when the open lists' keys reach the best
   # meeting): with the penalty in the keys they are no lower bounds, so no cost is optimal.
   hybrid-meeting-bound-stop: {planner: improved-hybrid-astar, stop: optimal}
-  # The baselines a robotics reviewer expects (see paper.yaml). The Nav2 planners plan for a
-  # real hotel delivery robot: Pudu BellaBot, 565 x 537 x 1290 mm ("Robot dimensions", BellaBot
-  # support manual, HUTECH Robotics, https://chat.hutechrobotics.com/bellabot.html), so an
-  # inscribed radius of 537 / 2 = 0.27 m (Nav2's cost 253 is the inscribed radius; the same
-  # page's minimum travel width of 70 cm leaves it room). Nav2's default inflation: 0.55 m,
-  # cost_scaling_factor 10.
+  # The baselines a robotics reviewer expects (see paper.yaml); the Nav2 planners plan for the
+  # experiment's robot (above).
   theta-star: {planner: theta-star}
   lazy-theta-star: {planner: lazy-theta-star}
-  nav2-smac-2d: {planner: nav2-smac-2d, robot_radius_m: 0.27}
-  nav2-theta-star: {planner: nav2-theta-star, robot_radius_m: 0.27}
+  nav2-smac-2d: {planner: nav2-smac-2d}
+  nav2-theta-star: {planner: nav2-theta-star}
   astar-ompl-simplified: {planner: astar, ompl_simplifier: simplify-max}
   ompl-rrtconnect: {planner: ompl-rrtconnect}
   ompl-rrtstar: {planner: ompl-rrtstar}

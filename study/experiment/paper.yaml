@@ -20,6 +20,10 @@ runs: 5
 time_limit_s: 0.25
 memory_limit_mb: 4096
 simplify: false
+# The robot of the Nav2 planners and of the report's clearance comparison: the indoor
+# experiment's hotel robot (Pudu BellaBot, inscribed radius 0.27 m, see indoor.yaml), with
+# Nav2's default inflation.
+robot: {name: Pudu BellaBot, radius_m: 0.27, inflation_radius_m: 0.55, cost_scaling_factor: 10}
 # The paper's security weight square matrix: safety distance 1 cell (a 3 x 3 matrix), d = 5.
 safety: {distance_cells: 1, d: 5, penalty: paper}
 maps: [paper-10x10, paper-20x20, paper-50x50]
@@ -55,12 +59,11 @@ planners:
   # The baselines a robotics reviewer expects: any-angle Theta* and Lazy Theta* (Nash et al.
   # 2010), A* over Nav2's inflation cost as Smac Planner 2D charges it, Nav2's cost-aware Theta*,
   # and A* whose run's path is OMPL's own simplification of it (og.PathSimplifier.simplifyMax).
-  # The Nav2 planners' robot is the indoor experiment's hotel robot (radius 0.27 m, see
-  # indoor.yaml), with Nav2's default inflation (0.55 m, cost_scaling_factor 10).
+  # The Nav2 planners plan for the experiment's robot (above).
   theta-star: {planner: theta-star}
   lazy-theta-star: {planner: lazy-theta-star}
-  nav2-smac-2d: {planner: nav2-smac-2d, robot_radius_m: 0.27}
-  nav2-theta-star: {planner: nav2-theta-star, robot_radius_m: 0.27}
+  nav2-smac-2d: {planner: nav2-smac-2d}
+  nav2-theta-star: {planner: nav2-theta-star}
   astar-ompl-simplified: {planner: astar, ompl_simplifier: simplify-max}
   # OMPL's planners, on the same exact grid validity checker and motion validator.
   ompl-rrtconnect: {planner: ompl-rrtconnect}

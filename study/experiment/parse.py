@@ -32,6 +32,7 @@ from study.experiment.spec import (
     NAME_PATTERN,
     PENALTIES,
     QUERY_KINDS,
+    ROBOT_KEYS,
     SAFETY_KEYS,
     TOP_LEVEL_KEYS,
     Experiment,
@@ -39,6 +40,7 @@ from study.experiment.spec import (
     QueryPair,
     QuerySettings,
     RandomQueries,
+    RobotSettings,
     SafetySettings,
     ScenSample,
 )
@@ -221,9 +223,10 @@ class _Parser:
             self.add("simplify", f"expected true or false, got {simplify!r}")
         resolution_m = self.number(raw, "resolution_m", above=0.0, default=None)
         safety = self.safety(raw.get("safety", {}))
+        robot = self.robot(raw.get("robot", _MISSING))
         map_refs = self.maps(raw.get("maps", _MISSING))
         queries = self.queries(raw.get("queries", _MISSING), seed)
-        configs = self.planners(raw.get("planners", _MISSING), movement, safety)
+        configs = self.planners(raw.get("planners", _MISSING), movement, safety, robot)
         metrics = self.metrics(raw.get("metrics", _MISSING))
         if self.problems:
             raise ExperimentError(self.path, self.problems)
@@ -244,6 +247,7 @@ class _Parser:
             resolution_m=resolution_m,
             safety=safety,
             metrics=metrics,
+            robot=robot,
         )
 
     # -- scalar checks ----------------------------------------------------------------------
@@ -323,6 +327,47 @@ class _Parser:
             distance_m=metres,
             d=float(d),
             penalty=penalty,
+        )
+
+    def robot(self, raw: Any) -> RobotSettings | None:
+        if raw is _MISSING:
+            return None
+        data = self.mapping(raw, "robot", ROBOT_KEYS, "a mapping of " + ", ".join(ROBOT_KEYS))
+        if data is None:
+            return None
+        if "radius_m" not in data:
+            self.add("robot.radius_m", "missing (the robot's inscribed radius in metres)")
+        radius = self.number(data, "radius_m", above=0.0, default=None, where="robot.radius_m")
+        defaults = RobotSettings(radius_m=0.0)
+        inflation = self.number(
+            data,
+            "inflation_radius_m",
+            above=0.0,
+            default=defaults.inflation_radius_m,
+            where="robot.inflation_radius_m",
+        )
+        scaling = self.number(
+            data,
+            "cost_scaling_factor",
+            above=0.0,
+            default=defaults.cost_scaling_factor,
+            where="robot.cost_scaling_factor",
+        )
+        name = data.get("name", "")
+        if not isinstance(name, str):
+            self.add("robot.name", f"expected text, got {name!r}")
+            name = ""
+        if radius is None:
+            return None
+        if inflation < radius:
+            self.add(
+                "robot.inflation_radius_m",
+                f"{inflation:g} m is below the robot's radius_m {radius:g} m: the inflation "
+                "must reach at least the robot's radius",
+            )
+            return None
+        return RobotSettings(
+            radius_m=radius, name=name, inflation_radius_m=inflation, cost_scaling_factor=scaling
         )
 
     def maps(self, raw: Any) -> tuple[MapRef, ...]:
@@ -502,7 +547,7 @@ class _Parser:
         )
 
     def planners(
-        self, raw: Any, movement: str, safety: SafetySettings
+        self, raw: Any, movement: str, safety: SafetySettings, robot: RobotSettings | None
     ) -> tuple[PlannerConfig, ...]:
         if raw is _MISSING:
             return ()
@@ -515,13 +560,18 @@ class _Parser:
             return ()
         configs = []
         for name, body in raw.items():
-            config = self.planner(name, body, movement, safety)
+            config = self.planner(name, body, movement, safety, robot)
             if config is not None:
                 configs.append(config)
         return tuple(configs)
 
     def planner(
-        self, name: Any, body: Any, movement: str, safety: SafetySettings
+        self,
+        name: Any,
+        body: Any,
+        movement: str,
+        safety: SafetySettings,
+        robot: RobotSettings | None,
     ) -> PlannerConfig | None:
         key = f"planners.{name}"
         valid = planner_names()
@@ -568,7 +618,7 @@ class _Parser:
                 valid_params = False
         if not valid_params:
             return None
-        problem = _costs_problem(planner, params, movement, safety)
+        problem = _costs_problem(planner, params, movement, safety, robot)
         if problem:
             self.add(key, problem)
             return None
@@ -597,13 +647,18 @@ class _Parser:
 
 
 def _costs_problem(
-    planner: str, params: Mapping[str, Any], movement: str, safety: SafetySettings
+    planner: str,
+    params: Mapping[str, Any],
+    movement: str,
+    safety: SafetySettings,
+    robot: RobotSettings | None,
 ) -> str | None:
-    """What is wrong with a configuration's safety costs (such as penalty "cost" with JPS)."""
+    """What is wrong with a configuration's safety costs (such as penalty "cost" with JPS, or
+    an inflation radius below the robot's)."""
     spec = PLANNERS.get(planner)
     if spec is None or spec.costs is None:
         return None
-    full = _with_experiment_values(planner, params, safety, safety.distance_cells or 1)
+    full = _with_experiment_values(planner, params, safety, safety.distance_cells or 1, robot)
     try:
         full = with_movement(planner, full, movement)
         # A tiny map is enough: the combinations a planner refuses do not depend on the map.

@@ -9,6 +9,7 @@ from typing import Any
 
 import maps
 from maps.grid import GridMap
+from planners.inflation import NAV2_COST_SCALING_FACTOR, NAV2_INFLATION_RADIUS_M
 from planners.movement import DEFAULT_MOVEMENT
 from planners.security import safety_distance_cells
 from study.columns import METRICS
@@ -31,6 +32,7 @@ TOP_LEVEL_KEYS = (
     "simplify",
     "resolution_m",
     "safety",
+    "robot",
     "maps",
     "queries",
     "planners",
@@ -39,6 +41,9 @@ TOP_LEVEL_KEYS = (
 
 
 SAFETY_KEYS = ("distance_cells", "distance_m", "d", "penalty")
+
+
+ROBOT_KEYS = ("name", "radius_m", "inflation_radius_m", "cost_scaling_factor")
 
 
 PENALTIES = ("paper", "cost")
@@ -82,6 +87,41 @@ class SafetySettings:
         if self.distance_m is not None:
             return safety_distance_cells(grid, metres=self.distance_m)
         return int(self.distance_cells)
+
+
+@dataclass(frozen=True)
+class RobotSettings:
+    """The robot an experiment plans for: its size, and Nav2's inflation of obstacles around it.
+
+    Every planner with a parameter of the same name (the Nav2 planners' ``robot_radius_m``,
+    ``inflation_radius_m``, ``cost_scaling_factor``) gets these values unless its configuration
+    sets its own, and every row records them, so that a reader of the results knows which
+    robot a clearance is to be compared with.
+
+    Attributes
+    ----------
+    radius_m : float
+        The robot's inscribed radius in metres (Nav2's cost 253 zone).
+    name : str
+        What robot it is (and where its size comes from), for the report.
+    inflation_radius_m : float
+        How far the inflation cost reaches from obstacles, in metres (Nav2's default 0.55).
+    cost_scaling_factor : float
+        The inflation cost's decay per metre (Nav2's default 10).
+    """
+
+    radius_m: float
+    name: str = ""
+    inflation_radius_m: float = NAV2_INFLATION_RADIUS_M
+    cost_scaling_factor: float = NAV2_COST_SCALING_FACTOR
+
+    def planner_params(self) -> dict[str, float]:
+        """The planner parameters the robot sets, by name."""
+        return {
+            "robot_radius_m": self.radius_m,
+            "inflation_radius_m": self.inflation_radius_m,
+            "cost_scaling_factor": self.cost_scaling_factor,
+        }
 
 
 @dataclass(frozen=True)
@@ -184,6 +224,8 @@ class Experiment:
         The SHA-256 of the file's bytes, to record with results.
     movement, runs, time_limit_s, memory_limit_mb, simplify, resolution_m, safety, metrics
         The run settings (see the module docstring); ``metrics`` empty means all.
+    robot : RobotSettings or None
+        The robot the experiment plans for, if it names one.
     """
 
     name: str
@@ -202,6 +244,7 @@ class Experiment:
     resolution_m: float | None = None
     safety: SafetySettings = field(default_factory=SafetySettings)
     metrics: tuple[str, ...] = ()
+    robot: RobotSettings | None = None
 
     @property
     def config_names(self) -> tuple[str, ...]:

@@ -112,6 +112,21 @@ def _experiment_parameters(unit: Unit) -> dict[str, tuple[str, str]]:
         # The log's own seed line keeps the first seed a process set, whatever came after; the
         # converter drops spaces from these names, and "seed" is taken by that line's column.
         "rng_seed": ("INTEGER", str(unit.seed)),
+        **_robot_parameters(unit),
+    }
+
+
+def _robot_parameters(unit: Unit) -> dict[str, tuple[str, str]]:
+    """The robot the experiment plans for, as log properties (none without a robot: the log
+    has no empty value)."""
+    if unit.robot_radius_m is None:
+        return {}
+    return {
+        # OMPL's converter splits a property at " = "; the Parquet rows keep the name whole.
+        "robot": (TEXT, _log_value(unit.robot or "unnamed").replace(" = ", " - ")),
+        "robot_radius_m": ("REAL", repr(float(unit.robot_radius_m))),
+        "inflation_radius_m": ("REAL", repr(float(unit.inflation_radius_m))),
+        "cost_scaling_factor": ("REAL", repr(float(unit.cost_scaling_factor))),
     }
 
 
@@ -360,8 +375,11 @@ def _typed(kind: str, text: str) -> Any:
     return text
 
 
-def rows_from_experiment(benchmark: ot.Benchmark, unit: Unit) -> list[dict[str, Any]]:
-    """One typed row per recorded run: the unit's identity, OMPL's and our columns, provenance.
+def rows_from_experiment(
+    benchmark: ot.Benchmark, unit: Unit, grid: GridMap
+) -> list[dict[str, Any]]:
+    """One typed row per recorded run: the unit's identity and settings (``grid``'s cell size
+    among them), OMPL's and our columns, provenance.
 
     Column names are the database's (spaces → ``_``), renamed by
     :data:`study.columns.PARQUET_RENAMES` where a unit belongs in the name; ``status`` is the
@@ -378,6 +396,8 @@ def rows_from_experiment(benchmark: ot.Benchmark, unit: Unit) -> list[dict[str, 
         # What rebuilds the unit's grid for figures (load_unit_map): loader options, resampling.
         "map_options": json.dumps(dict(unit.map_options), sort_keys=True),
         "resolution_m": float("nan") if unit.resolution_m is None else unit.resolution_m,
+        # Metres per cell of the grid the runs planned on: what converts every cell column.
+        "cell_size_m": grid.resolution_m,
         "query_id": unit.query_id,
         "start_x": unit.start[0],
         "start_y": unit.start[1],
@@ -389,6 +409,15 @@ def rows_from_experiment(benchmark: ot.Benchmark, unit: Unit) -> list[dict[str, 
         "movement": unit.movement,
         "safety_distance_cells": unit.safety_distance_cells,
         "safety_factor": unit.safety_factor,
+        "robot": unit.robot,
+        **{
+            name: float("nan") if value is None else float(value)
+            for name, value in (
+                ("robot_radius_m", unit.robot_radius_m),
+                ("inflation_radius_m", unit.inflation_radius_m),
+                ("cost_scaling_factor", unit.cost_scaling_factor),
+            )
+        },
         "seed": unit.seed,
         "time_limit_s": unit.time_limit_s,
         "memory_limit_mb": unit.memory_limit_mb,
@@ -526,7 +555,7 @@ def run_unit(
         _add_convergence(benchmark, collector.values, unit)
         _write_back(benchmark, collector.values)
         log_text = _log_text(benchmark)
-        rows = rows_from_experiment(benchmark, unit)
+        rows = rows_from_experiment(benchmark, unit, grid)
         paths = _paths_with_identity(collector.paths, unit, rows)
     finally:
         # nanobind reports callbacks that still hold OMPL objects at exit as leaks.

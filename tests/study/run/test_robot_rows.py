@@ -1,0 +1,66 @@
+"""Every row records the grid's cell size and the robot the experiment plans for; the database
+records the robot as experiment properties."""
+
+from __future__ import annotations
+
+import math
+import sqlite3
+
+import maps
+from study.results import ResultStore
+from study.run.unit import run_unit
+from study.units import PlannerConfig, Unit
+
+
+def _unit(**robot) -> Unit:
+    (query,) = maps.entry("paper-20x20").queries()
+    return Unit(
+        experiment="robot-test",
+        map="paper-20x20",
+        query_id=query.name,
+        start=query.start,
+        goal=query.goal,
+        planners=(
+            PlannerConfig("astar", "astar"),
+            PlannerConfig(
+                "nav2", "nav2-smac-2d", {"robot_radius_m": robot.get("robot_radius_m", 0.1)}
+            ),
+        ),
+        seed=3,
+        runs=1,
+        time_limit_s=1.0,
+        resolution_m=0.25,
+        **robot,
+    )
+
+
+def test_rows_and_database_record_the_robot_and_the_cell_size(tmp_path):
+    unit = _unit(
+        robot="Bot = with; odd name",
+        robot_radius_m=0.3,
+        inflation_radius_m=0.6,
+        cost_scaling_factor=4.0,
+    )
+    outcome = run_unit(unit)
+    assert len(outcome.rows) == 2
+    for row in outcome.rows:
+        # The map is resampled from 0.5 m to 0.25 m cells: the row says which it planned on.
+        assert row["cell_size_m"] == 0.25
+        assert row["robot"] == "Bot = with; odd name"
+        assert (row["robot_radius_m"], row["inflation_radius_m"]) == (0.3, 0.6)
+        assert row["cost_scaling_factor"] == 4.0
+    store = ResultStore(tmp_path / "r")
+    store.commit(outcome)
+    runs = store.read_runs()
+    assert set(runs["robot_radius_m"]) == {0.3} and set(runs["cell_size_m"]) == {0.25}
+    with sqlite3.connect(store.database) as con:
+        robot, radius = con.execute("SELECT robot, robot_radius_m FROM experiments").fetchone()
+    # OMPL's converter would cut a property at " = " and the log at ";": both replaced.
+    assert robot == "Bot - with, odd name" and radius == 0.3
+
+
+def test_rows_without_a_robot_say_so():
+    (row, _) = run_unit(_unit()).rows
+    assert row["robot"] == "" and math.isnan(row["robot_radius_m"])
+    assert math.isnan(row["inflation_radius_m"]) and math.isnan(row["cost_scaling_factor"])
+    assert row["cell_size_m"] == 0.25
