@@ -12,7 +12,7 @@ Examples
 >>> spec.resolve({"stop": "first-meeting"})  # doctest: +NORMALIZE_WHITESPACE
 {'movement': '8', 'stop': 'first-meeting', 'scan': 'block', 'smooth': False,
  'keep_clearance': True, 'smoother': 'shortcut-arcs', 'min_turn_radius': 0.5,
- 'min_turn_radius_m': 0.0}
+ 'min_turn_radius_m': 0.0, 'ompl_simplifier': 'none'}
 >>> spec.is_optimal(spec.resolve({"stop": "first-meeting"}))
 False
 """
@@ -119,11 +119,32 @@ class PlannerSpec:
     def is_optimal(self, params: Mapping[str, Any]) -> bool:
         """Whether the planner is optimal with these parameters (defaults fill the rest)."""
         params = {p.name: params.get(p.name, p.default) for p in self.params}
-        if callable(self.optimal):
-            return bool(self.optimal(params))
-        return self.optimal and not any(
+        optimal = self.optimal(params) if callable(self.optimal) else self.optimal
+        return bool(optimal) and not any(
             params.get(name) in values for name, values in self.not_optimal_when.items()
         )
+
+    def smoothing(self, params: Mapping[str, Any]) -> str:
+        """How the cell path becomes the returned path, in words (``params`` resolved):
+        ``"none"``, the smoother's name, and ``" + ompl <simplifier>"`` after it if OMPL's
+        simplifier follows.
+
+        >>> PLANNERS["astar"].smoothing(PLANNERS["astar"].resolve({"smooth": True}))
+        'shortcut-arcs'
+        """
+        steps = [params["smoother"]] if params.get("smooth") else []
+        if params.get("ompl_simplifier", "none") != "none":
+            steps.append(f"ompl {params['ompl_simplifier']}")
+        return " + ".join(steps) or "none"
+
+    def search_params(self, params: Mapping[str, Any]) -> dict[str, Any]:
+        """The resolved parameters that decide the cell path (all but the smoothing ones):
+        two configurations with equal ones search alike and differ only in their smoothing.
+
+        >>> PLANNERS["jps"].search_params(PLANNERS["jps"].resolve({"smooth": True}))
+        {'movement': '8', 'scan': 'block'}
+        """
+        return {k: v for k, v in params.items() if k not in SMOOTHING_PARAM_NAMES}
 
     def make_engine(self, problem: GridProblem, params: Mapping[str, Any]) -> Any:
         """A fresh search engine for ``problem`` (``params`` as returned by :meth:`resolve`)."""
@@ -187,15 +208,22 @@ SMOOTHER_PARAMS = (
     ),
 )
 # OMPL's og.PathSimplifier on the run's path: applied by planners.ompl's adapter, the one place
-# that has OMPL's SpaceInformation; planners.solve refuses it.
+# that has OMPL's SpaceInformation; planners.solve refuses it. Every planner that smooths takes
+# it (see _with_path_options), and a simplified path is no path of the grid's graph.
+OMPL_SIMPLIFIERS = ("simplify-max", "shortcut-bspline")
 OMPL_SIMPLIFIER = ParamSpec(
     "ompl_simplifier",
     str,
     "none",
-    "inside OMPL only: 'simplify-max', the run's path is the cell path simplified by "
-    "og.PathSimplifier.simplifyMax (as OMPL's Benchmark simplifies)",
-    choices=("none", "simplify-max"),
+    "inside OMPL only: the run's path is the planner's path simplified by og.PathSimplifier: "
+    "'simplify-max' (simplifyMax, as OMPL's Benchmark simplifies) or 'shortcut-bspline' "
+    "(partialShortcutPath, then smoothBSpline)",
+    choices=("none", *OMPL_SIMPLIFIERS),
     engine=False,
+)
+# The parameters that turn the cell path into the returned path, and nothing else.
+SMOOTHING_PARAM_NAMES = frozenset(
+    (SMOOTH.name, KEEP_CLEARANCE.name, OMPL_SIMPLIFIER.name, *(p.name for p in SMOOTHER_PARAMS))
 )
 STOP = ParamSpec(
     "stop",
@@ -341,19 +369,25 @@ HYBRID_SWITCHES = (
 STOP_PAPER = replace(STOP, default="first-meeting")
 
 
-def _with_smoother(spec: PlannerSpec) -> PlannerSpec:
+def _with_path_options(spec: PlannerSpec) -> PlannerSpec:
     """``spec`` with those of :data:`SMOOTHER_PARAMS` that it lacks after ``keep_clearance``, if
-    it smooths at all (a planner may declare one itself, with its own default)."""
+    it smooths at all (a planner may declare one itself, with its own default), and with OMPL's
+    simplifier last, for every planner; a simplified path is not optimal."""
     names = spec.param_names
-    if "keep_clearance" not in names:
-        return spec
-    at = names.index("keep_clearance") + 1
-    extra = tuple(p for p in SMOOTHER_PARAMS if p.name not in names)
-    return replace(spec, params=(*spec.params[:at], *extra, *spec.params[at:]))
+    params = spec.params
+    if "keep_clearance" in names:
+        at = names.index("keep_clearance") + 1
+        extra = tuple(p for p in SMOOTHER_PARAMS if p.name not in names)
+        params = (*params[:at], *extra, *params[at:])
+    return replace(
+        spec,
+        params=(*params, OMPL_SIMPLIFIER),
+        not_optimal_when={**spec.not_optimal_when, OMPL_SIMPLIFIER.name: OMPL_SIMPLIFIERS},
+    )
 
 
 PLANNERS: dict[str, PlannerSpec] = {
-    spec.name: _with_smoother(spec)
+    spec.name: _with_path_options(spec)
     for spec in (
         PlannerSpec(
             "dijkstra",
@@ -364,10 +398,8 @@ PLANNERS: dict[str, PlannerSpec] = {
         PlannerSpec(
             "astar",
             "A*, f = g + h (the paper's traditional A*, eq. 1)",
-            (MOVEMENT, SMOOTH, KEEP_CLEARANCE, OMPL_SIMPLIFIER),
+            (MOVEMENT, SMOOTH, KEEP_CLEARANCE),
             AStarEngine,
-            # The simplified path is no longer a path of the grid's graph, let alone its best.
-            not_optimal_when={"ompl_simplifier": ("simplify-max",)},
         ),
         PlannerSpec(
             "bidirectional-astar",

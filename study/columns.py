@@ -158,6 +158,8 @@ _ALL = (
         group="grid",
         unit="s",
         label="smoothing time (s)",
+        description="smoothing time (s: from the cell path to the run's path, the planner's "
+        "smoother and OMPL's simplifier where one is configured)",
         better="lower",
         log_name="smoothing time",
         timing=True,
@@ -402,6 +404,21 @@ _ALL = (
     ),
     Column("ompl_solved", dtype="bool", group="ompl", log_name="solved"),
     Column("status_code", dtype="int", group="ompl", log_name="status"),
+    # How a grid configuration's cell path became its path, and what decided the cell path.
+    Column(
+        "smoothing",
+        dtype="str",
+        group="unit",
+        description="how the cell path became the run's path: none, the smoother, OMPL's "
+        "simplifier after it",
+    ),
+    Column(
+        "search_config",
+        dtype="str",
+        group="unit",
+        description="the planner and its resolved search parameters (JSON): configurations "
+        "with equal ones have the same cell paths",
+    ),
     # The grid and the robot the runs planned for (the experiment's settings).
     Column(
         "cell_size_m",

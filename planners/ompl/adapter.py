@@ -4,10 +4,12 @@ One class serves the whole registry: it maps OMPL's start and goal states to cel
 compiled search in slices of ``slice_expansions`` expansions and polls OMPL's termination
 condition between slices (OMPL does not pre-empt a Python planner), and returns the cell path
 — or, with ``smooth``, the smoothed curve — as an ``og.PathGeometric``. With the parameter
-``ompl_simplifier="simplify-max"`` the returned path is that path simplified by OMPL's
-``og.PathSimplifier.simplifyMax``: vertex reduction, shortcutting and, last, ``smoothBSpline`` —
-the simplification OMPL's Benchmark applies and the study's ``simplified …`` columns measure
-(the 2.0.1 binding has no ``shortcutPath`` of its own to call separately). The simplifier
+``ompl_simplifier`` the returned path is that path simplified by OMPL's ``og.PathSimplifier``:
+``"simplify-max"`` is ``simplifyMax`` (vertex reduction, shortcutting and, last,
+``smoothBSpline``) — the simplification OMPL's Benchmark applies and the study's
+``simplified …`` columns measure; ``"shortcut-bspline"`` is ``partialShortcutPath`` and then
+``smoothBSpline``, OMPL's shortcutting and its B-spline smoothing alone (the 2.0.1 binding has
+no ``shortcutPath``; ``partialShortcutPath`` is its shortcutting). The simplifier
 checks motions with the problem's exact validator, but its result is checked again
 with the exact grid check: an invalid one is returned as it is, with :attr:`GridPlanner.error`
 naming the first bad segment, so that the run never counts as a valid path.
@@ -25,6 +27,7 @@ from __future__ import annotations
 
 import logging
 import math
+import time
 from typing import Any
 
 import numpy as np
@@ -67,7 +70,9 @@ class GridPlanner(ob.Planner):
     params : dict
         The search's parameters (every one but ``ompl_simplifier``), checked.
     simplifier : str
-        ``ompl_simplifier``: ``"none"`` or ``"simplify-max"``.
+        ``ompl_simplifier``: ``"none"``, ``"simplify-max"`` or ``"shortcut-bspline"``.
+    simplify_time_s : float
+        The last run's time in OMPL's simplifier (0 without one).
     last_result : SearchResult or None
         The last run's result (also after a time-out: its status says "budget-exhausted").
     error : str or None
@@ -96,6 +101,7 @@ class GridPlanner(ob.Planner):
         self._slice = int(slice_expansions)
         self.last_result: SearchResult | None = None
         self.error: str | None = None
+        self.simplify_time_s = 0.0
 
     def setup(self) -> None:
         super().setup()
@@ -105,6 +111,7 @@ class GridPlanner(ob.Planner):
         super().clear()
         self.last_result = None
         self.error = None
+        self.simplify_time_s = 0.0
 
     def solve(self, ptc) -> ob.PlannerStatus:
         try:
@@ -139,8 +146,15 @@ class GridPlanner(ob.Planner):
         return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION)
 
     def _simplify(self, path: og.PathGeometric) -> None:
-        """Simplify ``path`` in place with OMPL's simplifier, then check it exactly."""
-        og.PathSimplifier(self.getSpaceInformation()).simplifyMax(path)
+        """Simplify ``path`` in place with OMPL's simplifier (timed), then check it exactly."""
+        simplifier = og.PathSimplifier(self.getSpaceInformation())
+        t0 = time.perf_counter()
+        if self.simplifier == "simplify-max":
+            simplifier.simplifyMax(path)
+        else:
+            simplifier.partialShortcutPath(path)
+            simplifier.smoothBSpline(path)
+        self.simplify_time_s = time.perf_counter() - t0
         points = np.array([(s[0], s[1]) for s in path.getStates()], dtype=np.float64)
         occupancy = occupancy_of(self._grid)
         corner_cutting = self.params["movement"] == "8-corner-cutting"

@@ -42,6 +42,12 @@ planners:
   hybrid-no-jps: {planner: improved-hybrid-astar, jps: false, smoother: paper}
   hybrid-no-bidirectional: {planner: improved-hybrid-astar, bidirectional: false, smoother: paper}
   hybrid-no-smoothing: {planner: improved-hybrid-astar, smooth: false}
+  # The other smoothers on the same cell paths (the report's smoother table groups every
+  # configuration of one search): Nav2's simple smoother, and OMPL's shortcutting followed by
+  # its B-spline smoothing (og.PathSimplifier partialShortcutPath + smoothBSpline).
+  hybrid-nav2-simple: {planner: improved-hybrid-astar, smoother: nav2-simple}
+  hybrid-ompl-shortcut-bspline:
+    {planner: improved-hybrid-astar, smooth: false, ompl_simplifier: shortcut-bspline}
   # Single components, with the paper's first-meeting stop where there is a meeting.
   bidirectional-jps-first-meeting: {planner: bidirectional-jps, stop: first-meeting}
   bidirectional-astar-first-meeting: {planner: bidirectional-astar, stop: first-meeting}

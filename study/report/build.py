@@ -32,6 +32,7 @@ from study.paper.tables import ablation_table, table2, table2_markdown
 from study.report import human
 from study.report.document import Document
 from study.report.notmeasured import checker_handicap, not_measured
+from study.report.smoothers import smoother_frame, smoother_groups, smoother_table, smoother_words
 from study.report.tables import (
     comparison_frame,
     comparison_table,
@@ -214,6 +215,23 @@ def _ablation_section(doc: Document, runs: pd.DataFrame, paths: pd.DataFrame) ->
             }
         )
     )
+
+
+def _smoother_section(doc: Document, runs: pd.DataFrame) -> None:
+    groups = smoother_groups(runs)
+    if not groups:
+        return
+    doc.heading("Smoothers on the same cell paths")
+    doc.paragraph(
+        "Configurations whose searches are identical (the same planner and search parameters, "
+        "so the same cell path on every query) and whose paths differ only in their smoothing: "
+        "medians over the queries on which every one of them returned an exactly valid path; "
+        "a smoother whose curve meets a blocked cell loses that run, counted under valid paths."
+    )
+    for group in groups:
+        frame = smoother_frame(runs, group)
+        doc.table(smoother_table(runs, frame))
+        doc.paragraph(smoother_words(frame))
 
 
 def _first_solutions(runs: pd.DataFrame, anytime: list[str]) -> str | None:
@@ -459,6 +477,7 @@ def build_report(
     _convergence_section(doc, progress, runs)
     if is_paper:
         _ablation_section(doc, runs, paths)
+    _smoother_section(doc, runs)
     doc.heading("Time to solution")
     bound = sorted(budget_bound(grouped))
     reference = IMPROVED if IMPROVED in set(grouped["planner_config"]) else None

@@ -75,7 +75,15 @@ from study.metrics import path_metrics
 from study.run.convergence import PROGRESS_PERIOD_S, anytime_values, single_solution_values
 from study.run.provenance import provenance
 from study.run.search_timing import SearchTimes, time_searches
-from study.units import Unit, UnitOutcome, derive_seed, load_unit_map, map_family, run_seed
+from study.units import (
+    PlannerConfig,
+    Unit,
+    UnitOutcome,
+    derive_seed,
+    load_unit_map,
+    map_family,
+    run_seed,
+)
 
 logger = logging.getLogger(__name__)
 
@@ -230,7 +238,8 @@ class _RunCollector:
             out.update(
                 {
                     "search time in run": result.time_s,
-                    "smoothing time": result.smoothing_time_s,
+                    # From the cell path to the run's path: the smoother, then OMPL's simplifier.
+                    "smoothing time": result.smoothing_time_s + planner.simplify_time_s,
                     "expanded nodes": result.expansions,
                     "generated nodes": result.generated,
                     "smoothing repairs": result.smoothing_repairs,
@@ -428,12 +437,15 @@ def rows_from_experiment(
     for planner in exp.planners:
         name = planner.name.removeprefix("geometric_")
         config = configs[name]
+        smoothing, search_config = _smoothing_columns(config, unit.movement)
         for index, run in enumerate(planner.runs):
             row = dict(
                 base,
                 planner_config=name,
                 planner=config.planner,
                 params=json.dumps(config.param_dict, sort_keys=True),
+                smoothing=smoothing,
+                search_config=search_config,
                 run=index,
             )
             for key, text in run.to_dict().items():
@@ -447,6 +459,17 @@ def rows_from_experiment(
             rows.append(row)
     del exp
     return rows
+
+
+def _smoothing_columns(config: PlannerConfig, movement: str) -> tuple[str, str]:
+    """A grid configuration's smoothing in words, and what decides its cell path (the planner
+    and its resolved search parameters, as JSON); empty for an OMPL planner."""
+    spec = planner_spec(config.planner)
+    if not spec.grid:
+        return "", ""
+    resolved = spec.resolve(with_movement(config.planner, config.param_dict, movement))
+    search = {"planner": config.planner, **spec.search_params(resolved)}
+    return spec.smoothing(resolved), json.dumps(search, sort_keys=True)
 
 
 def _paths_with_identity(

@@ -21,7 +21,7 @@ from study.experiment import (
 from study.units import derive_seed
 
 # Units, planner configurations per unit and runs of each shipped experiment.
-SHIPPED = {"paper": (63, 29, 5), "movingai": (160, 10, 3), "indoor": (70, 14, 3)}
+SHIPPED = {"paper": (63, 31, 5), "movingai": (160, 10, 3), "indoor": (70, 14, 3)}
 
 # A small valid experiment, one top-level key a line, to which each test makes a few changes.
 BASE = {
