@@ -34,8 +34,10 @@ maps:
   - rmf-hotel-L2
   - rmf-hotel-L3
 queries:
-  # Across a room or along a corridor, not to the next cell.
-  random: {count: 10, seed: 1, min_distance_m: 5.0}
+  # Across a room or along a corridor, not to the next cell; start and goal where the robot
+  # can stand (at least its radius from every obstacle), so that a path's clearance measures
+  # the planner, not a start against a wall.
+  random: {count: 10, seed: 1, min_distance_m: 5.0, clearance_m: 0.27}
 planners:
   astar: {planner: astar}
   jps: {planner: jps}

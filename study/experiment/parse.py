@@ -513,7 +513,7 @@ class _Parser:
         return None
 
     def random(self, raw: Any, seed: int) -> RandomQueries | None:
-        valid = ("count", "seed", *MIN_DISTANCE_KEYS)
+        valid = ("count", "seed", *MIN_DISTANCE_KEYS, "clearance_m")
         data = self.mapping(raw, "queries.random", valid, "{count: N, seed: S, min_distance_...}")
         if data is None:
             return None
@@ -543,6 +543,9 @@ class _Parser:
                 at_most=1.0,
                 default=None,
                 where=where + "min_distance_fraction",
+            ),
+            clearance_m=self.number(
+                data, "clearance_m", above=0.0, default=None, where=where + "clearance_m"
             ),
         )
 

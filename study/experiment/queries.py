@@ -16,6 +16,7 @@ from maps.catalog import CatalogEntry
 from maps.errors import MapFormatError
 from maps.grid import GridMap
 from maps.movingai import Scenario
+from planners.clearance import clearances
 
 if TYPE_CHECKING:
     from study.experiment.spec import Experiment, MapRef
@@ -50,19 +51,40 @@ def _cell_problem(grid: GridMap, cell: tuple[int, int]) -> str | None:
     return None
 
 
-def _random_pairs(
-    grid: GridMap, count: int, seed: int, label: str, min_cells: float, movement: str
-) -> list[tuple[tuple[int, int], tuple[int, int]]]:
-    """Up to ``count`` distinct connected pairs of free cells at least ``min_cells`` apart.
+def _standing_cells(grid: GridMap, clearance_m: float | None) -> np.ndarray:
+    """The free cells a query may start or end in: every free cell, or with ``clearance_m``
+    those whose centre is at least that far from every blocked (or off-map) cell's square."""
+    occupancy = np.ascontiguousarray(grid.occupancy, dtype=bool)
+    free = ~occupancy
+    if clearance_m is None:
+        return free
+    ys, xs = np.nonzero(free)
+    centres = np.column_stack([xs + 0.5, ys + 0.5]).astype(np.float64)
+    standing = np.zeros_like(free)
+    standing[ys, xs] = clearances(occupancy, centres) * grid.resolution_m >= clearance_m - 1e-9
+    return standing
 
-    Each draw takes a free cell uniformly, then a cell of its connected component uniformly;
+
+def _random_pairs(
+    grid: GridMap,
+    count: int,
+    seed: int,
+    label: str,
+    min_cells: float,
+    movement: str,
+    clearance_m: float | None = None,
+) -> list[tuple[tuple[int, int], tuple[int, int]]]:
+    """Up to ``count`` distinct connected pairs of free cells at least ``min_cells`` apart
+    (with ``clearance_m``, of cells at least that far from obstacles: `_standing_cells`).
+
+    Each draw takes such a cell uniformly, then one of its connected component uniformly;
     draws too close together, or repeating a pair (in either direction), are rejected.
     """
     free = ~np.asarray(grid.occupancy, dtype=bool)
     # Without corner cutting a diagonal needs both side cells free, so 4-connectivity decides.
     structure = np.ones((3, 3), dtype=bool) if movement == "8-corner-cutting" else None
     labels, _ = ndimage.label(free, structure=structure)
-    ys, xs = np.nonzero(free)
+    ys, xs = np.nonzero(_standing_cells(grid, clearance_m))
     if len(xs) < 2:
         return []
     component = labels[ys, xs]
@@ -116,14 +138,23 @@ def map_queries(
     if spec.random is not None:
         wanted = spec.random.count
         min_cells = spec.random.min_cells(grid)
+        clearance_m = spec.random.clearance_m
         pairs = _random_pairs(
-            grid, wanted, spec.random.seed, ref.label, min_cells, experiment.movement
+            grid,
+            wanted,
+            spec.random.seed,
+            ref.label,
+            min_cells,
+            experiment.movement,
+            clearance_m,
         )
         if len(pairs) < wanted:
+            cells = "free cells" if clearance_m is None else f"cells {clearance_m:g} m clear"
+            lower = "" if clearance_m is None else ", the clearance"
             problems.append(
                 f"queries.random on {where}: found only {len(pairs)} of {wanted} pairs of "
-                f"free cells at least {min_cells:g} cells apart in one connected component "
-                f"in {RANDOM_TRIES_PER_QUERY * wanted} draws; lower the count or the "
+                f"{cells} at least {min_cells:g} cells apart in one connected component "
+                f"in {RANDOM_TRIES_PER_QUERY * wanted} draws; lower the count{lower} or the "
                 "minimum distance"
             )
         found.extend((f"random-{i}", s, g, None) for i, (s, g) in enumerate(pairs))

@@ -174,6 +174,8 @@ class RandomQueries:
     """``count`` random connected pairs per map, at least a minimum distance apart.
 
     At most one of the three minimum distances is set; none means any two different cells.
+    With ``clearance_m``, start and goal are cells whose centre is at least that far (metres)
+    from every blocked cell: places where a robot of that radius can stand.
     """
 
     count: int
@@ -181,6 +183,7 @@ class RandomQueries:
     min_distance_cells: float | None = None
     min_distance_m: float | None = None
     min_distance_fraction: float | None = None
+    clearance_m: float | None = None
 
     def min_cells(self, grid: GridMap) -> float:
         """The minimum Euclidean distance in cells on ``grid``."""

@@ -28,7 +28,7 @@ from study.figures.maps import (
     safety_figure,
     search_figure,
 )
-from study.figures.pareto import pareto_figure
+from study.figures.pareto import pareto_figure, robot_figure
 
 __all__ = [
     "ablation_figure",
@@ -39,6 +39,7 @@ __all__ = [
     "ecdf_figure",
     "pareto_figure",
     "paths_figure",
+    "robot_figure",
     "safety_figure",
     "save_figure",
     "search_figure",

@@ -141,3 +141,106 @@ def _panel(ax: Axes, points: pd.DataFrame, metric: str, looks: dict, bound: froz
     ax.set_title(f"{label(metric)}: {better} is better; left is faster", fontsize=SMALL_PT)
     ax.tick_params(which="both", labelsize=SMALL_PT)
     ax.grid(color="#e5e5e5", lw=0.5)
+
+
+def marker_areas(times_s: np.ndarray, smallest: float = 12.0, largest: float = 160.0) -> np.ndarray:
+    """Marker areas (points²) growing with the logarithm of the time, from ``smallest`` for the
+    fastest to ``largest`` for the slowest.
+
+    >>> marker_areas(np.array([0.001, 0.01, 0.1])).tolist()
+    [12.0, 86.0, 160.0]
+    """
+    logs = np.log10(np.asarray(times_s, dtype=float))
+    span = np.nanmax(logs) - np.nanmin(logs)
+    if not np.isfinite(span) or span == 0:
+        return np.full(logs.shape, (smallest + largest) / 2)
+    return smallest + (largest - smallest) * (logs - np.nanmin(logs)) / span
+
+
+def robot_figure(
+    points: pd.DataFrame,
+    radius_m: float,
+    planners: dict[str, str],
+    bound: frozenset[str],
+    *,
+    title: str,
+) -> Figure:
+    """Length against least clearance for one robot, every configuration of one map.
+
+    One point per configuration: its median over the queries it solved of the length over the
+    shortest path found on the query (x) and of the least clearance in metres (y), the marker's
+    area growing with the logarithm of its median time to solution (hollow where that time is
+    budget-bound). The robot's inscribed radius is a horizontal line: below it the robot's
+    body meets an obstacle; the dashed line joins the configurations no other beats on both.
+
+    Parameters
+    ----------
+    points : pandas.DataFrame
+        Indexed by configuration, with ``length_ratio``, ``min_clearance_m`` and
+        ``ompl_time_s`` (:func:`study.report.robot.robot_frame` of one map).
+    radius_m : float
+        The robot's inscribed radius.
+    planners : dict of str to str
+        Configuration → planner of every configuration of the results (fixes the colours).
+    bound : frozenset of str
+        The budget-bound configurations.
+    title : str
+        The figure's title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    looks = planner_styles(planners)
+    names = [n for n in looks if n in points.index]
+    points = points.loc[names]
+    fig = Figure(figsize=(PAGE_IN, 3.2 + 0.16 * -(-len(names) // 4)), layout="constrained")
+    ax = fig.subplots()
+    x = points["length_ratio"].to_numpy(float)
+    y = points["min_clearance_m"].to_numpy(float)
+    areas = marker_areas(points["ompl_time_s"].to_numpy(float))
+    for name, xi, yi, area in zip(names, x, y, areas, strict=True):
+        look = looks[name]
+        ax.scatter(
+            xi,
+            yi,
+            s=area,
+            marker=look.marker,
+            color=look.colour,
+            facecolors="none" if name in bound else look.colour,
+            zorder=3,
+        )
+    if len(names) > 1:
+        # Shorter (lower x) and clearer (higher y) is better.
+        front = frontier(x, y, higher_is_better=True)
+        ax.plot(x[front], y[front], ls="--", lw=0.8, color=REFERENCE_LINE, zorder=2)
+    ax.axhline(radius_m, color="#b2182b", lw=0.9, zorder=1)
+    ax.annotate(
+        f"robot's radius {radius_m:g} m: below it the robot meets an obstacle",
+        (1.0, radius_m),
+        xycoords=("axes fraction", "data"),
+        ha="right",
+        va="bottom",
+        fontsize=SMALL_PT,
+        color="#b2182b",
+    )
+    ax.set_xlabel("path length / shortest found on the query (median)", fontsize=SMALL_PT)
+    ax.set_ylabel(f"{label('min_clearance_m')}, median", fontsize=SMALL_PT)
+    ax.tick_params(which="both", labelsize=SMALL_PT)
+    ax.grid(color="#e5e5e5", lw=0.5)
+    handles = [
+        Line2D(
+            [],
+            [],
+            ls="none",
+            marker=looks[n].marker,
+            ms=4.5,
+            color=looks[n].colour,
+            markerfacecolor="none" if n in bound else looks[n].colour,
+            label=f"{n} (budget-bound)" if n in bound else n,
+        )
+        for n in names
+    ]
+    _legend_below(fig, handles)
+    fig.suptitle(title, fontsize=FONT_PT)
+    return _frozen(fig)

@@ -32,6 +32,7 @@ from study.paper.tables import ablation_table, table2, table2_markdown
 from study.report import human
 from study.report.document import Document
 from study.report.notmeasured import checker_handicap, not_measured
+from study.report.robot import recommendation, robot_frame, robot_of, robot_table
 from study.report.smoothers import smoother_frame, smoother_groups, smoother_table, smoother_words
 from study.report.tables import (
     comparison_frame,
@@ -155,6 +156,29 @@ def _pareto_section(doc: Document, grouped: pd.DataFrame, unit: str) -> None:
             partial(figures.pareto_figure, grouped, map_name),
         )
         doc.paragraph(pareto_words(points, bound, metres.get(map_name)))
+
+
+def _robot_section(doc: Document, runs: pd.DataFrame, rule: Rule) -> None:
+    robot = robot_of(runs)
+    if robot is None or "min_clearance_m" not in runs:
+        return
+    doc.heading("For this robot: which planner keeps it clear, at what cost")
+    doc.paragraph(recommendation(runs, robot, rule))
+    frame = robot_frame(runs, robot)
+    doc.table(robot_table(frame))
+    planners = configurations(runs)
+    bound = budget_bound(runs)
+    for map_name in map_order(runs):
+        points = robot_frame(runs[runs["map"] == map_name], robot).set_index("planner_config")
+        points = points[points["solved"] > 0]
+        if points.empty:
+            continue
+        title = f"{map_name}: length against least clearance for {robot.title}"
+        doc.figure(
+            f"robot-{map_name}",
+            f"{title}; marker area by time to solution",
+            partial(figures.robot_figure, points, robot.radius_m, planners, bound, title=title),
+        )
 
 
 def _convergence_section(doc: Document, progress: pd.DataFrame, runs: pd.DataFrame) -> None:
@@ -472,6 +496,7 @@ def build_report(
             "`hybrid-edge-free` runs the other reading."
         )
         report.table2_document.table(readable)
+    _robot_section(doc, runs, rule)
     grouped, unit = _grouping(runs)
     _pareto_section(doc, grouped, unit)
     _convergence_section(doc, progress, runs)

@@ -3,8 +3,10 @@ its size, recorded with every unit."""
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
+import maps
 from study.experiment import ExperimentError, load_experiment
 from tests.study.experiment.test_experiment import write
 
@@ -95,3 +97,53 @@ def test_the_shipped_experiments_plan_for_the_hotel_robot():
     for name in ("paper", "indoor"):
         robot = load_experiment(name).robot
         assert robot.name == "Pudu BellaBot" and robot.radius_m == 0.27
+
+
+def _clearance_m(grid, cell):
+    """The exact distance (m) from a cell's centre to the nearest blocked or off-map square,
+    by brute force over every such square."""
+    x, y = cell[0] + 0.5, cell[1] + 0.5
+    occ = np.pad(np.asarray(grid.occupancy, dtype=bool), 1, constant_values=True)
+    rows, cols = np.nonzero(occ)
+    # Padded square (c, r) covers [c - 1, c) x [r - 1, r) in the map's cell units.
+    dx = np.maximum(np.maximum((cols - 1) - x, x - cols), 0.0)
+    dy = np.maximum(np.maximum((rows - 1) - y, y - rows), 0.0)
+    return float(np.hypot(dx, dy).min()) * grid.resolution_m
+
+
+def test_random_queries_stand_where_the_robot_fits(tmp_path):
+    path = write(
+        tmp_path,
+        maps="[paper-50x50]",
+        queries="{random: {count: 12, seed: 3, min_distance_cells: 10, clearance_m: 1.0}}",
+    )
+    units = load_experiment(path).units()
+    grid = maps.load("paper-50x50")
+    assert len(units) == 12
+    for unit in units:
+        for cell in (unit.start, unit.goal):
+            assert _clearance_m(grid, cell) >= 1.0 - 1e-9
+    # The same seed without the clearance draws other cells, some near a wall.
+    plain = load_experiment(
+        write(
+            tmp_path,
+            name="plain.yaml",
+            maps="[paper-50x50]",
+            queries="{random: {count: 12, seed: 3, min_distance_cells: 10}}",
+        )
+    ).units()
+    near = [c for u in plain for c in (u.start, u.goal) if _clearance_m(grid, c) < 1.0]
+    assert near
+
+
+def test_a_clearance_no_cell_has_is_one_line(tmp_path):
+    path = write(tmp_path, queries="{random: {count: 2, seed: 1, clearance_m: 50}}")
+    with pytest.raises(ExperimentError) as info:
+        load_experiment(path).units()
+    message = str(info.value)
+    assert "\n" not in message
+    assert "found only 0 of 2 pairs of cells 50 m clear" in message
+    assert "lower the count, the clearance or the minimum distance" in message
+    bad = write(tmp_path, name="bad.yaml", queries="{random: {count: 2, clearance_m: -1}}")
+    with pytest.raises(ExperimentError, match=r"queries.random.clearance_m: expected a number > 0"):
+        load_experiment(bad)

@@ -1,0 +1,222 @@
+"""The robot's question: for a robot of this size, which planner keeps it clear of obstacles, at
+what cost in path length and time.
+
+A path keeps a round robot of inscribed radius r clear of every obstacle cell when its minimum
+clearance (the exact least distance from the path to a blocked cell, in metres) is at least r;
+below r the robot's body certainly meets one. For a robot that is not round, r is the inscribed
+radius and the test is necessary, not sufficient. Every number is per query: a query's value
+is the median of its solved runs, and a configuration's figure is over the queries (maps
+pooled) it solved; a length is compared with the shortest path any configuration found on the
+same query.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import pandas as pd
+
+from study import stats
+from study.figures.style import budget_bound
+from study.report import human
+from study.stats import Rule
+
+# The clearance and the robot's radius are both in metres; a path exactly at the radius keeps
+# the robot clear (distances come out of square roots: allow their rounding).
+_TOLERANCE_M = 1e-9
+
+
+# How configurations are ranked for the robot: each key (ascending?) breaks the ties of those
+# before it.
+RANKING = {"clear": False, "unclear": True, "length_ratio": True, "ompl_time_s": True}
+
+
+@dataclass(frozen=True)
+class Robot:
+    """The robot that results were planned for (the rows' ``robot`` and ``robot_radius_m``)."""
+
+    name: str
+    radius_m: float
+
+    @property
+    def title(self) -> str:
+        """The robot as the report names it."""
+        size = f"inscribed radius {human.sig(self.radius_m)} m"
+        return f"the {self.name} ({size})" if self.name else f"a robot of {size}"
+
+
+def robot_of(runs: pd.DataFrame) -> Robot | None:
+    """The robot of the results, or ``None`` where they name none or several.
+
+    >>> robot_of(pd.DataFrame({"robot": ["Bot", "Bot"], "robot_radius_m": [0.27, 0.27]}))
+    Robot(name='Bot', radius_m=0.27)
+    >>> robot_of(pd.DataFrame({"robot": [""], "robot_radius_m": [float("nan")]})) is None
+    True
+    """
+    if "robot_radius_m" not in runs:
+        return None
+    pairs = runs[["robot", "robot_radius_m"]].drop_duplicates()
+    if len(pairs) != 1 or human.missing(pairs["robot_radius_m"].iloc[0]):
+        return None
+    return Robot(str(pairs["robot"].iloc[0]), float(pairs["robot_radius_m"].iloc[0]))
+
+
+def per_query_view(runs: pd.DataFrame, robot: Robot) -> pd.DataFrame:
+    """One row per solved (map, query, configuration): the medians of its solved runs' least
+    clearance (m), length (cells) and time to solution, the length over the shortest any
+    configuration found on the query, and whether the path keeps the robot clear."""
+    keys = ["map", "query_id", "planner_config"]
+    frames = [stats.per_query(runs, m) for m in ("min_clearance_m", "length_cells", "ompl_time_s")]
+    view = frames[0].merge(frames[1], on=keys).merge(frames[2], on=keys)
+    shortest = view.groupby(["map", "query_id"])["length_cells"].transform("min")
+    return view.assign(
+        length_ratio=view["length_cells"] / shortest,
+        clear=view["min_clearance_m"] >= robot.radius_m - _TOLERANCE_M,
+    )
+
+
+def robot_frame(runs: pd.DataFrame, robot: Robot) -> pd.DataFrame:
+    """Per configuration (maps pooled): the queries it ran and solved, the queries on which its
+    path keeps the robot clear, the paths it returned that do not (``unclear``: a robot cannot
+    follow them), and its medians over the solved queries of least clearance (m), length over
+    the shortest found and time to solution; ordered safest first (most queries clear, then
+    fewest paths that are not, then shorter, then faster)."""
+    view = per_query_view(runs, robot)
+    queries = runs.groupby("planner_config")[["map", "query_id"]].apply(
+        lambda rows: len(rows.drop_duplicates())
+    )
+    grouped = view.groupby("planner_config")
+    frame = pd.DataFrame(
+        {
+            "queries": queries,
+            "solved": grouped.size(),
+            "clear": grouped["clear"].sum(),
+            "min_clearance_m": grouped["min_clearance_m"].median(),
+            "length_ratio": grouped["length_ratio"].median(),
+            "ompl_time_s": grouped["ompl_time_s"].median(),
+        }
+    )
+    frame[["solved", "clear"]] = frame[["solved", "clear"]].fillna(0).astype(int)
+    frame["unclear"] = frame["solved"] - frame["clear"]
+    frame["budget_bound"] = frame.index.isin(budget_bound(runs))
+    frame = frame.sort_values(list(RANKING), ascending=list(RANKING.values()), kind="stable")
+    return frame.rename_axis("planner_config").reset_index()
+
+
+def _clear_test(runs: pd.DataFrame, robot: Robot, a: str, b: str, rule: Rule) -> dict:
+    """``b`` against ``a`` on keeping the robot clear, query by query (a failed query keeps
+    nobody clear): the paired sign test of :func:`study.stats.compare_success`."""
+    view = per_query_view(runs, robot)
+    everyone = runs[["map", "query_id", "planner_config"]].drop_duplicates()
+    scored = everyone.merge(
+        view[["map", "query_id", "planner_config", "clear"]], how="left", on=list(everyone)
+    )
+    scored["solved"] = scored["clear"].astype("boolean").fillna(False).astype(bool)
+    return stats.compare_success(scored, a, b, alpha=rule.alpha)
+
+
+def _against_next(runs: pd.DataFrame, robot: Robot, frame: pd.DataFrame, rule: Rule) -> str:
+    """How the first of ``frame`` compares with the second: the paired sign test where one
+    keeps the robot clear more often, the tie-break where they do it as often."""
+    best, second = frame.index[0], frame.index[1]
+    a, b = frame.loc[best], frame.loc[second]
+    of = f"{int(b['clear'])} of {int(b['queries'])}"
+    if a["clear"] == b["clear"]:
+        if a["unclear"] != b["unclear"]:
+            why = (
+                f"fewer paths the robot cannot follow ({int(a['unclear'])} against "
+                f"{int(b['unclear'])})"
+            )
+        elif a["length_ratio"] != b["length_ratio"]:
+            why = (
+                f"shorter paths ({human.ratio(a['length_ratio'])} against "
+                f"{human.ratio(b['length_ratio'])})"
+            )
+        else:
+            why = f"its time ({_time(a)} against {_time(b)})"
+        return (
+            f"`{second}` keeps it clear as often ({of}, {_time(b)}); `{best}` comes first "
+            f"for {why}."
+        )
+    test = _clear_test(runs, robot, second, best, rule)
+    if test["verdict"] == "better":
+        how = "significantly more often"
+    elif test["verdict"] == "inconclusive":
+        how = "more often, inconclusively (too few queries differ to decide),"
+    else:
+        how = "more often, not significantly,"
+    return (
+        f"It keeps the robot clear {how} than the next, `{second}` ({of}; sign test on the "
+        f"{test['a_more'] + test['b_more']} queries where one of the two does and the other "
+        f"not: {test['b_more']} against {test['a_more']}, p = {human.p_value(test['p'])})."
+    )
+
+
+def _time(row: pd.Series) -> str:
+    text = human.duration(row["ompl_time_s"])
+    return f"{text}, its time limit" if row["budget_bound"] else text
+
+
+def recommendation(runs: pd.DataFrame, robot: Robot, rule: Rule = Rule()) -> str:
+    """The paragraph that answers the robot's question from the numbers: the configuration
+    that keeps the robot clear on the most queries, what it costs in length and time, whether
+    the next safest is significantly less safe, the shortest-path planner's safety, and the
+    queries on which no configuration keeps the robot clear."""
+    frame = robot_frame(runs, robot).set_index("planner_config")
+    if frame.empty or frame["solved"].sum() == 0:
+        return f"No configuration solved a query, so nothing can be said for {robot.title}."
+    n = int(runs[["map", "query_id"]].drop_duplicates().shape[0])
+    best = frame.index[0]
+    top = frame.loc[best]
+    sentences = [
+        f"For {robot.title}, over {n} queries on {runs['map'].nunique()} maps, "
+        f"`{best}` keeps the robot clear of every obstacle (minimum clearance at least "
+        f"{human.sig(robot.radius_m)} m) on the most queries: {int(top['clear'])} of "
+        f"{int(top['queries'])}"
+        + (
+            f" (it finds no path on {int(top['queries'] - top['solved'])})"
+            if top["solved"] < top["queries"]
+            else ""
+        )
+        + f", with a median least clearance of {human.sig(top['min_clearance_m'])} m, paths a "
+        f"median {human.ratio(top['length_ratio'])} the shortest found on each query, in a "
+        f"median {_time(top)}."
+    ]
+    if len(frame) > 1:
+        sentences.append(_against_next(runs, robot, frame, rule))
+    solved = frame[frame["solved"] > 0]
+    shortest = solved["length_ratio"].idxmin()
+    if shortest != best:
+        row = solved.loc[shortest]
+        sentences.append(
+            f"The shortest paths, `{shortest}`'s (median {human.ratio(row['length_ratio'])}), "
+            f"keep it clear on {int(row['clear'])} of {int(row['queries'])} queries (median "
+            f"least clearance {human.sig(row['min_clearance_m'])} m), in a median {_time(row)}."
+        )
+    view = per_query_view(runs, robot)
+    nobody = n - view[view["clear"]][["map", "query_id"]].drop_duplicates().shape[0]
+    if nobody:
+        sentences.append(
+            f"On {nobody} of the {n} queries no configuration keeps the robot clear: the start "
+            "or goal is closer to an obstacle than the robot's radius, the free space between "
+            "them is narrower than the robot, or every planner cuts too close."
+        )
+    return " ".join(sentences)
+
+
+def robot_table(frame: pd.DataFrame) -> pd.DataFrame:
+    """``frame`` (:func:`robot_frame`) in human units."""
+    return pd.DataFrame(
+        {
+            "configuration": [f"`{c}`" for c in frame["planner_config"]],
+            "robot clear on": [
+                f"{c} of {q}" for c, q in zip(frame["clear"], frame["queries"], strict=True)
+            ],
+            "solved": [
+                f"{s} of {q}" for s, q in zip(frame["solved"], frame["queries"], strict=True)
+            ],
+            "least clearance (m), median": [human.sig(v) for v in frame["min_clearance_m"]],
+            "length / shortest found, median": [human.ratio(v) for v in frame["length_ratio"]],
+            "time to solution, median": [_time(row) for _, row in frame.iterrows()],
+        }
+    )
