@@ -53,12 +53,14 @@ def test_the_first_screen_answers_and_the_appendix_holds_the_detail(study_result
     out = study_results / "paper"
     md = (out / "report.md").read_text()
     headings = re.findall(r"^## (.+)$", md, flags=re.M)
-    assert headings[:5] == [
+    assert headings[:7] == [
         "The paper's claims",
         "Table II beside the paper's",
+        "For this robot: which planner keeps it clear, at what cost",
         "Which planner: time against path quality",
         "Convergence of the anytime planners",
         "Ablation: each component's contribution",
+        "Smoothers on the same cell paths",
     ]
     assert headings[-1] == "Appendix: every table and figure"
     first, appendix = md.split("## Appendix: every table and figure")
