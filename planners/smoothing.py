@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from planners.clearance import clearances, outside_end_cells
+from planners.clearance import polyline_clearance
 from planners.polyline import resample
 from planners.traversal import colliding_segments
 
@@ -110,7 +110,7 @@ def smooth_cells(
         raise ValueError("cannot smooth an empty path")
     centres = cells + 0.5
     occ = np.ascontiguousarray(occupancy, dtype=np.bool_)
-    floor = _path_clearance(occ, centres) if keep_clearance else 0.0
+    floor = _path_clearance(occ, cells) if keep_clearance else 0.0
     knots = list(turning_indices(cells))
     straight: set[int] = set()  # knot-interval start indices (into cells) drawn as straight moves
     repairs = 0
@@ -143,20 +143,20 @@ def smooth_cells(
     )
 
 
-def _path_clearance(occupancy: np.ndarray, centres: np.ndarray) -> float:
-    """The least clearance of the cell path (straight moves between centres), away from its ends."""
-    samples = resample(centres, DEFAULT_STEP_CELLS)
-    away = outside_end_cells(samples, centres[0] - 0.5, centres[-1] - 0.5)
-    return float(clearances(occupancy, samples[away]).min()) if away.any() else 0.0
+def _path_clearance(occupancy: np.ndarray, cells: np.ndarray) -> float:
+    """The exact least clearance of the cell path (straight moves between centres), away from
+    its end cells (0 for a path that never leaves them: no floor to keep)."""
+    least = polyline_clearance(occupancy, cells + 0.5, cells[0], cells[-1])
+    return float(least) if math.isfinite(least) else 0.0
 
 
 def _closer_than(occupancy, piece, floor, start_cell, goal_cell) -> bool:
-    """Whether a sampled piece comes nearer an obstacle than ``floor`` away from the path's ends."""
+    """Whether a piece of the curve (the polyline of its points, as returned) comes nearer an
+    obstacle than ``floor`` anywhere away from the path's end cells, exactly."""
     if floor <= 0.0:
         return False
-    away = outside_end_cells(piece, start_cell, goal_cell)
     # A hair of tolerance: the straight moves themselves must pass their own floor.
-    return bool(away.any() and clearances(occupancy, piece[away]).min() < floor - 1e-9)
+    return bool(polyline_clearance(occupancy, piece, start_cell, goal_cell) < floor - 1e-9)
 
 
 def _sample_pieces(

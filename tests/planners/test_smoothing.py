@@ -14,7 +14,6 @@ from scipy.interpolate import CubicSpline
 import maps
 from planners import solve
 from planners.arcs import smooth_shortcut_arcs
-from planners.clearance import clearances, outside_end_cells
 from planners.errors import PlannerConfigError
 from planners.nav2_simple import smooth_nav2_simple
 from planners.smoothers import tight_turns
@@ -131,11 +130,10 @@ def test_keep_clearance_never_brings_the_curve_closer_than_the_cells(seed, densi
     cells = path_metrics(grid, np.asarray(result.path) + 0.5)
     s = smooth_cells(occ, result.path, keep_clearance=True)
     check_smoothed(occ, result.path, s, False)
-    # The promise holds at the curve's points (0.1 cell apart, what the smoother checks);
-    # between them the exact clearance of path_metrics can dip below by ~1e-4 cell.
-    away = outside_end_cells(s.points, result.path[0], result.path[-1])
-    if away.any():
-        assert clearances(occ, s.points[away]).min() >= cells.min_clearance_cells - 1e-9
+    # The promise holds exactly on the curve as returned (the polyline of its points), not
+    # only at the points: path_metrics' exact least clearance, away from the end cells.
+    curve = path_metrics(grid, s.points)
+    assert curve.min_clearance_cells >= cells.min_clearance_cells - 1e-9
 
 
 @pytest.mark.parametrize("name", ["paper-10x10", "paper-20x20", "paper-50x50", "arena", "den312d"])
