@@ -195,6 +195,7 @@ def test_result_fields():
         "smoother": "shortcut-arcs",
         "min_turn_radius": 0.5,
         "min_turn_radius_m": 0.0,
+        "ompl_simplifier": "none",
     }
     assert result.smoothed is None and result.smoothing_repairs == 0
     assert result.path[0] == (0, 5) and result.path[-1] == (14, 5)
