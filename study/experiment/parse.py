@@ -339,19 +339,9 @@ class _Parser:
             self.add("robot.radius_m", "missing (the robot's inscribed radius in metres)")
         radius = self.number(data, "radius_m", above=0.0, default=None, where="robot.radius_m")
         defaults = RobotSettings(radius_m=0.0)
-        inflation = self.number(
-            data,
-            "inflation_radius_m",
-            above=0.0,
-            default=defaults.inflation_radius_m,
-            where="robot.inflation_radius_m",
-        )
-        scaling = self.number(
-            data,
-            "cost_scaling_factor",
-            above=0.0,
-            default=defaults.cost_scaling_factor,
-            where="robot.cost_scaling_factor",
+        inflation, scaling = (
+            self.number(data, key, above=0.0, default=getattr(defaults, key), where=f"robot.{key}")
+            for key in ("inflation_radius_m", "cost_scaling_factor")
         )
         name = data.get("name", "")
         if not isinstance(name, str):

@@ -93,7 +93,17 @@ def pareto_figure(runs: pd.DataFrame, map_name: str, *, title: str | None = None
     axes = fig.subplots(1, len(QUALITY_METRICS), squeeze=False)[0]
     for ax, metric in zip(axes, QUALITY_METRICS, strict=True):
         _panel(ax, points.loc[names], metric, looks, bound)
-    handles = [
+    _legend_below(fig, _handles(names, looks, bound))
+    fig.suptitle(
+        title or f"{map_name}: median over queries; hollow = time is the budget",
+        fontsize=FONT_PT,
+    )
+    return _frozen(fig)
+
+
+def _handles(names: Sequence[str], looks: dict, bound: frozenset[str]) -> list[Line2D]:
+    """The legend's entry of each configuration: its marker, hollow where budget-bound."""
+    return [
         Line2D(
             [],
             [],
@@ -106,12 +116,6 @@ def pareto_figure(runs: pd.DataFrame, map_name: str, *, title: str | None = None
         )
         for n in names
     ]
-    _legend_below(fig, handles)
-    fig.suptitle(
-        title or f"{map_name}: median over queries; hollow = time is the budget",
-        fontsize=FONT_PT,
-    )
-    return _frozen(fig)
 
 
 def _panel(ax: Axes, points: pd.DataFrame, metric: str, looks: dict, bound: frozenset[str]) -> None:
@@ -228,19 +232,6 @@ def robot_figure(
     ax.set_ylabel(f"{label('min_clearance_m')}, median", fontsize=SMALL_PT)
     ax.tick_params(which="both", labelsize=SMALL_PT)
     ax.grid(color="#e5e5e5", lw=0.5)
-    handles = [
-        Line2D(
-            [],
-            [],
-            ls="none",
-            marker=looks[n].marker,
-            ms=4.5,
-            color=looks[n].colour,
-            markerfacecolor="none" if n in bound else looks[n].colour,
-            label=f"{n} (budget-bound)" if n in bound else n,
-        )
-        for n in names
-    ]
-    _legend_below(fig, handles)
+    _legend_below(fig, _handles(names, looks, bound))
     fig.suptitle(title, fontsize=FONT_PT)
     return _frozen(fig)
