@@ -73,7 +73,14 @@ def _machine_bullet(runs: pd.DataFrame, manifest: dict) -> str:
 
 def not_measured(runs: pd.DataFrame, manifest: dict) -> list[str]:
     """The limits of the measurement, each from the results that have it."""
-    bullets = [_maps_bullet(runs), checker_handicap(runs), _machine_bullet(runs, manifest)]
+    checkers = (
+        "The sampling planners run on this study's exact grid checkers, written in Python, not "
+        "on compiled ones: their times and lengths are those of OMPL with Python checkers (the "
+        'share of their runs spent inside them is under "Time to solution").'
+        if checker_handicap(runs)
+        else None
+    )
+    bullets = [_maps_bullet(runs), checkers, _machine_bullet(runs, manifest)]
     narrowing = manifest.get("narrowing")
     if narrowing and any(v for v in narrowing.values()):
         given = ", ".join(f"{k} {v}" for k, v in narrowing.items() if v)
