@@ -208,8 +208,8 @@ SMOOTHER_PARAMS = (
     ),
 )
 # OMPL's og.PathSimplifier on the run's path: applied by planners.ompl's adapter, the one place
-# that has OMPL's SpaceInformation; planners.solve refuses it. Every planner that smooths takes
-# it (see _with_path_options), and a simplified path is no path of the grid's graph.
+# that has OMPL's SpaceInformation; planners.solve refuses it. Every grid planner takes it (see
+# _with_path_options), and a simplified path is no path of the grid's graph.
 OMPL_SIMPLIFIERS = ("simplify-max", "shortcut-bspline")
 OMPL_SIMPLIFIER = ParamSpec(
     "ompl_simplifier",
