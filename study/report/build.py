@@ -258,25 +258,33 @@ def _smoother_section(doc: Document, runs: pd.DataFrame) -> None:
         doc.paragraph(smoother_words(frame))
 
 
-def _first_solutions(runs: pd.DataFrame, anytime: list[str]) -> str | None:
-    """What the budget-bound planners' times hide: when they first had a path, and its
-    length after the longest budget their limit reached (the ``progress`` columns)."""
+def _first_solutions(runs: pd.DataFrame, anytime: list[str]) -> pd.DataFrame | None:
+    """What the budget-bound planners' times hide, per map: the median over queries of when
+    they first had a path, and of its length after the longest budget their limit reached
+    (the ``progress`` columns; a query's value is the median of its solved runs)."""
     if not anytime or "first_solution_time_s" not in runs:
         return None
     budgets = [ms for ms in BUDGETS_MS if ms / 1000 <= runs["time_limit_s"].min()]
-    parts = []
+    on = runs[runs["planner_config"].isin(anytime)]
+    first = stats.per_query(on, "first_solution_time_s")
+    first = first.groupby(["planner_config", "map"])["first_solution_time_s"].median()
+    at = None
+    if budgets:
+        column = length_at(budgets[-1])
+        at = stats.per_query(on, column).groupby(["planner_config", "map"])[column].median()
+    table = {}
     for config in anytime:
-        rows = runs[runs["planner_config"] == config]
-        first = rows["first_solution_time_s"].median()
-        text = f"`{config}` {human.duration(first)}"
-        if budgets:
-            at = rows[length_at(budgets[-1])].median()
-            text += f" (path {human.sig(at)} cells after {budgets[-1]} ms)"
-        parts.append(text)
-    return (
-        "The anytime planners' median time to a first solution, from OMPL's progress samples "
-        f"(every 5 ms): {'; '.join(parts)}."
-    )
+        row = {}
+        for map_name in map_order(runs):
+            if (config, map_name) not in first.index:
+                continue
+            text = human.duration(first[(config, map_name)])
+            if at is not None and (config, map_name) in at.index:
+                text += f"; {human.sig(at[(config, map_name)])} cells at {budgets[-1]} ms"
+            row[map_name] = text
+        table[f"`{config}`"] = row
+    frame = pd.DataFrame.from_dict(table, orient="index")
+    return frame.rename_axis("configuration").reset_index() if len(frame) else None
 
 
 def _lead(manifest: dict, runs: pd.DataFrame) -> str:
@@ -527,8 +535,13 @@ def build_report(
     }
     doc.table(time_table(grouped, reference, rule, against.get("ompl_time_s")))
     anytime = _first_solutions(grouped, bound)
-    if anytime:
-        doc.paragraph(anytime)
+    if anytime is not None:
+        doc.paragraph(
+            "The anytime planners' median time to a first solution over queries, from OMPL's "
+            "progress samples (every 5 ms), and their path's length after the longest budget "
+            "their time limit reached:"
+        )
+        doc.table(anytime)
     handicap = checker_handicap(runs)
     if handicap:
         doc.paragraph(handicap)
