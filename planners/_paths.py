@@ -80,25 +80,27 @@ def cells_of(indices: np.ndarray, wp: int) -> np.ndarray:
 
 
 @jit
-def _geometry(cells, turning):
+def _geometry(cells, corners):
+    """The length in cells of the path ``cells`` (1 per straight, √2 per diagonal move), with its
+    turning points (its ends included) copied into ``corners``; returns ``(length, count)``."""
     n = cells.shape[0]
     n_diagonal = 0
-    turning[0] = True
-    turning[n - 1] = True
+    corners[0, 0], corners[0, 1] = cells[0, 0], cells[0, 1]
+    k = 1
     for i in range(1, n):
         dx, dy = cells[i, 0] - cells[i - 1, 0], cells[i, 1] - cells[i - 1, 1]
         if dx != 0 and dy != 0:
             n_diagonal += 1
-        if i < n - 1:
-            turning[i] = (cells[i + 1, 0] - cells[i, 0] != dx) or (
-                cells[i + 1, 1] - cells[i, 1] != dy
-            )
-    return (n - 1 - n_diagonal) + SQRT2 * n_diagonal
+        if i == n - 1 or cells[i + 1, 0] - cells[i, 0] != dx or cells[i + 1, 1] - cells[i, 1] != dy:
+            corners[k, 0], corners[k, 1] = cells[i, 0], cells[i, 1]
+            k += 1
+    return (n - 1 - n_diagonal) + SQRT2 * n_diagonal, k
 
 
 # Up to this many cells a path is checked for repeats pair by pair, which costs less than
 # sorting a copy (the kernels cannot allocate one: see planners._jit).
 _PAIRWISE_MAX = 32
+_NOT_SORTED = np.zeros(0, dtype=np.int64)
 
 
 @jit
@@ -118,26 +120,26 @@ def _repeats(values, ordered):
 
 
 @jit
-def _path_form(indices, ordered, wp, cells, turning):
+def _path_form(indices, ordered, wp, cells, corners):
     _fill_cells(indices, wp, cells)
-    return _geometry(cells, turning), _repeats(indices, ordered)
+    length, k = _geometry(cells, corners)
+    return length, k, _repeats(indices, ordered)
 
 
 def trace(indices: np.ndarray, wp: int) -> tuple[np.ndarray, np.ndarray, float, bool]:
-    """Map cells ``(x, y)`` of a path of padded indices, which of them are turning points (the
-    ends included), its length in cells (1 per straight move, √2 per diagonal) and whether it
-    visits a cell twice: one compiled call, since a short path's numpy steps cost more than
-    the path."""
-    indices = np.ascontiguousarray(indices, dtype=np.int64)
-    cells = np.empty((indices.size, 2), dtype=np.int64)
-    turning = np.empty(indices.size, dtype=np.bool_)
-    ordered = indices[:0] if indices.size <= _PAIRWISE_MAX else np.sort(indices)
-    length, repeats = _path_form(indices, ordered, wp, cells, turning)
-    return cells, turning, float(length), bool(repeats)
+    """Map cells ``(x, y)`` of a path of padded indices, its turning points (the ends included),
+    its length in cells (1 per straight move, √2 per diagonal) and whether it visits a cell
+    twice: one compiled call, since a short path's numpy steps cost more than the path."""
+    n = indices.size
+    if indices.dtype != np.int64 or not indices.flags.c_contiguous:
+        indices = np.ascontiguousarray(indices, dtype=np.int64)
+    rows = np.empty((2 * n, 2), dtype=np.int64)  # the cells, then room for the turning points
+    ordered = _NOT_SORTED if n <= _PAIRWISE_MAX else np.sort(indices)
+    length, k, repeats = _path_form(indices, ordered, wp, rows[:n], rows[n:])
+    return rows[:n], rows[n : n + k], float(length), bool(repeats)
 
 
 def geometry(indices: np.ndarray, wp: int) -> tuple[np.ndarray, np.ndarray, float]:
     """Map cells ``(x, y)`` of a path of padded indices, its turning points (with its ends) and
     its length in cells (1 per straight move, √2 per diagonal)."""
-    cells, turning, length, _ = trace(indices, wp)
-    return cells, cells[turning], length
+    return trace(indices, wp)[:3]

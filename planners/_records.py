@@ -1,4 +1,4 @@
-"""Building frozen dataclasses made on every query without their generated ``__init__``.
+"""Building (or copying) frozen dataclasses made on every query without their ``__init__``.
 
 A frozen dataclass's ``__init__`` sets each field through ``object.__setattr__``, one call per
 field: for :class:`~planners.result.SearchResult` (19 fields) and
@@ -26,3 +26,16 @@ def frozen_record(cls: type[T], values: dict[str, Any]) -> T:
     record = object.__new__(cls)
     record.__dict__.update(values)
     return record
+
+
+def frozen_like(record: T, **changes: Any) -> T:
+    """A copy of the frozen dataclass ``record`` with the fields in ``changes`` replaced (as
+    :func:`dataclasses.replace`, without the generated ``__init__``)."""
+    values = record.__dict__
+    if not changes.keys() <= values.keys():
+        raise TypeError(f"{type(record).__name__} has no field {sorted(changes - values.keys())}")
+    copy = object.__new__(type(record))
+    fields_of_copy = copy.__dict__
+    fields_of_copy.update(values)
+    fields_of_copy.update(changes)
+    return copy

@@ -93,8 +93,8 @@ def _reset(st, came, touched, n_touched):
     n_touched[0] = 0
 
 
-def acquire_side(n_cells: int, root: int, root_key: float) -> Side:
-    """A direction whose open list holds only ``root`` (``g = 0``, key ``root_key``)."""
+def acquire_blank(n_cells: int) -> Side:
+    """A direction with nothing reached yet (its kernel puts the root in: see :func:`seed`)."""
     with _pool_lock:
         idle = _pool.get(n_cells)
         side = idle.pop() if idle else None
@@ -110,11 +110,29 @@ def acquire_side(n_cells: int, root: int, root_key: float) -> Side:
             touched=np.empty(n_cells, dtype=np.int32),
             n_touched=np.zeros(1, dtype=np.int64),
         )
+    return side
+
+
+def acquire_side(n_cells: int, root: int, root_key: float) -> Side:
+    """A direction whose open list holds only ``root`` (``g = 0``, key ``root_key``)."""
+    side = acquire_blank(n_cells)
     side.state[root] = (0.0, -1, 0)
     side.nodes[0], side.keys[0], side.gs[0] = root, root_key, 0.0
     side.touched[0] = root
     side.n_touched[0] = 1
     return side
+
+
+@jit
+def seed(st, nodes, keys, gs, touched, n_touched, root, root_key):
+    """Put ``root`` (``g = 0``, key ``root_key``) alone on a blank side's open list, as
+    :func:`acquire_side` does: in the kernel, where it costs nothing beside a Python call."""
+    st[root].g = 0.0
+    st[root].parent = -1
+    st[root].pos = 0
+    nodes[0], keys[0], gs[0] = root, root_key, 0.0
+    touched[0] = root
+    n_touched[0] = 1
 
 
 def release_side(side: Side) -> None:
@@ -169,7 +187,8 @@ _FRESH_COUNTERS[MEET] = -1
 def new_counters(open_forward: int, open_backward: int = 0) -> np.ndarray:
     """Counters with the given open-list sizes and nothing expanded yet."""
     counters = _FRESH_COUNTERS.copy()
-    counters[SIZE_F], counters[SIZE_B] = open_forward, open_backward
+    if open_forward or open_backward:  # blank sides (see seed) start with empty open lists
+        counters[SIZE_F], counters[SIZE_B] = open_forward, open_backward
     return counters
 
 

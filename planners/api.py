@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import logging
 import time
-import weakref
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -13,13 +12,13 @@ import numpy as np
 from maps.grid import GridMap
 from planners import registry
 from planners._paths import cells_of, geometry, trace
+from planners._prepared import Prepared, prepared
 from planners._records import frozen_record
 from planners._state import EXPANSIONS, FOUND, GENERATED, NO_PATH, STATUS
 from planners.errors import PlannerConfigError
-from planners.hybrid import SafetyCosts
 from planners.movement import MOVEMENTS
 from planners.polyline import polyline_length
-from planners.problem import Cell, make_problem, occupancy_of
+from planners.problem import Cell, GridProblem, check_cell, make_problem, occupancy_of, pose
 from planners.result import BUDGET_EXHAUSTED, SOLVED, SearchResult
 from planners.result import NO_PATH as NO_PATH_STATUS
 from planners.smoothers import SMOOTHERS, smooth_path, tight_turns
@@ -32,25 +31,6 @@ _UNLIMITED = 2**62
 _warm: set[str] = set()
 
 _STATUS_NAMES = {FOUND: SOLVED, NO_PATH: NO_PATH_STATUS}
-_NO_COSTS = SafetyCosts()
-
-
-class _Config(NamedTuple):
-    """A planner's resolved parameters and its guarantee with them."""
-
-    spec: registry.PlannerSpec
-    params: dict[str, Any]
-    optimal: bool
-
-
-# Resolved configurations by planner and given parameters (their types too: ``smooth=1`` is
-# refused where ``smooth=True`` is not, yet ``1 == True``); bounded, cleared when full.
-_CONFIGS: dict[tuple, _Config] = {}
-_MAX_CONFIGS = 256
-# The safety costs of a planner configuration on an immutable map, made once per map.
-_COSTS: weakref.WeakKeyDictionary[GridMap, dict[tuple, tuple[_Config, SafetyCosts]]] = (
-    weakref.WeakKeyDictionary()
-)
 
 
 class Search:
@@ -83,16 +63,17 @@ class Search:
         self, planner: str, grid: GridMap | np.ndarray, start: Cell, goal: Cell, **params: Any
     ) -> None:
         self.spec = registry.get(planner)
-        config, key = _configuration(self.spec, params)
-        self.params = dict(config.params)
-        self._optimal = config.optimal
+        prep = prepared(self.spec, grid, params)
+        self.params = dict(prep.config.params)
+        self._optimal = prep.config.optimal
         if self.params.get("ompl_simplifier", "none") != "none":
             raise PlannerConfigError(
                 "ompl_simplifier needs OMPL: plan through planners.ompl (as the study does)"
             )
-        self.start, self.goal = (int(start[0]), int(start[1])), (int(goal[0]), int(goal[1]))
+        self.start = check_cell("start", start, prep.occupancy, prep.name)
+        self.goal = check_cell("goal", goal, prep.occupancy, prep.name)
         self._grid = grid
-        costs = _safety_costs(config, key, grid)
+        costs = prep.costs
         self._arrays = {
             "enter_cost": costs.enter_cost,
             "priority_bias": costs.priority_bias,
@@ -107,9 +88,10 @@ class Search:
         ]
         if costs.rejected is not None:
             self._attempts.insert(0, _without(grid, costs.rejected, ends))
-        problem = make_problem(
-            self._attempts[0], start, goal, self.params["movement"], **self._arrays
-        )
+        if prep.template is None:
+            problem = self._problem_of(self._attempts[0])
+        else:
+            problem = pose(prep.template, self.start, self.goal)
         _ensure_compiled(self.spec.name)
         self._earlier_counts = [0, 0]  # expansions, generated
         self._earlier_expanded: list[np.ndarray] = []
@@ -121,6 +103,10 @@ class Search:
         self._status = int(self._engine.counters[STATUS])
         self._route: _Route | None = None
         self._result: SearchResult | None = None
+
+    def _problem_of(self, attempt: GridMap | np.ndarray) -> GridProblem:
+        """The query on one attempt's grid, with the planner's per-cell arrays."""
+        return make_problem(attempt, self.start, self.goal, self.params["movement"], **self._arrays)
 
     @property
     def done(self) -> bool:
@@ -176,9 +162,7 @@ class Search:
         problem = self._engine.problem
         self._earlier_expanded.append(cells_of(self._engine.expanded(), problem.padded_width))
         self._attempts.pop(0)
-        problem = make_problem(
-            self._attempts[0], self.start, self.goal, self.params["movement"], **self._arrays
-        )
+        problem = self._problem_of(self._attempts[0])
         self._engine = self.spec.make_engine(problem, self.params)
         self._status = int(self._engine.counters[STATUS])
         self.safety_fallback = True
@@ -198,79 +182,48 @@ class Search:
     def _build(self, return_expanded: bool) -> SearchResult:
         engine = self._engine
         problem = engine.problem
-        path: tuple[Cell, ...] = ()
-        waypoints: tuple[Cell, ...] = ()
-        cost = length = float("inf")
+        found = None
         if self._status == FOUND:
-            cells_idx, jumps, cost = self._found_route()[:3]
-            wp = problem.padded_width
-            if self.spec.any_angle:
-                # The vertices of an any-angle polyline: every one is a turning point.
-                simple, junctions = _without_loops(cells_idx)
-                cells = cells_of(simple, wp)
-                length = polyline_length(cells)
-                turning = np.ones(len(cells), dtype=np.bool_)
-            else:
-                cells, turning, length, repeats = trace(cells_idx, wp)
-                simple, junctions = cells_idx, cells_idx[:0]
-                if repeats:
-                    simple, junctions = _without_loops(cells_idx)
-                    cells, turning, length, _ = trace(simple, wp)
-            if junctions.size:
-                # The loop the two halves made where they met is gone: so is its cost.
-                extra = problem.enter_cost[simple[1:]].sum() if problem.enter_cost.size else 0.0
-                cost = length + float(extra)
-            path = _as_tuples(cells)
-            if jumps is None:
-                waypoints = tuple(
-                    [cell for cell, t in zip(path, turning.tolist(), strict=True) if t]
-                )
-            else:
-                waypoints = _as_tuples(cells_of(_on_path(simple, jumps, junctions), wp))
-        status = _STATUS_NAMES.get(self._status, BUDGET_EXHAUSTED)
+            found = _found_path(self.spec, problem, self._found_route())
         time_s = self.search_time_s()
         expanded = None
         if return_expanded:
             here = cells_of(engine.expanded(), problem.padded_width)
             expanded = np.concatenate([*self._earlier_expanded, here])
             expanded.setflags(write=False)
-        smoothed, repairs, tight, smoothing_time_s = None, 0, 0, 0.0
-        if self.params.get("smooth") and status == SOLVED:
-            smoothing_args = self._smoothing_args()
-            _ensure_smoother_compiled(smoothing_args)
-            t1 = time.perf_counter()
-            smoothing = smooth_path(
-                self.params["smoother"], occupancy_of(self._grid), cells, **smoothing_args
-            )
-            smoothing_time_s = time.perf_counter() - t1
-            smoothed, repairs = smoothing.points, smoothing.repairs
-            tight = tight_turns(smoothed, smoothing_args["min_turn_radius"])
-            smoothed.setflags(write=False)
-        counters = engine.counters.tolist()  # Python ints, read once
-        return frozen_record(
-            SearchResult,
-            {
-                "planner": self.spec.name,
-                "params": dict(self.params),
-                "optimal": self._optimal,
-                "start": self.start,
-                "goal": self.goal,
-                "status": status,
-                "path": path,
-                "waypoints": waypoints,
-                "cost": cost,
-                "length_cells": length,
-                "expansions": counters[EXPANSIONS] + self._earlier_counts[0],
-                "generated": counters[GENERATED] + self._earlier_counts[1],
-                "time_s": time_s,
-                "expanded": expanded,
-                "smoothed": smoothed,
-                "smoothing_repairs": repairs,
-                "smoothing_tight_turns": tight,
-                "smoothing_time_s": smoothing_time_s,
-                "safety_fallback": self.safety_fallback,
-            },
+        smoothing = _NOT_SMOOTHED
+        if self.params.get("smooth") and found is not None:
+            smoothing = self._smoothed(found[4])
+        expansions, generated = _counts(engine.counters)
+        return _result(
+            self.spec,
+            self.params,
+            self._optimal,
+            self.start,
+            self.goal,
+            self._status,
+            found,
+            expansions + self._earlier_counts[0],
+            generated + self._earlier_counts[1],
+            time_s,
+            expanded=expanded,
+            smoothing=smoothing,
+            safety_fallback=self.safety_fallback,
         )
+
+    def _smoothed(self, cells: np.ndarray) -> _Smoothing:
+        """The found path's smoothed curve and what the smoother reports (timed)."""
+        smoothing_args = self._smoothing_args()
+        _ensure_smoother_compiled(smoothing_args)
+        t1 = time.perf_counter()
+        smoothing = smooth_path(
+            self.params["smoother"], occupancy_of(self._grid), cells, **smoothing_args
+        )
+        smoothing_time_s = time.perf_counter() - t1
+        smoothed = smoothing.points
+        tight = tight_turns(smoothed, smoothing_args["min_turn_radius"])
+        smoothed.setflags(write=False)
+        return _Smoothing(smoothed, smoothing.repairs, tight, smoothing_time_s)
 
     def _smoothing_args(self) -> dict[str, Any]:
         """The smoother's keyword arguments from the planner's parameters (radius in cells)."""
@@ -292,6 +245,99 @@ class _Route(NamedTuple):
     jumps: np.ndarray | None
     cost: float
     time_s: float
+
+
+class _Smoothing(NamedTuple):
+    """A smoothed path and the smoother's report (the result's ``smooth*`` fields)."""
+
+    smoothed: np.ndarray | None
+    repairs: int
+    tight_turns: int
+    time_s: float
+
+
+_NOT_SMOOTHED = _Smoothing(None, 0, 0, 0.0)
+
+
+def _found_path(
+    spec: registry.PlannerSpec, problem: GridProblem, route: _Route
+) -> tuple[tuple[Cell, ...], tuple[Cell, ...], float, float, np.ndarray]:
+    """A found route as the result gives it: path, waypoints, cost, length and the path's
+    cells as an ``(n, 2)`` array (for the smoother)."""
+    cells_idx, jumps, cost = route[:3]
+    wp = problem.padded_width
+    if spec.any_angle:
+        # The vertices of an any-angle polyline: every one is a turning point.
+        simple, junctions = _without_loops(cells_idx)
+        cells = cells_of(simple, wp)
+        length = polyline_length(cells)
+        corners = cells
+    else:
+        cells, corners, length, repeats = trace(cells_idx, wp)
+        simple, junctions = cells_idx, cells_idx[:0]
+        if repeats:
+            simple, junctions = _without_loops(cells_idx)
+            cells, corners, length, _ = trace(simple, wp)
+    if junctions.size:
+        # The loop the two halves made where they met is gone: so is its cost.
+        extra = problem.enter_cost[simple[1:]].sum() if problem.enter_cost.size else 0.0
+        cost = length + float(extra)
+    if jumps is not None:
+        corners = cells_of(_on_path(simple, jumps, junctions), wp)
+    return _as_tuples(cells), _as_tuples(corners), cost, length, cells
+
+
+def _counts(counters: np.ndarray) -> tuple[int, int]:
+    """Expansions and generated nodes of an engine's counters, as Python ints (one read)."""
+    values = counters.tolist()
+    return values[EXPANSIONS], values[GENERATED]
+
+
+def _result(
+    spec: registry.PlannerSpec,
+    params: dict[str, Any],
+    optimal: bool,
+    start: Cell,
+    goal: Cell,
+    status: int,
+    found: tuple | None,
+    expansions: int,
+    generated: int,
+    time_s: float,
+    *,
+    expanded: np.ndarray | None = None,
+    smoothing: _Smoothing = _NOT_SMOOTHED,
+    safety_fallback: bool = False,
+) -> SearchResult:
+    """The :class:`SearchResult` of a search in ``status``, with ``found`` from
+    :func:`_found_path` when it found a path."""
+    path, waypoints, cost, length = ((), (), float("inf"), float("inf"))
+    if found is not None:
+        path, waypoints, cost, length = found[:4]
+    return frozen_record(
+        SearchResult,
+        {
+            "planner": spec.name,
+            "params": dict(params),
+            "optimal": optimal,
+            "start": start,
+            "goal": goal,
+            "status": _STATUS_NAMES.get(status, BUDGET_EXHAUSTED),
+            "path": path,
+            "waypoints": waypoints,
+            "cost": cost,
+            "length_cells": length,
+            "expansions": expansions,
+            "generated": generated,
+            "time_s": time_s,
+            "expanded": expanded,
+            "smoothed": smoothing.smoothed,
+            "smoothing_repairs": smoothing.repairs,
+            "smoothing_tight_turns": smoothing.tight_turns,
+            "smoothing_time_s": smoothing.time_s,
+            "safety_fallback": safety_fallback,
+        },
+    )
 
 
 def solve(
@@ -349,9 +395,38 @@ def solve(
     >>> round(r.cost, 4), r.waypoints
     (4.8284, ((0, 0), (1, 0), (2, 1), (1, 2), (0, 2)))
     """
+    if max_expansions is None and not return_expanded:
+        spec = registry.get(planner)
+        prep = prepared(spec, grid, params)
+        resolved = prep.config.params
+        if (
+            prep.template is not None
+            and not resolved.get("smooth")
+            and resolved.get("ompl_simplifier", "none") == "none"  # refused by Search
+        ):
+            return _solve_at_once(prep, start, goal)
     search = Search(planner, grid, start, goal, **params)
     search.step(_UNLIMITED if max_expansions is None else max_expansions)
     return search.result(return_expanded=return_expanded)
+
+
+def _solve_at_once(prep: Prepared, start: Cell, goal: Cell) -> SearchResult:
+    """:func:`solve` without a :class:`Search` where nothing can interrupt the search (no
+    budget, no fall-back attempt, no smoothing): the same checks, search and result, with
+    none of a resumable search's bookkeeping."""
+    spec, params, optimal = prep.config
+    s = check_cell("start", start, prep.occupancy, prep.name)
+    g = check_cell("goal", goal, prep.occupancy, prep.name)
+    problem = pose(prep.template, s, g)
+    _ensure_compiled(spec.name)
+    engine = spec.make_engine(problem, params)
+    t0 = time.perf_counter()
+    status = int(engine.advance(_UNLIMITED))
+    route = engine.route() if status == FOUND else None
+    time_s = time.perf_counter() - t0
+    found = None if route is None else _found_path(spec, problem, route)
+    expansions, generated = _counts(engine.counters)
+    return _result(spec, params, optimal, s, g, status, found, expansions, generated, time_s)
 
 
 def warm_up(planners: Iterable[str] | None = None) -> float:
@@ -422,44 +497,7 @@ def _ensure_smoother_compiled(args: dict[str, Any]) -> None:
 
 def _as_tuples(cells: np.ndarray) -> tuple[Cell, ...]:
     """The rows of an ``(n, 2)`` array as ``(x, y)`` tuples of ints (one ``tolist``)."""
-    flat = iter(cells.reshape(-1).tolist())
-    return tuple(zip(flat, flat, strict=True))
-
-
-def _configuration(spec: registry.PlannerSpec, given: Mapping[str, Any]) -> tuple[_Config, tuple]:
-    """``spec``'s resolved parameters and guarantee for ``given``, and their cache key."""
-    try:
-        key = (id(spec), *((name, type(v), v) for name, v in given.items()))
-        hit = _CONFIGS.get(key)
-    except TypeError:  # an unhashable value: resolve() says what is wrong with it
-        key, hit = None, None
-    if hit is not None and hit.spec is spec:  # the entry holds spec, so its id is not reused
-        return hit, key
-    params = spec.resolve(given)
-    config = _Config(spec, params, spec.is_optimal(params))
-    if key is not None:
-        if len(_CONFIGS) >= _MAX_CONFIGS:
-            _CONFIGS.clear()
-        _CONFIGS[key] = config
-    return config, key
-
-
-def _safety_costs(config: _Config, key: tuple | None, grid: GridMap | np.ndarray) -> SafetyCosts:
-    """The planner's per-cell safety arrays on ``grid``; cached per :class:`GridMap` (which
-    cannot change), made again for a plain array (which can)."""
-    if config.spec.costs is None:
-        return _NO_COSTS
-    if key is None or not isinstance(grid, GridMap):
-        return config.spec.costs(grid, config.params)
-    per_map = _COSTS.get(grid)
-    if per_map is None:
-        per_map = _COSTS[grid] = {}
-    hit = per_map.get(key)
-    if hit is not None and hit[0].spec is config.spec:
-        return hit[1]
-    costs = config.spec.costs(grid, config.params)
-    per_map[key] = (config, costs)
-    return costs
+    return tuple(map(tuple, cells.tolist()))
 
 
 def _without(grid: GridMap | np.ndarray, cells: np.ndarray, keep: tuple[Cell, ...]) -> np.ndarray:

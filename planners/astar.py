@@ -29,11 +29,12 @@ from planners._state import (
     RUNNING,
     SIZE_F,
     STATUS,
-    acquire_side,
+    acquire_blank,
     closed_nodes,
     mark_reached,
     new_counters,
     release_with,
+    seed,
 )
 from planners.movement import H_ZERO
 from planners.problem import GridProblem
@@ -110,15 +111,21 @@ def astar_expand(
 # other side's closed set); numba would make a shared loop cost a call per expansion.
 @jit
 def _astar_kernel(
-    free, wp, goal, hmode, dx, dy, delta, cost, side_a, side_b, strict,
+    free, wp, start, goal, hmode, dx, dy, delta, cost, side_a, side_b, strict,
     enter_cost, step_scale, bias, st, nodes, keys, gs, touched, n_touched, counters, budget,
     no_other,
 ):  # fmt: skip
+    tx, ty = goal % wp, goal // wp
+    if n_touched[0] == 0:  # the first slice: the root goes on the open list
+        key = heuristic(hmode, start % wp, start // wp, tx, ty)
+        if bias.size > 0:
+            key += bias[start]
+        seed(st, nodes, keys, gs, touched, n_touched, np.uint64(start), key)
+        counters[SIZE_F] = 1
     size = counters[SIZE_F]
     expansions = counters[EXPANSIONS]
     generated = counters[GENERATED]
     status = counters[STATUS]
-    tx, ty = goal % wp, goal // wp
     target = np.uint64(goal)
     done = 0
     while status == RUNNING:
@@ -153,18 +160,16 @@ class AStarEngine:
         self.problem = problem
         m = problem.moves
         self._hmode = m.heuristic if use_heuristic else H_ZERO
-        wp = problem.padded_width
-        s, t = problem.start, problem.goal
-        root_key = _root_key(self._hmode, s, t, wp, problem.priority_bias)
-        self.side = acquire_side(problem.free.size, s, root_key)
+        # The kernel's first slice puts the start on the open list.
+        self.side = acquire_blank(problem.free.size)
         release_with(self, self.side)
-        self.counters = new_counters(1)
+        self.counters = new_counters(0)
 
     def advance(self, budget: int) -> int:
         """Run up to ``budget`` expansions; returns the status (running, found, no path)."""
         p, m, side = self.problem, self.problem.moves, self.side
         return _astar_kernel(
-            p.free, p.padded_width, p.goal, self._hmode, m.dx, m.dy, m.delta, m.cost,
+            p.free, p.padded_width, p.start, p.goal, self._hmode, m.dx, m.dy, m.delta, m.cost,
             m.side_a, m.side_b, m.strict, p.enter_cost, p.step_scale, p.priority_bias,
             side.state, side.nodes, side.keys, side.gs, side.touched, side.n_touched,
             self.counters, budget, NO_OTHER,
@@ -179,8 +184,3 @@ class AStarEngine:
     def expanded(self) -> np.ndarray:
         """Padded indices of the nodes taken off the open list."""
         return closed_nodes(self.side)
-
-
-def _root_key(hmode: int, s: int, t: int, wp: int, bias: np.ndarray) -> float:
-    key = float(heuristic(hmode, s % wp, s // wp, t % wp, t // wp))
-    return key + (float(bias[s]) if bias.size else 0.0)

@@ -46,10 +46,11 @@ from planners._state import (
     SIZE_F,
     STATUS,
     TURN,
-    acquire_side,
+    acquire_blank,
     closed_nodes,
     new_counters,
     release_with,
+    seed,
 )
 from planners.astar import astar_expand
 from planners.problem import GridProblem
@@ -74,12 +75,20 @@ def _bidirectional_kernel(
     st_b, nodes_b, keys_b, gs_b, touched_b, nt_b,
     counters, mu_box, budget,
 ):  # fmt: skip
+    sx, sy, tx, ty = start % wp, start // wp, goal % wp, goal // wp
+    w_to, w_from = (0.5, 0.5) if balanced else (1.0, 0.0)
+    if nt_f[0] == 0:  # the first slice: each root goes on its open list
+        h = heuristic(hmode, sx, sy, tx, ty)
+        root_h = 0.5 * h if balanced else h
+        key_s = root_h + (bias[start] if bias.size > 0 else 0.0)
+        key_t = root_h + (bias[goal] if bias.size > 0 else 0.0)
+        seed(st_f, nodes_f, keys_f, gs_f, touched_f, nt_f, np.uint64(start), key_s)
+        seed(st_b, nodes_b, keys_b, gs_b, touched_b, nt_b, np.uint64(goal), key_t)
+        counters[SIZE_F], counters[SIZE_B] = 1, 1
     size_f, size_b = counters[SIZE_F], counters[SIZE_B]
     expansions, generated = counters[EXPANSIONS], counters[GENERATED]
     status, meet, turn = counters[STATUS], counters[MEET], counters[TURN]
     mu = mu_box[0]
-    sx, sy, tx, ty = start % wp, start // wp, goal % wp, goal // wp
-    w_to, w_from = (0.5, 0.5) if balanced else (1.0, 0.0)
     done = 0
     while status == RUNNING:
         if size_f == 0 or size_b == 0:
@@ -132,19 +141,14 @@ class BidirectionalAStarEngine:
         self.problem = problem
         self._balanced = potential == "balanced"
         self._first_meeting = stop == "first-meeting"
-        s, t, wp = problem.start, problem.goal, problem.padded_width
-        hmode = problem.moves.heuristic
-        h = float(heuristic(hmode, s % wp, s // wp, t % wp, t // wp))
-        bias = problem.priority_bias
-        key_s = (0.5 * h if self._balanced else h) + (float(bias[s]) if bias.size else 0.0)
-        key_t = (0.5 * h if self._balanced else h) + (float(bias[t]) if bias.size else 0.0)
-        self.forward = acquire_side(problem.free.size, s, key_s)
-        self.backward = acquire_side(problem.free.size, t, key_t)
+        # The kernel's first slice puts the start and the goal on their open lists.
+        self.forward = acquire_blank(problem.free.size)
+        self.backward = acquire_blank(problem.free.size)
         release_with(self, self.forward, self.backward)
-        self.counters = new_counters(1, 1)
+        self.counters = new_counters(0, 0)
         self.mu = np.array([np.inf])
-        if s == t:
-            self.counters[STATUS], self.counters[MEET] = FOUND, s
+        if problem.start == problem.goal:  # found before any expansion
+            self.counters[STATUS], self.counters[MEET] = FOUND, problem.start
             self.mu[0] = 0.0
 
     def advance(self, budget: int) -> int:

@@ -9,11 +9,12 @@ from __future__ import annotations
 
 import weakref
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
 from maps.grid import GridMap
-from planners._records import frozen_record
+from planners._records import frozen_like, frozen_record
 from planners.errors import PlannerConfigError, QueryError
 from planners.movement import MOVEMENTS, MoveTable, move_table
 
@@ -86,7 +87,7 @@ def occupancy_of(grid: GridMap | np.ndarray) -> np.ndarray:
     return occ
 
 
-def _map_form(grid: GridMap | np.ndarray) -> tuple[np.ndarray, np.ndarray, str]:
+def map_form(grid: GridMap | np.ndarray) -> tuple[np.ndarray, np.ndarray, str]:
     """The occupancy of ``grid``, its padded ``free`` array and its name for messages.
 
     Cached for a :class:`GridMap`, which cannot change; a plain array may change between two
@@ -108,7 +109,9 @@ def _map_form(grid: GridMap | np.ndarray) -> tuple[np.ndarray, np.ndarray, str]:
     return form
 
 
-def _check_cell(what: str, cell: object, occ: np.ndarray, name: str) -> Cell:
+def check_cell(what: str, cell: object, occ: np.ndarray, name: str) -> Cell:
+    """``cell`` as ``(x, y)`` ints if it is a free cell of ``occ`` (a map called ``name``), else
+    a one-line :class:`QueryError` saying what is wrong with it."""
     if type(cell) is tuple and len(cell) == 2:  # the usual case, checked without conversions
         x, y = cell
         if (
@@ -176,6 +179,60 @@ def _per_cell(values: np.ndarray | None, what: str, shape: tuple[int, int]) -> n
     return flat
 
 
+class ProblemTemplate(NamedTuple):
+    """Everything of a :class:`GridProblem` but its start and goal: one map, movement model and
+    set of per-cell arrays, checked and in kernel form, for any number of queries."""
+
+    occupancy: np.ndarray
+    name: str  # the map's name for messages (" 'name'", or "")
+    problem: GridProblem  # start and goal -1: no query yet
+
+
+def problem_template(
+    grid: GridMap | np.ndarray,
+    movement: str,
+    *,
+    enter_cost: np.ndarray | None = None,
+    priority_bias: np.ndarray | None = None,
+    step_scale: np.ndarray | None = None,
+) -> ProblemTemplate:
+    """The query-independent part of :func:`make_problem` (same arguments, same checks)."""
+    if movement not in MOVEMENTS:
+        raise PlannerConfigError(
+            f"unknown movement model {movement!r}; valid: {', '.join(MOVEMENTS)}"
+        )
+    occ, free, name = map_form(grid)
+    h, w = occ.shape
+    problem = frozen_record(
+        GridProblem,
+        {
+            "free": free,
+            "height": h,
+            "width": w,
+            "start": -1,
+            "goal": -1,
+            "movement": movement,
+            "moves": move_table(movement, w + 2),
+            "enter_cost": _per_cell(enter_cost, "enter_cost", occ.shape),
+            "priority_bias": _per_cell(priority_bias, "priority_bias", occ.shape),
+            "step_scale": _per_cell(step_scale, "step_scale", occ.shape),
+        },
+    )
+    return ProblemTemplate(occ, name, problem)
+
+
+def pose(template: ProblemTemplate, start: Cell, goal: Cell) -> GridProblem:
+    """The problem of ``template`` from ``start`` to ``goal``, two cells that
+    :func:`check_cell` has accepted on ``template.occupancy``."""
+    problem = template.problem
+    width_p = problem.width + 2
+    return frozen_like(
+        problem,
+        start=(start[1] + 1) * width_p + start[0] + 1,
+        goal=(goal[1] + 1) * width_p + goal[0] + 1,
+    )
+
+
 def make_problem(
     grid: GridMap | np.ndarray,
     start: Cell,
@@ -206,27 +263,10 @@ def make_problem(
     PlannerConfigError
         If the grid, the movement model or a per-cell array is malformed.
     """
-    if movement not in MOVEMENTS:
-        raise PlannerConfigError(
-            f"unknown movement model {movement!r}; valid: {', '.join(MOVEMENTS)}"
-        )
-    occ, free, name = _map_form(grid)
-    s = _check_cell("start", start, occ, name)
-    g = _check_cell("goal", goal, occ, name)
-    h, w = occ.shape
-    width_p = w + 2
-    return frozen_record(
-        GridProblem,
-        {
-            "free": free,
-            "height": h,
-            "width": w,
-            "start": (s[1] + 1) * width_p + s[0] + 1,
-            "goal": (g[1] + 1) * width_p + g[0] + 1,
-            "movement": movement,
-            "moves": move_table(movement, width_p),
-            "enter_cost": _per_cell(enter_cost, "enter_cost", occ.shape),
-            "priority_bias": _per_cell(priority_bias, "priority_bias", occ.shape),
-            "step_scale": _per_cell(step_scale, "step_scale", occ.shape),
-        },
+    template = problem_template(
+        grid, movement, enter_cost=enter_cost, priority_bias=priority_bias, step_scale=step_scale
+    )
+    occ, name = template.occupancy, template.name
+    return pose(
+        template, check_cell("start", start, occ, name), check_cell("goal", goal, occ, name)
     )
