@@ -19,7 +19,7 @@ from planners.errors import PlannerConfigError
 from planners.movement import MOVEMENTS
 from planners.polyline import polyline_length
 from planners.problem import Cell, GridProblem, check_cell, make_problem, occupancy_of, pose
-from planners.result import BUDGET_EXHAUSTED, SOLVED, SearchResult
+from planners.result import BUDGET_EXHAUSTED, SOLVED, SearchResult, with_rows
 from planners.result import NO_PATH as NO_PATH_STATUS
 from planners.smoothers import SMOOTHERS, smooth_path, tight_turns
 
@@ -193,7 +193,7 @@ class Search:
             expanded.setflags(write=False)
         smoothing = _NOT_SMOOTHED
         if self.params.get("smooth") and found is not None:
-            smoothing = self._smoothed(found[4])
+            smoothing = self._smoothed(found.cells)
         expansions, generated = _counts(engine.counters)
         return _result(
             self.spec,
@@ -259,11 +259,17 @@ class _Smoothing(NamedTuple):
 _NOT_SMOOTHED = _Smoothing(None, 0, 0, 0.0)
 
 
-def _found_path(
-    spec: registry.PlannerSpec, problem: GridProblem, route: _Route
-) -> tuple[tuple[Cell, ...], tuple[Cell, ...], float, float, np.ndarray]:
-    """A found route as the result gives it: path, waypoints, cost, length and the path's
-    cells as an ``(n, 2)`` array (for the smoother)."""
+class _Found(NamedTuple):
+    """A found path as the result gives it: cells and waypoints as ``(n, 2)`` arrays."""
+
+    cells: np.ndarray
+    waypoints: np.ndarray
+    cost: float
+    length: float
+
+
+def _found_path(spec: registry.PlannerSpec, problem: GridProblem, route: _Route) -> _Found:
+    """A found route's cells without loops, its waypoints, cost and length."""
     cells_idx, jumps, cost = route[:3]
     wp = problem.padded_width
     if spec.any_angle:
@@ -284,7 +290,9 @@ def _found_path(
         cost = length + float(extra)
     if jumps is not None:
         corners = cells_of(_on_path(simple, jumps, junctions), wp)
-    return _as_tuples(cells), _as_tuples(corners), cost, length, cells
+    cells.setflags(write=False)  # held by the result
+    corners.setflags(write=False)
+    return _Found(cells, corners, cost, length)
 
 
 def _counts(counters: np.ndarray) -> tuple[int, int]:
@@ -300,7 +308,7 @@ def _result(
     start: Cell,
     goal: Cell,
     status: int,
-    found: tuple | None,
+    found: _Found | None,
     expansions: int,
     generated: int,
     time_s: float,
@@ -310,11 +318,11 @@ def _result(
     safety_fallback: bool = False,
 ) -> SearchResult:
     """The :class:`SearchResult` of a search in ``status``, with ``found`` from
-    :func:`_found_path` when it found a path."""
-    path, waypoints, cost, length = ((), (), float("inf"), float("inf"))
+    :func:`_found_path` when it found a path (its tuples are made on first read)."""
+    cost = length = float("inf")
     if found is not None:
-        path, waypoints, cost, length = found[:4]
-    return frozen_record(
+        cost, length = found.cost, found.length
+    result = frozen_record(
         SearchResult,
         {
             "planner": spec.name,
@@ -323,8 +331,8 @@ def _result(
             "start": start,
             "goal": goal,
             "status": _STATUS_NAMES.get(status, BUDGET_EXHAUSTED),
-            "path": path,
-            "waypoints": waypoints,
+            "path": (),
+            "waypoints": (),
             "cost": cost,
             "length_cells": length,
             "expansions": expansions,
@@ -338,6 +346,7 @@ def _result(
             "safety_fallback": safety_fallback,
         },
     )
+    return result if found is None else with_rows(result, found.cells, found.waypoints)
 
 
 def solve(
@@ -493,11 +502,6 @@ def _ensure_smoother_compiled(args: dict[str, Any]) -> None:
         smoothed = smooth_path(smoother, grid, [(0, 0), (1, 0), (2, 1), (2, 2)], **args)
         tight_turns(smoothed.points, args["min_turn_radius"])
     _warm.add(key)
-
-
-def _as_tuples(cells: np.ndarray) -> tuple[Cell, ...]:
-    """The rows of an ``(n, 2)`` array as ``(x, y)`` tuples of ints (one ``tolist``)."""
-    return tuple(map(tuple, cells.tolist()))
 
 
 def _without(grid: GridMap | np.ndarray, cells: np.ndarray, keep: tuple[Cell, ...]) -> np.ndarray:

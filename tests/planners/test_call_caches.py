@@ -1,21 +1,33 @@
 """What :func:`planners.solve` keeps between calls must never give a stale answer.
 
-Per :class:`~maps.grid.GridMap` (immutable) the padded grid, its name and the safety costs are
-kept; per planner and given parameters, their resolution. A plain array may change between two
-calls, so nothing of it is kept.
+Per :class:`~maps.grid.GridMap` (immutable) and planner configuration the resolved parameters,
+the safety costs and the problem's query-independent part are kept (planners._prepared); per
+planner and given parameters, their resolution. A plain array may change between two calls, so
+nothing of it is kept. And what solve() makes cheaper (no Search, records without __init__, a
+path's tuples made on first read) must give the answer the plain way gives.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import gc
+import pickle
 
 import numpy as np
 import pytest
 
 from maps.grid import GridMap
-from planners import PLANNERS, PlannerConfigError, Search, SearchResult, solve, validate_path
+from planners import (
+    PLANNERS,
+    PlannerConfigError,
+    Search,
+    SearchResult,
+    _prepared,
+    solve,
+    validate_path,
+)
 from planners._paths import trace
-from planners._records import frozen_record
+from planners._records import frozen_like, frozen_record
 from planners.problem import GridProblem, make_problem
 from planners.validation import validate_polyline
 
@@ -120,3 +132,86 @@ def test_trace_finds_every_repeated_cell(n):
     for _ in range(200):
         cells = rng.integers(0, 3 * n, size=n)
         assert trace(cells, 7)[3] == (len(set(cells.tolist())) < n)
+
+
+def obstacle_map(seed: int, n: int = 12) -> tuple[np.ndarray, tuple[int, int], tuple[int, int]]:
+    """A random ``n × n`` map with 25 % blocked cells and two free corners joined by a path."""
+    rng = np.random.default_rng(seed)
+    while True:
+        occ = rng.random((n, n)) < 0.25
+        occ[0, 0] = occ[-1, -1] = False
+        if np.isfinite(distances(occ, "8", (0, 0))[-1, -1]):
+            return occ, (0, 0), (n - 1, n - 1)
+
+
+@pytest.mark.parametrize("planner", list(PLANNERS))
+def test_solve_gives_what_a_search_run_to_its_end_gives(planner):
+    # solve() skips the Search where nothing can interrupt the search: the same answer.
+    occ, start, goal = obstacle_map(1)
+    for grid in (GridMap(occ, name="random"), occ):
+        search = Search(planner, grid, start, goal, **PARAMS[planner])
+        search.step(10**9)
+        through_search = search.result()
+        answer = solve(planner, grid, start, goal, **PARAMS[planner])
+        assert answer == through_search
+        assert (answer.path, answer.waypoints) == (through_search.path, through_search.waypoints)
+        assert answer.time_s > 0.0
+
+
+def test_maps_made_and_dropped_in_turn_never_get_another_s_entry():
+    # A dropped map's id is soon reused by a new map: what was kept for it must not be.
+    kept_before = len(_prepared._PREPARED)
+    for seed in range(40):
+        occ, start, goal = obstacle_map(seed, n=8)
+        grid = GridMap(occ, name="m")
+        for planner in ("astar", "improved-hybrid-astar"):
+            kept = checked(grid, occ, planner, start, goal)
+            assert kept == checked(occ, occ, planner, start, goal)  # a plain array keeps nothing
+        del grid, kept
+        gc.collect()
+    assert len(_prepared._PREPARED) <= kept_before + 1
+
+
+def test_an_unhashable_parameter_is_refused_and_never_kept():
+    grid = GridMap(np.zeros((4, 4), dtype=bool), name="small")
+    with pytest.raises(PlannerConfigError, match="movement"):
+        solve("astar", grid, (0, 0), (3, 3), movement=["8"])
+    assert solve("astar", grid, (0, 0), (3, 3), movement="8").solved
+
+
+@pytest.mark.parametrize("planner", list(PLANNERS))
+def test_a_query_from_a_cell_to_itself(planner):
+    occ, _, _ = obstacle_map(2)
+    search = Search(planner, occ, (0, 0), (0, 0), **PARAMS[planner])
+    search.step(1)  # a single expansion at most: the roots are put in by the first slice
+    for result in (search.result(), solve(planner, occ, (0, 0), (0, 0), **PARAMS[planner])):
+        assert result.solved and result.path == ((0, 0),) and result.waypoints == ((0, 0),)
+        assert result.cost == 0.0 and result.length_cells == 0.0
+
+
+def test_path_and_waypoints_made_on_first_read_are_the_constructor_s_fields():
+    occ, start, goal = obstacle_map(3)
+    for planner in ("astar", "jps", "theta-star"):
+        result = solve(planner, occ, start, goal, **PARAMS[planner])
+        assert "path" not in vars(result)  # not made yet
+        values = {f.name: getattr(result, f.name) for f in dataclasses.fields(SearchResult)}
+        made = SearchResult(**values)
+        assert made == result and hash(made) == hash(result) and repr(made) == repr(result)
+        assert all(
+            type(c) is tuple and type(c[0]) is int for c in (*result.path, *result.waypoints)
+        )
+        again = pickle.loads(pickle.dumps(solve(planner, occ, start, goal, **PARAMS[planner])))
+        assert again == result and again.path == result.path
+        assert dataclasses.replace(result, cost=1.0).path == result.path
+        with pytest.raises(AttributeError, match="no attribute 'paths'"):
+            result.paths  # noqa: B018
+    unsolved = solve("astar", np.array([[0, 1, 0]], dtype=bool), (0, 0), (2, 0))
+    assert (unsolved.path, unsolved.waypoints) == ((), ())
+
+
+def test_frozen_like_is_dataclasses_replace():
+    problem = make_problem(np.zeros((3, 4), dtype=bool), (0, 0), (3, 2), "4")
+    moved = frozen_like(problem, start=8)
+    assert repr(moved) == repr(dataclasses.replace(problem, start=8)) and problem.start == 7
+    with pytest.raises(TypeError, match="GridProblem has no field"):
+        frozen_like(problem, begin=7)
