@@ -24,10 +24,10 @@ search. Ours: ``astar``, ``jps``, ``improved-hybrid-astar`` with ``smooth=False`
 instead, for which nothing per map can be cached).
 
 Then, for each of ours on the 10×10 one-step query, where the fixed cost goes: one call of
-:func:`planners.solve` taken apart into its stages, each timed in turn within the same call
-(``Search(...)``, ``step``, ``result()``, dropping the search, which returns its pooled
-arrays), and the parts of ``Search(...)`` timed alone on the same query (the problem's set-up,
-the engine's construction with its release).
+:func:`planners.solve` taken apart into the stages ``planners.api._solve_at_once`` runs (the
+parameters' and map's prepared entry, the cell checks and the problem, the engine, the search,
+the result, dropping the engine, which returns its pooled arrays), each timed in turn, and, for
+comparison, one whole call.
 
 Run with ``python -m benchmarks.solve_overhead [--calls N] [--warm-up N] [--array]`` from the
 repository root.
@@ -47,8 +47,9 @@ import numpy as np
 
 import planners
 from maps.grid import GridMap
-from planners import registry
-from planners.problem import make_problem
+from planners import api, registry
+from planners._prepared import prepared
+from planners.problem import check_cell, pose
 
 SIZES = (3, 10, 20)
 OURS: dict[str, dict[str, Any]] = {
@@ -121,42 +122,47 @@ def measure(calls: dict[str, Callable[[], Any]], n_calls: int, n_warm: int) -> d
 def stages(
     planner: str, params: dict[str, Any], grid: GridMap | np.ndarray, n_calls: int, n_warm: int
 ) -> dict[str, float]:
-    """Median seconds of each stage of one solve() call, and of the parts of its set-up."""
+    """Median seconds of each stage of one :func:`planners.solve` call, taken apart as
+    ``planners.api._solve_at_once`` runs it (its private helpers, called in its order)."""
     start, goal = queries(10)["one-step"]
-    spec = registry.get(planner)
-    resolved = spec.resolve(params)
-    costs = spec.costs(grid, resolved) if spec.costs else None
-    arrays = {
-        "enter_cost": None if costs is None else costs.enter_cost,
-        "priority_bias": None if costs is None else costs.priority_bias,
-    }
-    problem = make_problem(grid, start, goal, resolved["movement"], **arrays)
     clock = time.perf_counter
     times: dict[str, list[float]] = {}
 
     def one_call() -> list[tuple[str, float]]:
         t0 = clock()
-        search = planners.Search(planner, grid, start, goal, **params)
+        spec = registry.get(planner)
+        prep = prepared(spec, grid, params)
         t1 = clock()
-        search.step(2**62)
-        searching = search.search_time_s()  # reconstructs the route (on its own clock)
+        s = check_cell("start", start, prep.occupancy, prep.name)
+        g = check_cell("goal", goal, prep.occupancy, prep.name)
+        problem = pose(prep.template, s, g)
         t2 = clock()
-        search.result()
+        engine = spec.make_engine(problem, prep.config.params)
         t3 = clock()
-        del search
+        status = int(engine.advance(2**62))
+        route = engine.route()
         t4 = clock()
-        make_problem(grid, start, goal, resolved["movement"], **arrays)
+        found = api._found_path(spec, problem, route)
+        expansions, generated = api._counts(engine.counters)
+        result = api._result(
+            spec, prep.config.params, prep.config.optimal, s, g, status, found,
+            expansions, generated, t4 - t3,
+        )  # fmt: skip
         t5 = clock()
-        spec.make_engine(problem, resolved)  # built and dropped: its arrays go back
+        del engine
         t6 = clock()
+        planners.solve(planner, grid, start, goal, **params)
+        t7 = clock()
+        if not result.solved:  # kept alive to here, as a call's result is
+            raise SystemExit(f"{planner} found no path: nothing to time")
         return [
-            ("Search(...)", t1 - t0),
-            ("step and route, outside their clocks", t2 - t1 - searching),
-            ("result()", t3 - t2),
-            ("dropping the Search (pool release)", t4 - t3),
-            ("search_time_s: the search itself", searching),
-            ("within Search(...): make_problem", t5 - t4),
-            ("within Search(...): make_engine and its release", t6 - t5),
+            ("parameters and map: registry.get, prepared", t1 - t0),
+            ("two cell checks and the problem (pose)", t2 - t1),
+            ("make_engine", t3 - t2),
+            ("search: advance and route (time_s)", t4 - t3),
+            ("result: path arrays, counters, SearchResult", t5 - t4),
+            ("dropping the engine (pool release)", t6 - t5),
+            ("the whole solve() call, for comparison", t7 - t6),
         ]
 
     for i in range(n_warm + n_calls):

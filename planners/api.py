@@ -19,7 +19,7 @@ from planners.errors import PlannerConfigError
 from planners.movement import MOVEMENTS
 from planners.polyline import polyline_length
 from planners.problem import Cell, GridProblem, check_cell, make_problem, occupancy_of, pose
-from planners.result import BUDGET_EXHAUSTED, SOLVED, SearchResult, with_rows
+from planners.result import BUDGET_EXHAUSTED, SOLVED, SearchResult
 from planners.result import NO_PATH as NO_PATH_STATUS
 from planners.smoothers import SMOOTHERS, smooth_path, tight_turns
 
@@ -260,7 +260,7 @@ _NOT_SMOOTHED = _Smoothing(None, 0, 0, 0.0)
 
 
 class _Found(NamedTuple):
-    """A found path as the result gives it: cells and waypoints as ``(n, 2)`` arrays."""
+    """A found path: its cells and waypoints as ``(n, 2)`` arrays, cost and length."""
 
     cells: np.ndarray
     waypoints: np.ndarray
@@ -290,8 +290,6 @@ def _found_path(spec: registry.PlannerSpec, problem: GridProblem, route: _Route)
         cost = length + float(extra)
     if jumps is not None:
         corners = cells_of(_on_path(simple, jumps, junctions), wp)
-    cells.setflags(write=False)  # held by the result
-    corners.setflags(write=False)
     return _Found(cells, corners, cost, length)
 
 
@@ -318,11 +316,14 @@ def _result(
     safety_fallback: bool = False,
 ) -> SearchResult:
     """The :class:`SearchResult` of a search in ``status``, with ``found`` from
-    :func:`_found_path` when it found a path (its tuples are made on first read)."""
+    :func:`_found_path` when it found a path."""
+    path: tuple[Cell, ...] = ()
+    waypoints: tuple[Cell, ...] = ()
     cost = length = float("inf")
     if found is not None:
+        path, waypoints = _as_tuples(found.cells), _as_tuples(found.waypoints)
         cost, length = found.cost, found.length
-    result = frozen_record(
+    return frozen_record(
         SearchResult,
         {
             "planner": spec.name,
@@ -331,8 +332,8 @@ def _result(
             "start": start,
             "goal": goal,
             "status": _STATUS_NAMES.get(status, BUDGET_EXHAUSTED),
-            "path": (),
-            "waypoints": (),
+            "path": path,
+            "waypoints": waypoints,
             "cost": cost,
             "length_cells": length,
             "expansions": expansions,
@@ -346,7 +347,6 @@ def _result(
             "safety_fallback": safety_fallback,
         },
     )
-    return result if found is None else with_rows(result, found.cells, found.waypoints)
 
 
 def solve(
@@ -502,6 +502,11 @@ def _ensure_smoother_compiled(args: dict[str, Any]) -> None:
         smoothed = smooth_path(smoother, grid, [(0, 0), (1, 0), (2, 1), (2, 2)], **args)
         tight_turns(smoothed.points, args["min_turn_radius"])
     _warm.add(key)
+
+
+def _as_tuples(cells: np.ndarray) -> tuple[Cell, ...]:
+    """The rows of an ``(n, 2)`` array as ``(x, y)`` tuples of ints (one ``tolist``)."""
+    return tuple(map(tuple, cells.tolist()))
 
 
 def _without(grid: GridMap | np.ndarray, cells: np.ndarray, keep: tuple[Cell, ...]) -> np.ndarray:

@@ -12,10 +12,6 @@ Cell = tuple[int, int]
 
 SOLVED, NO_PATH, BUDGET_EXHAUSTED = "solved", "no-path", "budget-exhausted"
 
-# The fields that a found path's result makes on first read, and the key of the (n, 2) array of
-# cells each is made from.
-_ROWS_OF = {"path": "_path_rows", "waypoints": "_waypoint_rows"}
-
 
 @dataclass(frozen=True)
 class SearchResult:
@@ -35,8 +31,7 @@ class SearchResult:
         ``"solved"``, ``"no-path"`` (the goal is unreachable) or ``"budget-exhausted"`` (the
         expansion budget ran out first).
     path : tuple of (x, y)
-        The cells from start to goal inclusive; empty unless solved. Made on first read (as
-        ``waypoints``), from the array the search's result holds.
+        The cells from start to goal inclusive; empty unless solved.
     waypoints : tuple of (x, y)
         The jump points for the JPS planners, the turning points of ``path`` (with its ends)
         for the others.
@@ -95,17 +90,6 @@ class SearchResult:
     smoothing_time_s: float = field(default=0.0, compare=False)
     safety_fallback: bool = False
 
-    def __getattr__(self, name: str) -> Any:
-        # Called only for a field missing from the instance: ``path`` or ``waypoints`` of a
-        # found path (see with_rows), made once from its array; a short query's tuples cost
-        # more than its search, and many callers read neither.
-        rows = self.__dict__.get(_ROWS_OF.get(name, ""))
-        if rows is None:
-            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
-        value = tuple(map(tuple, rows.tolist()))
-        self.__dict__[name] = value
-        return value
-
     @property
     def solved(self) -> bool:
         """Whether a path was found."""
@@ -141,12 +125,3 @@ class SearchResult:
         if self.expanded is not None:
             out["expanded"] = self.expanded.tolist()
         return out
-
-
-def with_rows(result: SearchResult, path: np.ndarray, waypoints: np.ndarray) -> SearchResult:
-    """``result`` (just made, not shared yet) with its ``path`` and ``waypoints`` the rows of two
-    read-only ``(n, 2)`` integer arrays as ``(x, y)`` tuples, made when first read."""
-    fields = result.__dict__
-    del fields["path"], fields["waypoints"]
-    fields["_path_rows"], fields["_waypoint_rows"] = path, waypoints
-    return result

@@ -3,15 +3,14 @@
 Per :class:`~maps.grid.GridMap` (immutable) and planner configuration the resolved parameters,
 the safety costs and the problem's query-independent part are kept (planners._prepared); per
 planner and given parameters, their resolution. A plain array may change between two calls, so
-nothing of it is kept. And what solve() makes cheaper (no Search, records without __init__, a
-path's tuples made on first read) must give the answer the plain way gives.
+nothing of it is kept. And what solve() makes cheaper (no Search where nothing can interrupt
+the search, records without their __init__) must give the answer the plain way gives.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import gc
-import pickle
 
 import numpy as np
 import pytest
@@ -187,26 +186,6 @@ def test_a_query_from_a_cell_to_itself(planner):
     for result in (search.result(), solve(planner, occ, (0, 0), (0, 0), **PARAMS[planner])):
         assert result.solved and result.path == ((0, 0),) and result.waypoints == ((0, 0),)
         assert result.cost == 0.0 and result.length_cells == 0.0
-
-
-def test_path_and_waypoints_made_on_first_read_are_the_constructor_s_fields():
-    occ, start, goal = obstacle_map(3)
-    for planner in ("astar", "jps", "theta-star"):
-        result = solve(planner, occ, start, goal, **PARAMS[planner])
-        assert "path" not in vars(result)  # not made yet
-        values = {f.name: getattr(result, f.name) for f in dataclasses.fields(SearchResult)}
-        made = SearchResult(**values)
-        assert made == result and hash(made) == hash(result) and repr(made) == repr(result)
-        assert all(
-            type(c) is tuple and type(c[0]) is int for c in (*result.path, *result.waypoints)
-        )
-        again = pickle.loads(pickle.dumps(solve(planner, occ, start, goal, **PARAMS[planner])))
-        assert again == result and again.path == result.path
-        assert dataclasses.replace(result, cost=1.0).path == result.path
-        with pytest.raises(AttributeError, match="no attribute 'paths'"):
-            result.paths  # noqa: B018
-    unsolved = solve("astar", np.array([[0, 1, 0]], dtype=bool), (0, 0), (2, 0))
-    assert (unsolved.path, unsolved.waypoints) == ((), ())
 
 
 def test_frozen_like_is_dataclasses_replace():
