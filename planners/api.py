@@ -62,8 +62,19 @@ class Search:
     def __init__(
         self, planner: str, grid: GridMap | np.ndarray, start: Cell, goal: Cell, **params: Any
     ) -> None:
-        self.spec = registry.get(planner)
-        prep = prepared(self.spec, grid, params)
+        spec = registry.get(planner)
+        self._begin(prepared(spec, grid, params), grid, start, goal)
+
+    @classmethod
+    def _of(cls, prep: Prepared, grid: GridMap | np.ndarray, start: Cell, goal: Cell) -> Search:
+        """A search of a configuration already prepared (by :func:`solve`: not made twice)."""
+        search = cls.__new__(cls)
+        search._begin(prep, grid, start, goal)
+        return search
+
+    def _begin(self, prep: Prepared, grid: GridMap | np.ndarray, start: Cell, goal: Cell) -> None:
+        """``__init__`` from the prepared configuration on."""
+        self.spec = prep.config.spec
         self.params = dict(prep.config.params)
         self._optimal = prep.config.optimal
         if self.params.get("ompl_simplifier", "none") != "none":
@@ -404,17 +415,17 @@ def solve(
     >>> round(r.cost, 4), r.waypoints
     (4.8284, ((0, 0), (1, 0), (2, 1), (1, 2), (0, 2)))
     """
-    if max_expansions is None and not return_expanded:
-        spec = registry.get(planner)
-        prep = prepared(spec, grid, params)
-        resolved = prep.config.params
-        if (
-            prep.template is not None
-            and not resolved.get("smooth")
-            and resolved.get("ompl_simplifier", "none") == "none"  # refused by Search
-        ):
-            return _solve_at_once(prep, start, goal)
-    search = Search(planner, grid, start, goal, **params)
+    prep = prepared(registry.get(planner), grid, params)
+    resolved = prep.config.params
+    if (
+        max_expansions is None
+        and not return_expanded
+        and prep.template is not None
+        and not resolved.get("smooth")
+        and resolved.get("ompl_simplifier", "none") == "none"  # refused by Search
+    ):
+        return _solve_at_once(prep, start, goal)
+    search = Search._of(prep, grid, start, goal)
     search.step(_UNLIMITED if max_expansions is None else max_expansions)
     return search.result(return_expanded=return_expanded)
 

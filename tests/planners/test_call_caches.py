@@ -171,6 +171,30 @@ def test_maps_made_and_dropped_in_turn_never_get_another_s_entry():
     assert len(_prepared._PREPARED) <= kept_before + 1
 
 
+@pytest.mark.parametrize(
+    ("planner", "options"),
+    [
+        ("improved-hybrid-astar", {}),  # smooths: a Search
+        ("safe-astar", {"safety_rule": "reject"}),  # a grid of its own per query: a Search
+        ("safe-astar", {"max_expansions": 10**6}),  # a budget: a Search
+        ("safe-astar", {}),  # neither: no Search
+    ],
+)
+def test_a_plain_array_s_costs_are_made_once_per_call(monkeypatch, planner, options):
+    made = []
+    spec = PLANNERS[planner]
+
+    def counted(grid, params):
+        made.append(1)
+        return spec.costs(grid, params)
+
+    monkeypatch.setitem(PLANNERS, planner, dataclasses.replace(spec, costs=counted))
+    occ, start, goal = obstacle_map(4)
+    for calls in (1, 2):
+        assert solve(planner, occ, start, goal, **options).solved
+        assert len(made) == calls
+
+
 def test_an_unhashable_parameter_is_refused_and_never_kept():
     grid = GridMap(np.zeros((4, 4), dtype=bool), name="small")
     with pytest.raises(PlannerConfigError, match="movement"):
