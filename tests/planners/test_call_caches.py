@@ -19,6 +19,7 @@ from maps.grid import GridMap
 from planners import (
     PLANNERS,
     PlannerConfigError,
+    QueryError,
     Search,
     SearchResult,
     _prepared,
@@ -193,6 +194,22 @@ def test_a_plain_array_s_costs_are_made_once_per_call(monkeypatch, planner, opti
     for calls in (1, 2):
         assert solve(planner, occ, start, goal, **options).solved
         assert len(made) == calls
+
+
+@pytest.mark.parametrize(
+    ("start", "message"),
+    [
+        (None, r"start must be a cell \(x, y\), got None"),
+        ((0.5, 1), r"start \(0.5, 1\) must have whole-number coordinates"),
+        ((9, 0), r"start \(9, 0\) is outside the 4x4 map 'small'"),
+    ],
+)
+@pytest.mark.parametrize("options", [{}, {"max_expansions": 5}, {"safety_rule": "reject"}])
+def test_a_bad_start_is_one_query_error_whichever_way_solve_goes(start, message, options):
+    # None raised a TypeError traceback before the cells were checked first.
+    grid = GridMap(np.zeros((4, 4), dtype=bool), name="small")
+    with pytest.raises(QueryError, match=message):
+        solve("safe-astar", grid, start, (3, 3), **options)
 
 
 def test_an_unhashable_parameter_is_refused_and_never_kept():
