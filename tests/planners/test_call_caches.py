@@ -167,8 +167,8 @@ def test_maps_made_and_dropped_in_turn_never_get_another_s_entry():
         for planner in ("astar", "improved-hybrid-astar"):
             kept = checked(grid, occ, planner, start, goal)
             assert kept == checked(occ, occ, planner, start, goal)  # a plain array keeps nothing
-        del grid, kept
-        gc.collect()
+        del grid, kept  # freed here by reference counting: its id is free for the next map
+    gc.collect()
     assert len(_prepared._PREPARED) <= kept_before + 1
 
 
