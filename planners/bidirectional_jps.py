@@ -82,14 +82,14 @@ def _bidirectional_jps_kernel(
             size_f, gen, cand, node, hit = jps_expand(
                 free, row_ev, col_ev, table, wp, model, scan, hmode, tx, ty, goal_u, bias, st_f,
                 came_f, nodes_f, keys_f, gs_f, touched_f, nt_f, size_f, u, st_b, first_meeting,
-                out_dx, out_dy,
+                False, out_dx, out_dy,
             )  # fmt: skip
         else:
             u, size_b = pop(nodes_b, keys_b, gs_b, st_b, size_b)
             size_b, gen, cand, node, hit = jps_expand(
                 free, row_ev, col_ev, table, wp, model, scan, hmode, sx, sy, start_u, bias, st_b,
                 came_b, nodes_b, keys_b, gs_b, touched_b, nt_b, size_b, u, st_f, first_meeting,
-                out_dx, out_dy,
+                False, out_dx, out_dy,
             )  # fmt: skip
         turn = 1 - turn
         generated += gen

@@ -151,7 +151,8 @@ def hybrid_engine(
     if bidirectional:
         return BidirectionalAStarEngine(problem, stop=stop, potential="front-to-end")
     if jps:
-        return JPSEngine(problem, scan=scan)
+        # The paper's jump points, where the security matrix applies: no intermediate pruning.
+        return JPSEngine(problem, scan=scan, prune=False)
     return AStarEngine(problem)
 
 

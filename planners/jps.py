@@ -48,16 +48,21 @@ import numpy as np
 from planners._heap import CLOSED, pop, push_or_decrease
 from planners._jit import jit
 from planners._jps_scans import (
+    DEAD_END,
+    JUMP_HERE,
     SCAN_BLOCK,
     SCAN_CODES,
     SCAN_PLUS,
+    branch_scan,
+    branches,
     direction_code,
     event_lines,
+    is_stepping,
     jump,
     offset,
 )
 from planners._moves import heuristic
-from planners._paths import chain, interpolate
+from planners._paths import _fill_segments
 from planners._state import (
     EXPANSIONS,
     FOUND,
@@ -129,19 +134,80 @@ def _directions(free, wp, model, u, pdx, pdy, out_dx, out_dy):
 
 
 @jit
+def _relax(
+    st, came, nodes, keys, gs, touched, n_touched, size, hmode, tx, ty, bias, exact_ties, u, j,
+    jx, jy, ng, direction,
+):  # fmt: skip
+    """Offer jump point ``j = (jx, jy)``, reached from ``u`` with cost ``ng`` by a last step
+    along ``direction`` (a ``came`` code); returns ``(size, whether it was pushed or lowered)``."""
+    node = st[j]
+    if ng >= node.g or node.pos == CLOSED:
+        return size, False
+    if node.g == np.inf:
+        mark_reached(touched, n_touched, j)
+    node.g = ng
+    node.parent = u
+    came[j] = direction
+    key = ng + heuristic(hmode, jx, jy, tx, ty)
+    if bias.size > 0:
+        key += bias[j]
+    return push_or_decrease(nodes, keys, gs, st, size, j, key, ng, exact_ties), True
+
+
+@jit
+def _expand_pruned(
+    free, row_ev, col_ev, table, wp, model, scan, hmode, tx, ty, target, bias, st, came, nodes,
+    keys, gs, touched, n_touched, size, u, ux, uy, ddx, ddy,
+):  # fmt: skip
+    """The jump points of a stepping scan from ``u`` with intermediate pruning: the scan goes
+    on past the cells whose branches find jump points, and those jump points are offered
+    directly (parent ``u``; the path from ``u`` bends once, see :func:`with_bends`).
+    Returns ``(size, generated)``."""
+    a_dx, a_dy, b_dx, b_dy = branches(ddx, ddy)
+    step_cost = SQRT2 if ddx != 0 else 1.0
+    c, cx, cy, g = u, ux, uy, st[u].g
+    generated = 0
+    while True:
+        k, ka, kb, outcome = branch_scan(
+            free, row_ev, col_ev, table, wp, model, scan, c, cx, cy, ddx, ddy, target, tx, ty
+        )
+        if outcome == DEAD_END:
+            return size, generated
+        c += np.uint64(k) * offset(ddx, ddy, wp)
+        cx += k * ddx
+        cy += k * ddy
+        g += k * step_cost
+        if outcome == JUMP_HERE:
+            size, pushed = _relax(
+                st, came, nodes, keys, gs, touched, n_touched, size, hmode, tx, ty, bias, True,
+                u, c, cx, cy, g, direction_code(ddx, ddy),
+            )  # fmt: skip
+            return size, generated + pushed
+        for bk, bdx, bdy in ((ka, a_dx, a_dy), (kb, b_dx, b_dy)):
+            if bk > 0:
+                size, pushed = _relax(
+                    st, came, nodes, keys, gs, touched, n_touched, size, hmode, tx, ty, bias,
+                    True, u, c + np.uint64(bk) * offset(bdx, bdy, wp), cx + bk * bdx,
+                    cy + bk * bdy, g + bk, direction_code(bdx, bdy),
+                )  # fmt: skip
+                generated += pushed
+
+
+@jit
 def jps_expand(
     free, row_ev, col_ev, table, wp, model, scan, hmode, tx, ty, target, bias, st, came, nodes,
-    keys, gs, touched, n_touched, size, u, other, first_meeting, out_dx, out_dy,
+    keys, gs, touched, n_touched, size, u, other, first_meeting, prune, out_dx, out_dy,
 ):  # fmt: skip
     """Jump from ``u`` along each successor direction and relax the jump points found.
 
     ``u`` and ``target`` (the cell the scans stop at: the goal, or the start for a backward
-    search) are ``uint64`` indices. With ``other`` (the other direction's node records)
-    non-empty, returns the cheapest meeting through a jump point whose ``g`` improved and, with
-    ``first_meeting``, the first jump point the other direction has already put on its open
-    list. Returns ``(size, generated, meet_cost, meet, first_hit)``.
+    search) are ``uint64`` indices. With ``prune`` (unidirectional searches only), stepping
+    scans prune their intermediate jump points (:func:`_expand_pruned`). With ``other`` (the
+    other direction's node records) non-empty, returns the cheapest meeting through a jump
+    point whose ``g`` improved and, with ``first_meeting``, the first jump point the other
+    direction has already put on its open list. Returns ``(size, generated, meet_cost, meet,
+    first_hit)``.
     """
-    has_bias = bias.size > 0
     bidirectional = other.size > 0
     gu = st[u].g
     uy = np.int64(u // np.uint64(wp))
@@ -153,15 +219,21 @@ def jps_expand(
     n_dirs = _directions(free, wp, model, u, pdx, pdy, out_dx, out_dy)
     for i in range(n_dirs):
         ddx, ddy = out_dx[i], out_dy[i]
+        if prune and is_stepping(model, ddx, ddy):
+            size, gen = _expand_pruned(
+                free, row_ev, col_ev, table, wp, model, scan, hmode, tx, ty, target, bias, st,
+                came, nodes, keys, gs, touched, n_touched, size, u, ux, uy, ddx, ddy,
+            )  # fmt: skip
+            generated += gen
+            continue
         k = jump(free, row_ev, col_ev, table, wp, model, scan, u, ux, uy, ddx, ddy, target, tx, ty)
         if k == 0:
             continue
         j = u + offset(k * ddx, k * ddy, wp)
-        jx, jy = ux + k * ddx, uy + k * ddy
         ng = gu + (k * SQRT2 if ddx != 0 and ddy != 0 else float(k))
         direction = direction_code(ddx, ddy)
-        node = st[j]
         if first_meeting and other[j].g < np.inf:
+            node = st[j]
             if ng < node.g:
                 if node.g == np.inf:
                     mark_reached(touched, n_touched, j)
@@ -169,17 +241,12 @@ def jps_expand(
                 node.parent = u
                 came[j] = direction
             return size, generated, node.g + other[j].g, -1, np.int64(j)
-        if ng >= node.g or node.pos == CLOSED:
+        size, pushed = _relax(
+            st, came, nodes, keys, gs, touched, n_touched, size, hmode, tx, ty, bias,
+            not bidirectional, u, j, ux + k * ddx, uy + k * ddy, ng, direction,
+        )  # fmt: skip
+        if not pushed:
             continue
-        if node.g == np.inf:
-            mark_reached(touched, n_touched, j)
-        node.g = ng
-        node.parent = u
-        came[j] = direction
-        key = ng + heuristic(hmode, jx, jy, tx, ty)
-        if has_bias:
-            key += bias[j]
-        size = push_or_decrease(nodes, keys, gs, st, size, j, key, ng, not bidirectional)
         generated += 1
         if bidirectional and ng + other[j].g < meet_cost:
             meet_cost = ng + other[j].g
@@ -191,7 +258,7 @@ def jps_expand(
 @jit
 def _jps_kernel(
     free, row_ev, col_ev, table, wp, goal, model, scan, hmode, bias, st, came, nodes, keys, gs,
-    touched, n_touched, counters, budget, no_other, out_dx, out_dy,
+    touched, n_touched, counters, budget, no_other, prune, out_dx, out_dy,
 ):  # fmt: skip
     size = counters[SIZE_F]
     expansions = counters[EXPANSIONS]
@@ -214,7 +281,7 @@ def _jps_kernel(
             break
         size, gen, _, _, _ = jps_expand(
             free, row_ev, col_ev, table, wp, model, scan, hmode, tx, ty, target, bias, st, came,
-            nodes, keys, gs, touched, n_touched, size, u, no_other, False, out_dx, out_dy,
+            nodes, keys, gs, touched, n_touched, size, u, no_other, False, prune, out_dx, out_dy,
         )  # fmt: skip
         generated += gen
     counters[SIZE_F] = size
@@ -222,6 +289,63 @@ def _jps_kernel(
     counters[GENERATED] = generated
     counters[STATUS] = status
     return status
+
+
+@jit
+def bend(a, b, wp, model):
+    """The cell where the path from jump point ``a`` to its successor ``b`` turns, or -1 if
+    it is one straight or diagonal segment. With intermediate pruning a jump is a stepping
+    scan then one branch: diagonal first (vertical first with ``"4"``), as canonical paths are."""
+    dx, dy = b % wp - a % wp, b // wp - a // wp
+    if dx == 0 or dy == 0 or (model != MODEL_4 and abs(dx) == abs(dy)):
+        return -1
+    if model == MODEL_4:
+        return a + dy * wp
+    m = min(abs(dx), abs(dy))
+    return a + m * np.sign(dx) + m * np.sign(dy) * wp
+
+
+@jit
+def _span(a, b, wp):
+    """Steps of the straight or diagonal segment from ``a`` to ``b``."""
+    return max(abs(b % wp - a % wp), abs(b // wp - a // wp))
+
+
+@jit
+def _route_sizes(st, goal, wp, model):
+    """``(turning points, cells)`` of the path to ``goal`` (see :func:`_fill_route`)."""
+    n_turns, n_cells = 1, 1
+    node = goal
+    while st[node].parent >= 0:
+        parent = st[node].parent
+        corner = bend(parent, node, wp, model)
+        if corner >= 0:
+            n_turns += 2
+            n_cells += _span(parent, corner, wp) + _span(corner, node, wp)
+        else:
+            n_turns += 1
+            n_cells += _span(parent, node, wp)
+        node = parent
+    return n_turns, n_cells
+
+
+@jit
+def _fill_route(st, goal, wp, model, turns, cells):
+    """The path to ``goal``: its turning points (jump points and bends) from the root into
+    ``turns``, every cell into ``cells``, both sized by :func:`_route_sizes`."""
+    i = turns.size - 1
+    node = goal
+    turns[i] = node
+    while st[node].parent >= 0:
+        parent = st[node].parent
+        corner = bend(parent, node, wp, model)
+        if corner >= 0:
+            i -= 1
+            turns[i] = corner
+        i -= 1
+        turns[i] = parent
+        node = parent
+    _fill_segments(turns, wp, cells)
 
 
 def reject_enter_cost(problem: GridProblem, planner: str = "JPS") -> None:
@@ -235,7 +359,7 @@ def reject_enter_cost(problem: GridProblem, planner: str = "JPS") -> None:
 
 # Stand-ins for the tables a scan does not read (read-only, as the real ones: one compilation).
 _NO_EVENTS = np.zeros((2, 0, 0), dtype=np.uint64)
-_NO_TABLE = np.zeros((0, 9), dtype=np.int32)
+_NO_TABLE = np.zeros((0, 9), dtype=np.int16)  # the usual JPS+ table's type
 _NO_EVENTS.setflags(write=False)
 _NO_TABLE.setflags(write=False)
 
@@ -272,10 +396,11 @@ class JPSEngine:
     ``"plus"`` is JPS+ (:mod:`planners.jps_plus`).
     """
 
-    def __init__(self, problem: GridProblem, *, scan: str = "block") -> None:
+    def __init__(self, problem: GridProblem, *, scan: str = "block", prune: bool = True) -> None:
         reject_enter_cost(problem)
         self.problem = problem
         self.tables = scan_tables(problem, scan)
+        self.prune = prune
         s, t, wp = problem.start, problem.goal, problem.padded_width
         bias = problem.priority_bias
         key = float(heuristic(problem.moves.heuristic, s % wp, s // wp, t % wp, t // wp))
@@ -291,15 +416,19 @@ class JPSEngine:
             p.free, tab.row_ev, tab.col_ev, tab.table, p.padded_width, p.goal, p.moves.code,
             tab.scan, p.moves.heuristic, p.priority_bias, side.state, side.came, side.nodes,
             side.keys, side.gs, side.touched, side.n_touched, self.counters, budget, NO_OTHER,
-            self._dirs[0], self._dirs[1],
+            self.prune, self._dirs[0], self._dirs[1],
         )  # fmt: skip
 
     def route(self) -> tuple[np.ndarray, np.ndarray, float]:
-        """The cell path, the jump points on it and the cost; valid once the goal is found."""
-        t = self.problem.goal
-        jumps = chain(self.side.state, t)
-        cost = float(self.side.state[t]["g"])
-        return interpolate(jumps, self.problem.padded_width), jumps, cost
+        """The cell path, its turning points (the jump points on it and, with pruning, the
+        bends between them) and the cost; valid once the goal is found."""
+        p, st = self.problem, self.side.state
+        n_turns, n_cells = _route_sizes(st, p.goal, p.padded_width, p.moves.code)
+        turns, cells = np.empty(n_turns, dtype=np.int64), np.empty(n_cells, dtype=np.int64)
+        # Two compiled calls, not chain() and interpolate()'s four: here they cost more than
+        # the walks themselves.
+        _fill_route(st, p.goal, p.padded_width, p.moves.code, turns, cells)
+        return cells, turns, float(st[p.goal]["g"])
 
     def expanded(self) -> np.ndarray:
         """Padded indices of the jump points taken off the open list."""

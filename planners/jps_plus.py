@@ -5,7 +5,7 @@ For every cell and each of the eight directions the table holds what the online 
 :mod:`planners.jps`, for the movement model, with no target) finds from that cell: ``+k`` if
 the next jump point is ``k`` steps on, ``-k`` if the scan runs into a dead end after ``k``
 legal steps (``0``: not even one). One sweep per direction fills it, each cell from its
-neighbour one step on (:func:`_fill`), so it costs O(cells) time and holds 9 ``int32`` per
+neighbour one step on (:func:`_fill`), so it costs O(cells) time and holds 9 ``int16`` per
 padded cell (the ninth, direction ``(0, 0)``, unused so that the column is the ``came`` code).
 It is made on first use and kept with the map's padded grid (:mod:`planners._grid_tables`),
 like the security matrix's penalty: a query never pays for it, and ``time_s`` excludes it.
@@ -83,13 +83,18 @@ def _fill(free, wp, hp, model, table):
 
 
 def jump_table(free: np.ndarray, width_p: int, model: int) -> np.ndarray:
-    """The JPS+ table of a padded grid for a movement model code, ``(cells, 9)`` ``int32``.
+    """The JPS+ table of a padded grid for a movement model code, ``(cells, 9)``: ``int16``
+    (``int32`` for a map with a side longer than 32,767 cells).
 
     Made once per padded grid and model, then cached with the grid (read-only).
     """
 
     def make() -> np.ndarray:
-        table = np.zeros((free.size, _N_CODES), dtype=np.int32)
+        # Half the memory where distances fit: the searches on 512 x 512 maps are bound by
+        # the cache misses of reading this table.
+        longest = max(width_p, free.size // width_p)
+        dtype = np.int16 if longest <= np.iinfo(np.int16).max else np.int32
+        table = np.zeros((free.size, _N_CODES), dtype=dtype)
         _fill(free, width_p, free.size // width_p, model, table)
         table.setflags(write=False)
         return table

@@ -253,9 +253,9 @@ def test_deterministic_across_processes():
 def test_budget_exhausted_is_its_own_outcome(name):
     occ = np.zeros((64, 64), dtype=bool)
     occ[5:60, 30] = True
-    result = solve(name, occ, (0, 32), (63, 32), max_expansions=3)
+    result = solve(name, occ, (0, 32), (63, 32), max_expansions=2)  # jps solves it in 3
     assert result.status == "budget-exhausted" and not result.solved
-    assert result.expansions == 3 and result.path == ()
+    assert result.expansions == 2 and result.path == ()
 
 
 @pytest.mark.parametrize("name", list(PLANNERS))
