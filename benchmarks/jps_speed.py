@@ -17,9 +17,13 @@ heuristic must expand whatever its tie-breaking — those with ``g* + h < C*`` �
 test suite's independent Dijkstra (``tests.planners.reference``): the floor that better
 tie-breaking can approach but not pass.
 
-``--baseline DIR`` also runs ``astar`` on the same queries with the ``planners`` package found
-in ``DIR`` (for instance the code before a change: ``git archive <commit> planners maps | tar
--x -C DIR``), in a subprocess, and reports its expansions beside ours.
+``--baseline DIR`` also runs the ``planners`` package found in ``DIR`` (for instance the code
+before a change: ``git archive <commit> planners maps | tar -x -C DIR``) in a subprocess: its
+``astar`` on the same queries, for its expansions, and its ``jps``, timed in turn with ours —
+the subprocess solves one query per request, so it takes its turn in the same rotation. Its
+``jps`` is reported by its own ``time_s`` and by the whole ``planners.solve`` call, beside
+ours measured both ways (what ``time_s`` covers may differ between the two versions: the
+whole call is like with like).
 
 The fixed cost of a ``planners.solve`` call is measured on a tiny map beside pyastar2d's call.
 
@@ -126,26 +130,94 @@ def _any_free_pair(grid: GridMap) -> Query:
     return (x, y), (x, y)
 
 
-def time_queries(grid: GridMap, queries: Sequence[Query], repeat: int) -> dict[str, list]:
-    """Per configuration: ``(best time_s, expansions, cost)`` of every query."""
+class BaselineJPS:
+    """The ``jps`` of the ``planners`` package in ``directory``, in a subprocess that solves
+    one query per request: ``(time_s, whole call in s, cost)``."""
+
+    def __init__(self, directory: str) -> None:
+        self._cache = tempfile.TemporaryDirectory()
+        env = {
+            **os.environ,
+            "PYTHONPATH": os.path.abspath(directory),
+            "NUMBA_CACHE_DIR": self._cache.name,
+        }
+        self._process = subprocess.Popen(
+            [sys.executable, "-c", _BASELINE_SERVER],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            text=True,
+            cwd=directory,
+            env=env,
+        )
+
+    def solve(self, name: str, start: tuple[int, int], goal: tuple[int, int]) -> list[float]:
+        """Solve one query on map ``name``."""
+        assert self._process.stdin is not None and self._process.stdout is not None
+        self._process.stdin.write(json.dumps([name, start, goal]) + "\n")
+        self._process.stdin.flush()
+        return json.loads(self._process.stdout.readline())
+
+    def close(self) -> None:
+        """End the subprocess."""
+        if self._process.stdin is not None:
+            self._process.stdin.close()
+        self._process.wait()
+        self._cache.cleanup()
+
+
+_BASELINE_SERVER = """
+import gc, json, sys, time
+import maps, planners
+grids = {}
+for line in sys.stdin:
+    name, s, g = json.loads(line)
+    grid = grids.setdefault(name, maps.load(name))
+    gc.disable()
+    t0 = time.perf_counter()
+    r = planners.solve("jps", grid, tuple(s), tuple(g))
+    wall = time.perf_counter() - t0
+    gc.enable()
+    print(json.dumps([r.time_s, wall, r.cost]), flush=True)
+"""
+BASE_LABEL = "baseline jps"
+
+
+def time_queries(
+    name: str, grid: GridMap, queries: Sequence[Query], repeat: int, base: BaselineJPS | None
+) -> dict[str, list]:
+    """Per configuration: ``(best time_s, expansions, cost, best whole call)`` of every query;
+    with ``base``, the baseline's ``jps`` takes its turn too (expansions not known: -1)."""
+    configs: list[tuple[str, str, dict]] = list(CONFIGS)
+    if base is not None:
+        configs.append((BASE_LABEL, "", {}))
+        base.solve(name, *queries[0])  # its compilation and tables, before any clock
     for _, planner, params in CONFIGS:  # the per-map tables, before any clock
         planners.solve(planner, grid, *queries[0], **params)
-    out: dict[str, list] = {label: [] for label, _, _ in CONFIGS}
+    out: dict[str, list] = {label: [] for label, _, _ in configs}
     for s, g in queries:
         best = dict.fromkeys(out, float("inf"))
-        last = {}
+        wall = dict.fromkeys(out, float("inf"))
+        last: dict[str, tuple[int, float]] = {}
         for rep in range(repeat):
-            for k in range(len(CONFIGS)):
-                label, planner, params = CONFIGS[(k + rep) % len(CONFIGS)]
-                gc.disable()
-                try:
-                    result = planners.solve(planner, grid, s, g, **params)
-                finally:
-                    gc.enable()
-                best[label] = min(best[label], result.time_s)
-                last[label] = result
+            for k in range(len(configs)):
+                label, planner, params = configs[(k + rep) % len(configs)]
+                if label == BASE_LABEL:
+                    time_s, call_s, cost = base.solve(name, s, g)  # type: ignore[union-attr]
+                    last[label] = (-1, cost)
+                else:
+                    gc.disable()
+                    try:
+                        t0 = time.perf_counter()
+                        result = planners.solve(planner, grid, s, g, **params)
+                        call_s = time.perf_counter() - t0
+                    finally:
+                        gc.enable()
+                    time_s = result.time_s
+                    last[label] = (result.expansions, result.cost)
+                best[label] = min(best[label], time_s)
+                wall[label] = min(wall[label], call_s)
         for label in out:
-            out[label].append((best[label], last[label].expansions, last[label].cost))
+            out[label].append((best[label], *last[label], wall[label]))
     return out
 
 
@@ -224,6 +296,15 @@ def report(name: str, grid: GridMap, results: dict[str, list], build: tuple[floa
         "plus_vs_block": _ratio(t["jps block"], t["jps-plus"]),
         "astar_expansions": astar_exp,
     }
+    base_jps_cells = "— | — | —"
+    if BASE_LABEL in results:
+        calls = {label: [r[3] for r in rows] for label, rows in results.items()}
+        figures["base_vs_jps"] = _ratio(t[BASE_LABEL], t["jps block"])
+        figures["base_vs_jps_call"] = _ratio(calls[BASE_LABEL], calls["jps block"])
+        base_jps_cells = (
+            f"{statistics.median(t[BASE_LABEL]) * 1e3:.4f} | {figures['base_vs_jps']:.1f} | "
+            f"{figures['base_vs_jps_call']:.2f}"
+        )
     base_cells = "— | —"
     if base is not None:
         base_exp = statistics.median(e for e, _ in base)
@@ -238,6 +319,7 @@ def report(name: str, grid: GridMap, results: dict[str, list], build: tuple[floa
         f"| {name} | {w}×{h} | {len(t['astar'])} | "
         + " | ".join(f"{statistics.median(t[label]) * 1e3:.4f}" for label, _, _ in CONFIGS)
         + f" | {figures['block_vs_cell']:.1f} | {figures['plus_vs_block']:.2f} | "
+        f"{base_jps_cells} | "
         f"{build[0]:.1f} / {build[1]:.1f} | {astar_exp:.0f} | {base_cells} | {floor_cell} | "
         f"{'yes' if agree else 'NO'} |"
     )
@@ -251,12 +333,21 @@ def targets(figures: dict[str, dict[str, float]]) -> list[str]:
     def check(label: str, value: float, met: bool) -> None:
         lines.append(f"- {'met' if met else 'NOT met'}: {label} (measured {value:.2f})")
 
+    # Against the baseline's jps if it ran, else against the cell scan (the earlier kernel).
+    against, key = "the cell scan", "block_vs_cell"
+    if all("base_vs_jps" in f for f in figures.values()):
+        against, key = "the baseline's jps (time_s)", "base_vs_jps"
     if "rmf-hotel-L1" in figures:
-        v = figures["rmf-hotel-L1"]["block_vs_cell"]
-        check("jps ≥ 40× faster than the cell scan on rmf-hotel-L1", v, v >= 40)
-    slowest = min(figures, key=lambda m: figures[m]["block_vs_cell"])
-    check(f"jps no slower than the cell scan anywhere (least: {slowest})",
-          figures[slowest]["block_vs_cell"], figures[slowest]["block_vs_cell"] >= 1)  # fmt: skip
+        v = figures["rmf-hotel-L1"][key]
+        check(f"jps ≥ 40× faster than {against} on rmf-hotel-L1", v, v >= 40)
+    slowest = min(figures, key=lambda m: figures[m][key])
+    check(f"jps no slower than {against} anywhere (least: {slowest})",
+          figures[slowest][key], figures[slowest][key] >= 1)  # fmt: skip
+    if key == "base_vs_jps":
+        slowest = min(figures, key=lambda m: figures[m]["base_vs_jps_call"])
+        v = figures[slowest]["base_vs_jps_call"]
+        check(f"jps no slower than the baseline's jps anywhere, whole call (least: {slowest})",
+              v, v >= 1)  # fmt: skip
     for name in ("8room_000", "rmf-hotel-L1", "rmf-hotel-L2", "rmf-hotel-L3"):
         if name in figures:
             v = figures[name]["plus_vs_block"]
@@ -295,22 +386,31 @@ def main(argv: Sequence[str] | None = None) -> int:
     grids = {name: maps.load(name) for name in args.maps}
     queries = {n: long_queries(n, g, args.queries, args.seed) for n, g in grids.items()}
     base = baseline_astar(args.baseline, queries) if args.baseline else {}
+    server = BaselineJPS(args.baseline) if args.baseline else None
     rows, figures = [], {}
-    for name, grid in grids.items():
-        print(f"timing {name} ...", file=sys.stderr, flush=True)
-        build = table_build_ms(grid)
-        results = time_queries(grid, queries[name], args.repeat)
-        floor = [must_expand(grid, s, g) for s, g in queries[name]] if name in FLOOR_MAPS else None
-        row, figures[name] = report(name, grid, results, build, base.get(name), floor)
-        rows.append(row)
+    try:
+        for name, grid in grids.items():
+            print(f"timing {name} ...", file=sys.stderr, flush=True)
+            build = table_build_ms(grid)
+            results = time_queries(name, grid, queries[name], args.repeat, server)
+            floor = (
+                [must_expand(grid, s, g) for s, g in queries[name]] if name in FLOOR_MAPS else None
+            )
+            row, figures[name] = report(name, grid, results, build, base.get(name), floor)
+            rows.append(row)
+    finally:
+        if server is not None:
+            server.close()
     head = " | ".join(f"{label} ms" for label, _, _ in CONFIGS)
     print(f"Kernels warmed up (compiled or loaded) in {compile_s:.2f} s, not timed below.")
     print(f"Median over the queries of the best of {args.repeat} runs of SearchResult.time_s.")
+    print("baseline / jps: ratios of the baseline's jps to ours, by time_s and by whole call.")
     print()
-    print(f"| map | size | queries | {head} | block / cell | plus / block | "
+    print(f"| map | size | queries | {head} | block / cell | plus / block | baseline jps ms | "
+          "baseline / jps (time_s) | baseline / jps (whole call) | "
           "tables ms (events / JPS+) | astar expansions | baseline astar expansions | "
           "baseline / ours | must expand (f < C*) | costs agree |")  # fmt: skip
-    print("|---|---|---:|" + "---:|" * (len(CONFIGS) + 7) + "---|")
+    print("|---|---|---:|" + "---:|" * (len(CONFIGS) + 10) + "---|")
     print("\n".join(rows))
     print()
     print("\n".join(targets(figures)))

@@ -12,13 +12,18 @@ Three interchangeable ways to find the same jump points (the rules are in :mod:`
 
   — a blocked cell, or a free cell beside the line whose predecessor beside the line is
   blocked (a forced neighbour). A scan tests its first cell directly (most scans near walls
-  stop there), then reads event words: the first set bit beyond the start
+  stop there), then reads the event word of its start: the first set bit beyond the start
   (``trailing_zeros``; ``leading_zeros`` going west) is where the cell scan would stop, a
-  dead end if that cell is blocked. Diagonal scans (and the vertical scans of ``"4"``) still
-  step one cell at a time, but the two straight scans they try at every cell are block scans.
+  dead end if that cell is blocked. If that word holds none, a second per-map array gives,
+  for every word, the position of the next event beyond it: two reads for any length.
+  Diagonal scans (and the vertical scans of ``"4"``) still step one cell at a time, but the
+  two straight scans they try at every cell are block scans.
   The jump points, and so the searches, are identical to ``"cell"``'s.
 * ``"plus"`` — JPS+ (Harabor & Grastien 2014): a scan is one look-up in the per-map table of
   :mod:`planners.jps_plus`, plus a test for the target; see :func:`jump_plus`.
+
+:func:`branch_scan` is a stepping scan for intermediate pruning (:mod:`planners.jps`), by
+any of the three.
 """
 
 from __future__ import annotations

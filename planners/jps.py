@@ -27,6 +27,15 @@ Canonical paths and rules (``(dx, dy)`` is the direction a node was reached in)
 The start expands every direction of the model. Scans stop at the target, so the goal is
 always a jump point. The heuristic and the tie-breaking are those of A*.
 
+Intermediate pruning (Harabor & Grastien 2014; ``prune=True``, the default of ``jps`` and
+``jps-plus``): a diagonal (``"4"``: vertical) cell whose straight branch finds a jump point is
+not itself put on the open list; the scan goes on, and the branch's jump point is offered
+directly, reached from the scan's origin by one bend (diagonal first, then straight — the
+canonical path). Expanding that cell would have offered the same jump points at the same
+``g``, so the search stays optimal; it pops fewer nodes and pushes fewer. The bends are
+reported with the jump points as the path's turning points. Bidirectional JPS and the hybrid
+(whose security matrix applies at the paper's jump points) search without it.
+
 How a scan finds its jump point is the engine's ``scan`` (:mod:`planners._jps_scans`):
 ``"block"`` (the default) reads 64 cells per step from bit-packed rows and columns — every
 straight scan, in every model; diagonal scans and ``"4"``'s vertical scans still step cell by
@@ -393,7 +402,8 @@ class JPSEngine:
 
     ``scan`` picks how jumps are found (:mod:`planners._jps_scans`): ``"block"`` (the
     default) and ``"cell"`` find the same jump points, so the searches are identical;
-    ``"plus"`` is JPS+ (:mod:`planners.jps_plus`).
+    ``"plus"`` is JPS+ (:mod:`planners.jps_plus`). ``prune`` turns on intermediate pruning
+    (see the module notes); the hybrid turns it off.
     """
 
     def __init__(self, problem: GridProblem, *, scan: str = "block", prune: bool = True) -> None:
