@@ -25,9 +25,12 @@ lint: $(STAMP)
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/ruff format --check .
 
+# The suite on TEST_WORKERS processes (pytest-xdist); `make test TEST_WORKERS=0` runs it in one.
+TEST_WORKERS ?= 2
+
 test: lint
 	@command -v chromium >/dev/null || command -v chromium-browser >/dev/null || echo "make test: chromium is not installed: the browser checks of report.html and Planner Arena are skipped (apt-get install -y chromium)"
-	$(PY) -m pytest
+	$(PY) -m pytest -n $(TEST_WORKERS) --dist loadgroup
 
 # Speed against the peer libraries (benchmarks/README.md); the study never imports benchmarks/.
 bench: $(STAMP)

@@ -12,8 +12,8 @@ from nbclient import NotebookClient
 
 NOTEBOOKS_DIR = Path(__file__).resolve().parents[1] / "notebooks"
 # The README shows one figure of each notebook: the first image of its cell tagged
-# "readme-figure", regenerated here from the run on the small results.
-README_FIGURES = Path(__file__).resolve().parents[1] / "docs" / "figures"
+# "readme-figure", regenerated here from the run on the small results (into docs/figures/ when
+# the session ends, see the `readme_figures` fixture).
 README_TAG = "readme-figure"
 NOTEBOOKS = ["01-paper-reproduction.ipynb", "02-planner-comparison.ipynb"]
 # Appended to the executed copy only: which Python the kernel runs.
@@ -41,7 +41,7 @@ def test_notebook_is_saved_without_outputs(name):
 
 
 @pytest.mark.parametrize("name", NOTEBOOKS)
-def test_notebook_runs_on_the_small_results(name, study_results, monkeypatch):
+def test_notebook_runs_on_the_small_results(name, study_results, readme_figures, monkeypatch):
     nb = read(name)
     nb.cells.append(nbformat.v4.new_code_cell(PREFIX_PROBE))
     # The kernel inherits the environment when it starts; monkeypatch restores it afterwards.
@@ -62,10 +62,9 @@ def test_notebook_runs_on_the_small_results(name, study_results, monkeypatch):
         out["data"]["image/png"] for out in tagged.outputs if "image/png" in out.get("data", {})
     ]
     assert shown, "the README's figure was not drawn"
-    README_FIGURES.mkdir(parents=True, exist_ok=True)
     png = base64.b64decode(shown[0])
     assert png.startswith(b"\x89PNG")
-    (README_FIGURES / name.replace(".ipynb", ".png")).write_bytes(png)
+    (readme_figures / name.replace(".ipynb", ".png")).write_bytes(png)
     # The kernel ran the Python running the tests (the venv's, with the project installed).
     probe = nb.cells[-1].outputs
     assert probe and probe[0]["text"].strip() == sys.prefix
