@@ -15,6 +15,7 @@ from __future__ import annotations
 import pandas as pd
 
 from study import stats
+from study.columns import label
 from study.report import human
 from study.report.tables import map_order, resolutions
 
@@ -100,7 +101,7 @@ def smoother_table(runs: pd.DataFrame, frame: pd.DataFrame) -> pd.DataFrame:
     )
     for metric in SMOOTHER_METRICS:
         if metric in frame:
-            text[metric] = [
+            text[label(metric)] = [
                 human.metric_value(metric, v, metres.get(m))
                 for m, v in zip(frame["map"], frame[metric], strict=True)
             ]

@@ -80,3 +80,4 @@ def test_the_words_say_what_the_numbers_show():
     assert "queries without a valid path: `spline x` 1" in words
     table = smoother_table(runs, frame)
     assert list(table["valid paths"]) == ["3 of 3", "2 of 3", "3 of 3"]
+    assert {"path length (cells)", "total turning (rad)", "smoothing time (s)"} <= set(table)
