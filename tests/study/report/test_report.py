@@ -89,7 +89,9 @@ def test_budget_bound_times_say_so_and_get_no_verdict(study_results):
     anytime = {c for c, p in configurations(runs).items() if planner_spec(p).anytime}
     assert anytime
     md = (out / "report.md").read_text()
-    times = md.split("## Time to solution")[1].split("\n## ")[0]
+    section = md.split("## Time to solution")[1].split("\n## ")[0]
+    # The time table is the section's first table (the first-solution table follows it).
+    times = "| " + section.split("\n\n| ", 1)[1].split("\n\n")[0]
     for line in [line for line in times.splitlines() if line.startswith("| ")][1:]:
         config = line.split(" | ")[1]
         if config in anytime:
