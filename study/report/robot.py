@@ -81,7 +81,11 @@ def robot_frame(runs: pd.DataFrame, robot: Robot) -> pd.DataFrame:
     follow them), and its medians over the solved queries of least clearance (m), length over
     the shortest found and time to solution; ordered safest first (most queries clear, then
     fewest paths that are not, then shorter, then faster)."""
-    view = per_query_view(runs, robot)
+    return _frame(runs, per_query_view(runs, robot))
+
+
+def _frame(runs: pd.DataFrame, view: pd.DataFrame) -> pd.DataFrame:
+    """:func:`robot_frame` from the runs and their :func:`per_query_view`."""
     queries = runs.groupby("planner_config")[["map", "query_id"]].apply(
         lambda rows: len(rows.drop_duplicates())
     )
@@ -103,10 +107,10 @@ def robot_frame(runs: pd.DataFrame, robot: Robot) -> pd.DataFrame:
     return frame.rename_axis("planner_config").reset_index()
 
 
-def _clear_test(runs: pd.DataFrame, robot: Robot, a: str, b: str, rule: Rule) -> dict:
+def _clear_test(runs: pd.DataFrame, view: pd.DataFrame, a: str, b: str, rule: Rule) -> dict:
     """``b`` against ``a`` on keeping the robot clear, query by query (a failed query keeps
-    nobody clear): the paired sign test of :func:`study.stats.compare_success`."""
-    view = per_query_view(runs, robot)
+    nobody clear): the paired sign test of :func:`study.stats.compare_success` (``view``: the
+    runs' :func:`per_query_view`)."""
     everyone = runs[["map", "query_id", "planner_config"]].drop_duplicates()
     scored = everyone.merge(
         view[["map", "query_id", "planner_config", "clear"]], how="left", on=list(everyone)
@@ -115,7 +119,7 @@ def _clear_test(runs: pd.DataFrame, robot: Robot, a: str, b: str, rule: Rule) ->
     return stats.compare_success(scored, a, b, alpha=rule.alpha)
 
 
-def _against_next(runs: pd.DataFrame, robot: Robot, frame: pd.DataFrame, rule: Rule) -> str:
+def _against_next(runs: pd.DataFrame, view: pd.DataFrame, frame: pd.DataFrame, rule: Rule) -> str:
     """How the first of ``frame`` compares with the second: the paired sign test where one
     keeps the robot clear more often, the tie-break where they do it as often."""
     best, second = frame.index[0], frame.index[1]
@@ -138,7 +142,7 @@ def _against_next(runs: pd.DataFrame, robot: Robot, frame: pd.DataFrame, rule: R
             f"`{second}` keeps it clear as often ({of}, {_time(b)}); `{best}` comes first "
             f"for {why}."
         )
-    test = _clear_test(runs, robot, second, best, rule)
+    test = _clear_test(runs, view, second, best, rule)
     if test["verdict"] == "better":
         how = "significantly more often"
     elif test["verdict"] == "inconclusive":
@@ -162,7 +166,8 @@ def recommendation(runs: pd.DataFrame, robot: Robot, rule: Rule = Rule()) -> str
     that keeps the robot clear on the most queries, what it costs in length and time, whether
     the next safest is significantly less safe, the shortest-path planner's safety, and the
     queries on which no configuration keeps the robot clear."""
-    frame = robot_frame(runs, robot).set_index("planner_config")
+    view = per_query_view(runs, robot)
+    frame = _frame(runs, view).set_index("planner_config")
     if frame.empty or frame["solved"].sum() == 0:
         return f"No configuration solved a query, so nothing can be said for {robot.title}."
     n = int(runs[["map", "query_id"]].drop_duplicates().shape[0])
@@ -183,7 +188,7 @@ def recommendation(runs: pd.DataFrame, robot: Robot, rule: Rule = Rule()) -> str
         f"median {_time(top)}."
     ]
     if len(frame) > 1:
-        sentences.append(_against_next(runs, robot, frame, rule))
+        sentences.append(_against_next(runs, view, frame, rule))
     solved = frame[frame["solved"] > 0]
     shortest = solved["length_ratio"].idxmin()
     if shortest != best:
@@ -193,7 +198,6 @@ def recommendation(runs: pd.DataFrame, robot: Robot, rule: Rule = Rule()) -> str
             f"keep it clear on {int(row['clear'])} of {int(row['queries'])} queries (median "
             f"least clearance {human.sig(row['min_clearance_m'])} m), in a median {_time(row)}."
         )
-    view = per_query_view(runs, robot)
     nobody = n - view[view["clear"]][["map", "query_id"]].drop_duplicates().shape[0]
     if nobody:
         sentences.append(
