@@ -44,20 +44,25 @@ def family_view(runs: pd.DataFrame) -> pd.DataFrame:
 
 
 def resolutions(runs: pd.DataFrame) -> dict[str, float | None]:
-    """Each map's resolution in metres per cell, as its runs measured it (path length in
-    metres over length in cells), or ``None`` where no run has both.
+    """Each map's resolution in metres per cell: the ``cell_size_m`` its rows record, or for
+    results without that column the ratio its runs measured (path length in metres over length
+    in cells); ``None`` where neither is known.
 
     >>> resolutions(pd.DataFrame({"map": ["a", "b"], "length_cells": [10.0, 4.0],
     ...                           "length_m": [5.0, float("nan")]}))
     {'a': 0.5, 'b': None}
+    >>> resolutions(pd.DataFrame({"map": ["a"], "cell_size_m": [0.05], "length_cells": [0.0],
+    ...                           "length_m": [0.0]}))
+    {'a': 0.05}
     """
     out: dict[str, float | None] = {}
     for map_name, rows in runs.groupby("map", sort=False):
-        if "length_m" not in rows:
-            out[str(map_name)] = None
-            continue
-        ok = rows["length_cells"].gt(0) & rows["length_m"].notna()
-        per_cell = (rows.loc[ok, "length_m"] / rows.loc[ok, "length_cells"]).median()
+        per_cell = float("nan")
+        if "cell_size_m" in rows:
+            per_cell = rows["cell_size_m"].median()
+        if human.missing(per_cell) and "length_m" in rows:
+            ok = rows["length_cells"].gt(0) & rows["length_m"].notna()
+            per_cell = (rows.loc[ok, "length_m"] / rows.loc[ok, "length_cells"]).median()
         out[str(map_name)] = None if human.missing(per_cell) else float(round(per_cell, 9))
     return out
 
