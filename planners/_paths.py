@@ -33,7 +33,9 @@ def chain(state: np.ndarray, node: int) -> np.ndarray:
 
 
 @jit
-def _fill_segments(jumps, wp, out):
+def fill_segments(jumps, wp, out):
+    """Write the cells of the segments between the jump points ``jumps`` into ``out`` (sized by
+    the caller); returns how many were written."""
     out[0] = jumps[0]
     n = 1
     for i in range(jumps.size - 1):
@@ -59,7 +61,7 @@ def _count_segment_cells(jumps, wp):
 def interpolate(jumps: np.ndarray, wp: int) -> np.ndarray:
     """The cells of a chain of straight or diagonal segments (jump points), each cell once."""
     out = np.empty(_count_segment_cells(jumps, wp), dtype=np.int64)
-    _fill_segments(jumps, wp, out)
+    fill_segments(jumps, wp, out)
     return out
 
 

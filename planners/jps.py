@@ -71,7 +71,7 @@ from planners._jps_scans import (
     offset,
 )
 from planners._moves import heuristic
-from planners._paths import _fill_segments
+from planners._paths import fill_segments
 from planners._state import (
     EXPANSIONS,
     FOUND,
@@ -354,7 +354,7 @@ def _fill_route(st, goal, wp, model, turns, cells):
         i -= 1
         turns[i] = parent
         node = parent
-    _fill_segments(turns, wp, cells)
+    fill_segments(turns, wp, cells)
 
 
 def reject_enter_cost(problem: GridProblem, planner: str = "JPS") -> None:
