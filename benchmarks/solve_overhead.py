@@ -26,7 +26,7 @@ instead, for which nothing per map can be cached).
 Then, for each of ours on the 10×10 one-step query, where the fixed cost goes: one call of
 :func:`planners.solve` taken apart into the stages ``planners.api._solve_at_once`` runs (the
 parameters' and map's prepared entry, the cell checks and the problem, the engine, the search,
-the result, dropping the engine, which returns its pooled arrays), each timed in turn, and, for
+the result, the return of the engine's pooled arrays), each timed in turn, and, for
 comparison, one whole call.
 
 Run with ``python -m benchmarks.solve_overhead [--calls N] [--warm-up N] [--array]`` from the
@@ -49,6 +49,7 @@ import planners
 from maps.grid import GridMap
 from planners import api, registry
 from planners._prepared import prepared
+from planners._state import release_now
 from planners.problem import check_cell, pose
 
 SIZES = (3, 10, 20)
@@ -137,7 +138,7 @@ def stages(
         g = check_cell("goal", goal, prep.occupancy, prep.name)
         problem = pose(prep.template, s, g)
         t2 = clock()
-        engine = spec.make_engine(problem, prep.config.params)
+        engine = prep.config.new_engine(problem)
         t3 = clock()
         status = int(engine.advance(2**62))
         route = engine.route()
@@ -149,7 +150,7 @@ def stages(
             expansions, generated, t4 - t3,
         )  # fmt: skip
         t5 = clock()
-        del engine
+        release_now(engine)
         t6 = clock()
         planners.solve(planner, grid, start, goal, **params)
         t7 = clock()
@@ -158,10 +159,10 @@ def stages(
         return [
             ("parameters and map: registry.get, prepared", t1 - t0),
             ("two cell checks and the problem (pose)", t2 - t1),
-            ("make_engine", t3 - t2),
+            ("the engine (its pooled arrays)", t3 - t2),
             ("search: advance and route (time_s)", t4 - t3),
             ("result: path arrays, counters, SearchResult", t5 - t4),
-            ("dropping the engine (pool release)", t6 - t5),
+            ("returning the engine's arrays to the pool", t6 - t5),
             ("the whole solve() call, for comparison", t7 - t6),
         ]
 

@@ -10,14 +10,14 @@ does not depend on the map.
 from __future__ import annotations
 
 import weakref
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any, NamedTuple
 
 import numpy as np
 
 from maps.grid import GridMap
 from planners.hybrid import SafetyCosts
-from planners.problem import ProblemTemplate, map_form, problem_template
+from planners.problem import GridProblem, ProblemTemplate, map_form, problem_template
 from planners.registry import PlannerSpec
 
 _NO_COSTS = SafetyCosts()
@@ -29,6 +29,7 @@ class Config(NamedTuple):
     spec: PlannerSpec
     params: dict[str, Any]  # shared by every call: hand out copies only
     optimal: bool
+    new_engine: Callable[[GridProblem], Any]  # spec.engine_maker(params)
 
 
 class Prepared(NamedTuple):
@@ -41,6 +42,9 @@ class Prepared(NamedTuple):
     # The problem's template when every query searches the map itself; None when the safety
     # costs make a grid of their own per query (rejected or blocked cells, the ends excepted).
     template: ProblemTemplate | None
+    # Whether a query ends with its search (a template, no smoothing, no OMPL simplifier), so
+    # that planners.solve needs no resumable Search unless it is given a budget.
+    at_once: bool
 
 
 # Bounds on what is kept, each cleared when full (a study uses a few dozen configurations).
@@ -99,7 +103,7 @@ def _configuration(spec: PlannerSpec, key: tuple | None, given: Mapping[str, Any
     if hit is not None and hit.spec is spec:
         return hit
     params = spec.resolve(given)
-    config = Config(spec, params, spec.is_optimal(params))
+    config = Config(spec, params, spec.is_optimal(params), spec.engine_maker(params))
     if key is not None:
         if len(_CONFIGS) >= _MAX_ENTRIES:
             _CONFIGS.clear()
@@ -119,4 +123,11 @@ def _prepare(config: Config, grid: GridMap | np.ndarray) -> Prepared:
             priority_bias=costs.priority_bias,
             step_scale=costs.step_scale,
         )
-    return Prepared(config, costs, occupancy, name, template)
+        config.spec.check_costs(template.problem)  # once for every query the template poses
+    params = config.params
+    at_once = (
+        template is not None
+        and not params.get("smooth")
+        and params.get("ompl_simplifier", "none") == "none"  # refused by Search
+    )
+    return Prepared(config, costs, occupancy, name, template, at_once)

@@ -163,8 +163,19 @@ def _return_lent(ref: weakref.ref) -> None:
 
 
 def release_with(owner: object, *sides: Side) -> None:
-    """Return ``sides`` to the pool once ``owner`` (the engine using them) is collected."""
+    """Return ``sides`` to the pool once ``owner`` (the engine using them) is collected, or
+    when :func:`release_now` is called on it."""
     _lent[weakref.ref(owner, _return_lent)] = sides
+
+
+def release_now(owner: object) -> None:
+    """Return the sides lent to ``owner`` now; ``owner`` must not search after this.
+
+    A one-shot search gives its sides back as soon as its result is read, without waiting for
+    the engine to be collected: the pooled side is then the next query's, warm in the caches.
+    """
+    for ref in weakref.getweakrefs(owner):
+        _return_lent(ref)
 
 
 @jit

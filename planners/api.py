@@ -5,6 +5,8 @@ from __future__ import annotations
 import logging
 import time
 from collections.abc import Iterable
+from dataclasses import MISSING
+from dataclasses import fields as dataclass_fields
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -13,8 +15,7 @@ from maps.grid import GridMap
 from planners import registry
 from planners._paths import cells_of, geometry, trace
 from planners._prepared import Prepared, prepared
-from planners._records import frozen_record
-from planners._state import EXPANSIONS, FOUND, GENERATED, NO_PATH, STATUS
+from planners._state import EXPANSIONS, FOUND, GENERATED, NO_PATH, STATUS, release_now
 from planners.errors import PlannerConfigError
 from planners.movement import MOVEMENTS
 from planners.polyline import polyline_length
@@ -282,7 +283,7 @@ class _Found(NamedTuple):
 def _found_path(spec: registry.PlannerSpec, problem: GridProblem, route: _Route) -> _Found:
     """A found route's cells without loops, its waypoints, cost and length."""
     cells_idx, jumps, cost = route[:3]
-    wp = problem.padded_width
+    wp = problem.width + 2
     if spec.any_angle:
         # The vertices of an any-angle polyline: every one is a turning point.
         simple, junctions = _without_loops(cells_idx)
@@ -291,6 +292,8 @@ def _found_path(spec: registry.PlannerSpec, problem: GridProblem, route: _Route)
         corners = cells
     else:
         cells, corners, length, repeats = trace(cells_idx, wp)
+        if not repeats and jumps is None:  # the usual case, in as few steps as it can be
+            return _Found(cells, corners, cost, length)
         simple, junctions = cells_idx, cells_idx[:0]
         if repeats:
             simple, junctions = _without_loops(cells_idx)
@@ -310,6 +313,14 @@ def _counts(counters: np.ndarray) -> tuple[int, int]:
     return values[EXPANSIONS], values[GENERATED]
 
 
+# Every field of a SearchResult with the value of a search that found nothing and did not
+# smooth: a result starts as a copy of it, and only what the search set is written over.
+_RESULT_BLANK: dict[str, Any] = {
+    f.name: None if f.default is MISSING else f.default for f in dataclass_fields(SearchResult)
+}
+_RESULT_BLANK.update(path=(), waypoints=(), cost=float("inf"), length_cells=float("inf"))
+
+
 def _result(
     spec: registry.PlannerSpec,
     params: dict[str, Any],
@@ -327,37 +338,39 @@ def _result(
     safety_fallback: bool = False,
 ) -> SearchResult:
     """The :class:`SearchResult` of a search in ``status``, with ``found`` from
-    :func:`_found_path` when it found a path."""
-    path: tuple[Cell, ...] = ()
-    waypoints: tuple[Cell, ...] = ()
-    cost = length = float("inf")
+    :func:`_found_path` when it found a path.
+
+    Built without the dataclass's ``__init__`` (one ``object.__setattr__`` per field cost more
+    than a short query's search); the test suite checks that a result has every field."""
+    record = object.__new__(SearchResult)
+    values = record.__dict__
+    values.update(_RESULT_BLANK)
+    values["planner"] = spec.name
+    values["params"] = dict(params)
+    values["optimal"] = optimal
+    values["start"] = start
+    values["goal"] = goal
+    values["status"] = _STATUS_NAMES.get(status, BUDGET_EXHAUSTED)
     if found is not None:
-        path, waypoints = _as_tuples(found.cells), _as_tuples(found.waypoints)
-        cost, length = found.cost, found.length
-    return frozen_record(
-        SearchResult,
-        {
-            "planner": spec.name,
-            "params": dict(params),
-            "optimal": optimal,
-            "start": start,
-            "goal": goal,
-            "status": _STATUS_NAMES.get(status, BUDGET_EXHAUSTED),
-            "path": path,
-            "waypoints": waypoints,
-            "cost": cost,
-            "length_cells": length,
-            "expansions": expansions,
-            "generated": generated,
-            "time_s": time_s,
-            "expanded": expanded,
-            "smoothed": smoothing.smoothed,
-            "smoothing_repairs": smoothing.repairs,
-            "smoothing_tight_turns": smoothing.tight_turns,
-            "smoothing_time_s": smoothing.time_s,
-            "safety_fallback": safety_fallback,
-        },
-    )
+        path = values["path"] = _as_tuples(found.cells)
+        # Every cell a turning point (a path of one move, say): the same cells, made once.
+        same = len(found.waypoints) == len(path)
+        values["waypoints"] = path if same else _as_tuples(found.waypoints)
+        values["cost"] = found.cost
+        values["length_cells"] = found.length
+    values["expansions"] = expansions
+    values["generated"] = generated
+    values["time_s"] = time_s
+    if expanded is not None:
+        values["expanded"] = expanded
+    if smoothing is not _NOT_SMOOTHED:
+        values["smoothed"] = smoothing.smoothed
+        values["smoothing_repairs"] = smoothing.repairs
+        values["smoothing_tight_turns"] = smoothing.tight_turns
+        values["smoothing_time_s"] = smoothing.time_s
+    if safety_fallback:
+        values["safety_fallback"] = True
+    return record
 
 
 def solve(
@@ -416,14 +429,7 @@ def solve(
     (4.8284, ((0, 0), (1, 0), (2, 1), (1, 2), (0, 2)))
     """
     prep = prepared(registry.get(planner), grid, params)
-    resolved = prep.config.params
-    if (
-        max_expansions is None
-        and not return_expanded
-        and prep.template is not None
-        and not resolved.get("smooth")
-        and resolved.get("ompl_simplifier", "none") == "none"  # refused by Search
-    ):
+    if prep.at_once and max_expansions is None and not return_expanded:
         return _solve_at_once(prep, start, goal)
     search = Search._of(prep, grid, start, goal)
     search.step(_UNLIMITED if max_expansions is None else max_expansions)
@@ -434,18 +440,19 @@ def _solve_at_once(prep: Prepared, start: Cell, goal: Cell) -> SearchResult:
     """:func:`solve` without a :class:`Search` where nothing can interrupt the search (no
     budget, no fall-back attempt, no smoothing): the same checks, search and result, with
     none of a resumable search's bookkeeping."""
-    spec, params, optimal = prep.config
+    spec, params, optimal, new_engine = prep.config
     s = check_cell("start", start, prep.occupancy, prep.name)
     g = check_cell("goal", goal, prep.occupancy, prep.name)
     problem = pose(prep.template, s, g)
     _ensure_compiled(spec.name)
-    engine = spec.make_engine(problem, params)
+    engine = new_engine(problem)  # the template's costs were checked when it was made
     t0 = time.perf_counter()
     status = int(engine.advance(_UNLIMITED))
     route = engine.route() if status == FOUND else None
     time_s = time.perf_counter() - t0
     found = None if route is None else _found_path(spec, problem, route)
     expansions, generated = _counts(engine.counters)
+    release_now(engine)
     return _result(spec, params, optimal, s, g, status, found, expansions, generated, time_s)
 
 

@@ -14,7 +14,6 @@ from typing import NamedTuple
 import numpy as np
 
 from maps.grid import GridMap
-from planners._records import frozen_like, frozen_record
 from planners.errors import PlannerConfigError, QueryError
 from planners.movement import MOVEMENTS, MoveTable, move_table
 
@@ -203,20 +202,17 @@ def problem_template(
         )
     occ, free, name = map_form(grid)
     h, w = occ.shape
-    problem = frozen_record(
-        GridProblem,
-        {
-            "free": free,
-            "height": h,
-            "width": w,
-            "start": -1,
-            "goal": -1,
-            "movement": movement,
-            "moves": move_table(movement, w + 2),
-            "enter_cost": _per_cell(enter_cost, "enter_cost", occ.shape),
-            "priority_bias": _per_cell(priority_bias, "priority_bias", occ.shape),
-            "step_scale": _per_cell(step_scale, "step_scale", occ.shape),
-        },
+    problem = GridProblem(
+        free=free,
+        height=h,
+        width=w,
+        start=-1,
+        goal=-1,
+        movement=movement,
+        moves=move_table(movement, w + 2),
+        enter_cost=_per_cell(enter_cost, "enter_cost", occ.shape),
+        priority_bias=_per_cell(priority_bias, "priority_bias", occ.shape),
+        step_scale=_per_cell(step_scale, "step_scale", occ.shape),
     )
     return ProblemTemplate(occ, name, problem)
 
@@ -226,11 +222,14 @@ def pose(template: ProblemTemplate, start: Cell, goal: Cell) -> GridProblem:
     :func:`check_cell` has accepted on ``template.occupancy``."""
     problem = template.problem
     width_p = problem.width + 2
-    return frozen_like(
-        problem,
-        start=(start[1] + 1) * width_p + start[0] + 1,
-        goal=(goal[1] + 1) * width_p + goal[0] + 1,
-    )
+    # dataclasses.replace without the generated __init__ (a field at a time), which cost more
+    # than a short query's search.
+    posed = object.__new__(GridProblem)
+    values = posed.__dict__
+    values.update(problem.__dict__)
+    values["start"] = (start[1] + 1) * width_p + start[0] + 1
+    values["goal"] = (goal[1] + 1) * width_p + goal[0] + 1
+    return posed
 
 
 def make_problem(

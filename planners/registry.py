@@ -19,6 +19,7 @@ False
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any, ClassVar
@@ -148,9 +149,21 @@ class PlannerSpec:
 
     def make_engine(self, problem: GridProblem, params: Mapping[str, Any]) -> Any:
         """A fresh search engine for ``problem`` (``params`` as returned by :meth:`resolve`)."""
+        self.check_costs(problem)
+        return self.engine_maker(params)(problem)
+
+    def engine_maker(self, params: Mapping[str, Any]) -> Callable[[GridProblem], Any]:
+        """:meth:`make_engine` with ``params`` bound and without :meth:`check_costs`: for
+        callers that check a problem's costs once for many queries."""
+        return functools.partial(
+            self.engine, **{p.name: params[p.name] for p in self.params if p.engine}
+        )
+
+    def check_costs(self, problem: GridProblem) -> None:
+        """Refuse per-cell costs in ``problem`` if the planner assumes uniform ones (a one-line
+        :class:`PlannerConfigError`)."""
         if self.uniform_cost:
             reject_enter_cost(problem, f"planner {self.name!r}")
-        return self.engine(problem, **{p.name: params[p.name] for p in self.params if p.engine})
 
 
 MOVEMENT = ParamSpec(

@@ -27,8 +27,7 @@ from planners import (
     validate_path,
 )
 from planners._paths import trace
-from planners._records import frozen_like, frozen_record
-from planners.problem import GridProblem, make_problem
+from planners.problem import GridProblem, make_problem, pose, problem_template
 from planners.validation import validate_polyline
 
 from .reference import distances
@@ -111,6 +110,26 @@ def test_a_search_s_parameters_are_its_own():
     assert solve("astar", occ, (0, 0), (4, 4)).params["movement"] == "8"
 
 
+@pytest.mark.parametrize(
+    ("planner", "goal", "kwargs"),
+    [
+        ("astar", (5, 3), {}),  # solved, at once
+        ("astar", (5, 5), {}),  # no path (walled in)
+        ("astar", (5, 3), {"max_expansions": 1}),  # budget exhausted, through a Search
+        ("astar", (5, 3), {"return_expanded": True}),
+        ("improved-hybrid-astar", (5, 3), {}),  # smoothed
+        ("improved-hybrid-astar", (5, 3), {"safety_rule": "reject", "smooth": False}),
+    ],
+)
+def test_a_result_has_every_field_and_no_other(planner, goal, kwargs):
+    occ = np.zeros((6, 6), dtype=bool)
+    occ[4, 5] = occ[5, 4] = occ[4, 4] = True  # (5, 5) walled in
+    result = solve(planner, occ, (0, 0), goal, **kwargs)
+    assert result.__dict__.keys() == {f.name for f in dataclasses.fields(SearchResult)}
+    made = SearchResult(**result.__dict__)
+    assert made == result and repr(made) == repr(result)
+
+
 def test_records_equal_those_their_constructor_makes():
     result = solve("bidirectional-astar", np.zeros((6, 6), dtype=bool), (0, 0), (5, 3))
     values = {f.name: getattr(result, f.name) for f in dataclasses.fields(SearchResult)}
@@ -118,9 +137,6 @@ def test_records_equal_those_their_constructor_makes():
     assert made == result and hash(made) == hash(result) and repr(made) == repr(result)
     with pytest.raises(dataclasses.FrozenInstanceError):
         result.cost = 0.0  # type: ignore[misc]
-    del values["cost"]
-    with pytest.raises(TypeError, match="SearchResult takes the fields"):
-        frozen_record(SearchResult, values)
     problem = make_problem(np.zeros((3, 4), dtype=bool), (0, 0), (3, 2), "4")
     fields = {f.name: getattr(problem, f.name) for f in dataclasses.fields(GridProblem)}
     assert repr(GridProblem(**fields)) == repr(problem)
@@ -229,9 +245,10 @@ def test_a_query_from_a_cell_to_itself(planner):
         assert result.cost == 0.0 and result.length_cells == 0.0
 
 
-def test_frozen_like_is_dataclasses_replace():
+def test_pose_is_dataclasses_replace():
     problem = make_problem(np.zeros((3, 4), dtype=bool), (0, 0), (3, 2), "4")
-    moved = frozen_like(problem, start=8)
-    assert repr(moved) == repr(dataclasses.replace(problem, start=8)) and problem.start == 7
-    with pytest.raises(TypeError, match="GridProblem has no field"):
-        frozen_like(problem, begin=7)
+    template = problem_template(np.zeros((3, 4), dtype=bool), "4")
+    posed = pose(template, (1, 0), (3, 2))
+    assert repr(posed) == repr(dataclasses.replace(problem, start=8))
+    assert posed.__dict__.keys() == {f.name for f in dataclasses.fields(GridProblem)}
+    assert template.problem.start == -1  # the template is left as it was
