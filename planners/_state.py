@@ -79,7 +79,9 @@ class Side:
 
 
 _pool: dict[int, list[Side]] = {}
-_pool_lock = threading.Lock()
+# Reentrant: a collection inside the critical section may free an engine, whose callback
+# returns its sides here on the same thread.
+_pool_lock = threading.RLock()
 
 
 @jit

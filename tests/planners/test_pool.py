@@ -1,0 +1,68 @@
+"""The pool of search sides: what an engine gives back, when, and in what state."""
+
+from __future__ import annotations
+
+import gc
+import threading
+
+import numpy as np
+
+from planners import _state
+from planners._heap import UNSEEN
+from planners._state import NO_DIRECTION, acquire_blank, release_now, release_side, release_with
+from planners.astar import AStarEngine
+from planners.problem import make_problem
+
+
+def _is_blank(side: _state.Side) -> bool:
+    return (
+        side.n_touched[0] == 0
+        and np.all(np.isinf(side.state["g"]))
+        and np.all(side.state["parent"] == -1)
+        and np.all(side.state["pos"] == UNSEEN)
+        and np.all(side.came == NO_DIRECTION)
+    )
+
+
+def _searched_engine(n: int) -> AStarEngine:
+    problem = make_problem(np.zeros((n, n), dtype=bool), (0, 0), (n - 1, n - 1), "8")
+    engine = AStarEngine(problem)
+    engine.advance(10**9)
+    return engine
+
+
+def test_release_now_gives_the_sides_back_blank_and_once():
+    engine = _searched_engine(13)  # a size no other test uses: its pool entry is this test's
+    side = engine.side
+    assert side.n_touched[0] > 0
+    release_now(engine)
+    again = acquire_blank(side.state.size)
+    assert again is side and _is_blank(again)
+    del engine  # its callback finds nothing left to give back
+    gc.collect()
+    assert acquire_blank(side.state.size) is not side  # it was not put in the pool twice
+
+
+def test_a_collected_engine_gives_its_sides_back():
+    engine = _searched_engine(14)
+    side = engine.side
+    del engine
+    gc.collect()
+    again = acquire_blank(side.state.size)
+    assert again is side and _is_blank(again)
+
+
+def test_a_side_given_back_while_the_pool_is_held_does_not_deadlock():
+    # As when a collection inside the pool's critical section frees an engine: its callback
+    # returns the sides on the same thread.
+    def give_back_inside():
+        with _state._pool_lock:
+            owner = type("Owner", (), {})()
+            release_with(owner, acquire_blank(64))
+            del owner
+            release_side(acquire_blank(64))
+
+    worker = threading.Thread(target=give_back_inside, daemon=True)
+    worker.start()
+    worker.join(timeout=10)
+    assert not worker.is_alive(), "returning a side under the pool's lock deadlocked"
