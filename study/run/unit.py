@@ -105,10 +105,10 @@ def _experiment_parameters(unit: Unit) -> dict[str, tuple[str, str]]:
     )
     return {
         # Planner Arena calls the Benchmark's own name "experiment".
-        "study": (TEXT, unit.experiment),
+        "study": (TEXT, _property_text(unit.experiment)),
         "unit_key": (TEXT, unit.key()),
-        "map": (TEXT, unit.map),
-        "query_id": (TEXT, unit.query_id),
+        "map": (TEXT, _property_text(unit.map)),
+        "query_id": (TEXT, _property_text(unit.query_id)),
         "start_x": ("INTEGER", str(unit.start[0])),
         "start_y": ("INTEGER", str(unit.start[1])),
         "goal_x": ("INTEGER", str(unit.goal[0])),
@@ -130,12 +130,18 @@ def _robot_parameters(unit: Unit) -> dict[str, tuple[str, str]]:
     if unit.robot_radius_m is None:
         return {}
     return {
-        # OMPL's converter splits a property at " = "; the Parquet rows keep the name whole.
-        "robot": (TEXT, _log_value(unit.robot or "unnamed").replace(" = ", " - ")),
+        "robot": (TEXT, _property_text(unit.robot or "unnamed")),
         "robot_radius_m": ("REAL", repr(float(unit.robot_radius_m))),
         "inflation_radius_m": ("REAL", repr(float(unit.inflation_radius_m))),
         "cost_scaling_factor": ("REAL", repr(float(unit.cost_scaling_factor))),
     }
+
+
+def _property_text(text: str) -> str:
+    """An experiment property's text as the log can carry it: a log value (one line, no ";")
+    without the " = " at which OMPL's converter splits a property (it would keep only the part
+    before the second one), which becomes " - ". The Parquet rows keep the text whole."""
+    return _log_value(text).replace(" = ", " - ")
 
 
 def _log_value(value: Any) -> str:

@@ -64,3 +64,29 @@ def test_rows_without_a_robot_say_so():
     assert row["robot"] == "" and math.isnan(row["robot_radius_m"])
     assert math.isnan(row["inflation_radius_m"]) and math.isnan(row["cost_scaling_factor"])
     assert row["cell_size_m"] == 0.25
+
+
+def test_the_database_carries_odd_map_and_query_names_whole_but_for_the_log_s_separators(
+    tmp_path,
+):
+    path = tmp_path / "hotel = L1; v2.map"
+    path.write_text("type octile\nheight 3\nwidth 4\nmap\n....\n.@@.\n....\n")
+    unit = Unit(
+        experiment="odd = study",
+        map=str(path),
+        query_id="q = 1",
+        start=(0, 0),
+        goal=(3, 2),
+        planners=(PlannerConfig("astar", "astar"),),
+        seed=3,
+        runs=1,
+        time_limit_s=1.0,
+    )
+    outcome = run_unit(unit)
+    (row,) = outcome.rows
+    assert (row["map"], row["query_id"]) == (str(path), "q = 1")
+    store = ResultStore(tmp_path / "r")
+    store.commit(outcome)
+    with sqlite3.connect(store.database) as con:
+        got = con.execute("SELECT study, map, query_id FROM experiments").fetchone()
+    assert got == ("odd - study", str(path).replace(" = ", " - ").replace(";", ","), "q - 1")
