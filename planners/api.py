@@ -283,7 +283,7 @@ class _Found(NamedTuple):
 def _found_path(spec: registry.PlannerSpec, problem: GridProblem, route: _Route) -> _Found:
     """A found route's cells without loops, its waypoints, cost and length."""
     cells_idx, jumps, cost = route[:3]
-    wp = problem.width + 2
+    wp = problem.padded_width
     if spec.any_angle:
         # The vertices of an any-angle polyline: every one is a turning point.
         simple, junctions = _without_loops(cells_idx)
@@ -352,10 +352,8 @@ def _result(
     values["goal"] = goal
     values["status"] = _STATUS_NAMES.get(status, BUDGET_EXHAUSTED)
     if found is not None:
-        path = values["path"] = _as_tuples(found.cells)
-        # Every cell a turning point (a path of one move, say): the same cells, made once.
-        same = len(found.waypoints) == len(path)
-        values["waypoints"] = path if same else _as_tuples(found.waypoints)
+        values["path"] = _as_tuples(found.cells)
+        values["waypoints"] = _as_tuples(found.waypoints)
         values["cost"] = found.cost
         values["length_cells"] = found.length
     values["expansions"] = expansions
