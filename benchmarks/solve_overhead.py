@@ -23,7 +23,9 @@ search. Ours: ``astar``, ``jps``, ``improved-hybrid-astar`` with ``smooth=False`
 ``bidirectional-astar``, on a :class:`maps.GridMap` (``--array`` passes the raw ndarray
 instead, for which nothing per map can be cached).
 
-Then, for each of ours on the 10×10 one-step query, where the fixed cost goes: one call of
+Then whether each of ours meets issue 11's target of a fixed cost of at most 10 µs on the
+10×10 one-step query (with pyastar2d's whole call there beside it), and where the fixed cost
+goes on that query: one call of
 :func:`planners.solve` taken apart into the stages ``planners.api._solve_at_once`` runs (the
 parameters' and map's prepared entry, the cell checks and the problem, the engine, the search,
 the result, the return of the engine's pooled arrays), each timed in turn, and, for
@@ -60,6 +62,9 @@ OURS: dict[str, dict[str, Any]] = {
     "bidirectional-astar": {},
 }
 PEER = "pyastar2d"
+# Issue 11's target for the part of a call that is not the search, and where it is read.
+TARGET_FIXED_US = 10.0
+TARGET_QUERY = (10, "one-step")
 
 
 def queries(n: int) -> dict[str, tuple[tuple[int, int], tuple[int, int]]]:
@@ -207,6 +212,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     print("| map | query | solver | call µs | / pyastar2d | search µs | fixed µs |")
     print("|---|---|---|---:|---:|---:|---:|")
+    target: dict[str, dict] = {}
     for n in SIZES:
         occupancy = np.zeros((n, n), dtype=bool)
         grid: GridMap | np.ndarray = (
@@ -216,6 +222,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             calls = callers(grid, start, goal)
             check(calls)
             stats = measure(calls, args.calls, args.warm_up)
+            if (n, label) == TARGET_QUERY:
+                target = stats
             peer = stats[PEER]["call"]
             for name, s in stats.items():
                 search = "—" if s["search"] is None else f"{1e6 * s['search']:.1f}"
@@ -225,6 +233,15 @@ def main(argv: Sequence[str] | None = None) -> int:
                     f"{s['call'] / peer:.2f} | {search} | {fixed} |"
                 )
             sys.stdout.flush()
+    print(
+        f"\nTarget (issue 11): fixed cost ≤ {TARGET_FIXED_US:g} µs on the {TARGET_QUERY[0]}x"
+        f"{TARGET_QUERY[0]} {TARGET_QUERY[1]} query; pyastar2d's whole call there "
+        f"{1e6 * target[PEER]['call']:.1f} µs"
+    )
+    for name in OURS:
+        fixed = 1e6 * target[name]["fixed"]
+        verdict = "met" if fixed <= TARGET_FIXED_US else "NOT met"
+        print(f"- {verdict}: {name} (measured {fixed:.1f} µs)")
     print("\nWhere a call's time goes: 10x10 one-step query, medians of each stage (µs)\n")
     names = list(OURS)
     grid = np.zeros((10, 10), dtype=bool)
