@@ -548,7 +548,7 @@ def build_report(
     doc.heading(f"Success per {unit}")
     doc.table(success_overview(grouped))
     doc.heading("What was not measured")
-    doc.bullets(not_measured(runs, manifest))
+    doc.bullets(not_measured(runs, manifest, checkers_measured=handicap is not None))
     doc.heading("Provenance")
     doc.bullets(_provenance_bullets(manifest, runs))
     if manifest.get("failures"):

@@ -71,13 +71,20 @@ def _machine_bullet(runs: pd.DataFrame, manifest: dict) -> str:
     return text
 
 
-def not_measured(runs: pd.DataFrame, manifest: dict) -> list[str]:
-    """The limits of the measurement, each from the results that have it."""
+def not_measured(
+    runs: pd.DataFrame, manifest: dict, *, checkers_measured: bool | None = None
+) -> list[str]:
+    """The limits of the measurement, each from the results that have it.
+
+    ``checkers_measured``: whether :func:`checker_handicap` found the checkers' numbers, for a
+    caller that has them already (found here otherwise)."""
+    if checkers_measured is None:
+        checkers_measured = checker_handicap(runs) is not None
     checkers = (
         "The sampling planners run on this study's exact grid checkers, written in Python, not "
         "on compiled ones: their times and lengths are those of OMPL with Python checkers (the "
         'share of their runs spent inside them is under "Time to solution").'
-        if checker_handicap(runs)
+        if checkers_measured
         else None
     )
     bullets = [_maps_bullet(runs), checkers, _machine_bullet(runs, manifest)]
