@@ -521,8 +521,11 @@ def _ensure_smoother_compiled(args: dict[str, Any]) -> None:
 
 
 def _as_tuples(cells: np.ndarray) -> tuple[Cell, ...]:
-    """The rows of an ``(n, 2)`` array as ``(x, y)`` tuples of ints (one ``tolist``)."""
-    return tuple(map(tuple, cells.tolist()))
+    """The rows of an ``(n, 2)`` array as ``(x, y)`` tuples of ints: its two columns as lists,
+    zipped (from about ten cells on faster than making each row's list a tuple: 0.58 against
+    1.00 ms for 4,785 cells)."""
+    xs, ys = cells.T.tolist()
+    return tuple(zip(xs, ys, strict=True))
 
 
 def _without(grid: GridMap | np.ndarray, cells: np.ndarray, keep: tuple[Cell, ...]) -> np.ndarray:
