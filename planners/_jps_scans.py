@@ -16,8 +16,11 @@ Three interchangeable ways to find the same jump points (the rules are in :mod:`
   (``trailing_zeros``; ``leading_zeros`` going west) is where the cell scan would stop, a
   dead end if that cell is blocked. If that word holds none, a second per-map array gives,
   for every word, the position of the next event beyond it: two reads for any length.
-  Diagonal scans (and the vertical scans of ``"4"``) still step one cell at a time, but the
-  two straight scans they try at every cell are block scans.
+  The stepping scans — diagonals, and the vertical scans of ``"4"`` — read their own per-map
+  event words, packed along the lines they follow (:func:`stepping_lines`): a cell is an
+  event where the scan cannot enter it or where, with no target, it would stop — a branch's
+  straight scan finds a jump point there. So they too are two reads for any length, plus one
+  straight scan at the cell in the target's row or column (:func:`_stepping_block`).
   The jump points, and so the searches, are identical to ``"cell"``'s.
 * ``"plus"`` — JPS+ (Harabor & Grastien 2014): a scan is one look-up in the per-map table of
   :mod:`planners.jps_plus`, plus a test for the target; see :func:`jump_plus`.
@@ -45,26 +48,27 @@ _LOW6 = np.uint64(63)
 _SIX = np.uint64(6)
 _ALL = ~np.uint64(0)
 _NO_LIMIT = 2**62
+_DIAGONALS = ((1, 1), (-1, -1), (-1, 1), (1, -1))
 CELL_PREFIX = 1  # cells a block scan tests one by one before it reads words
 
 # planners._jit.jit, inlined by numba itself: LLVM left the scans as calls, each passing its
 # arrays (a dozen words apiece); inlined, jps ran ~1.45x faster on rmf-hotel-L1.
-_jit_inline = nb.njit(cache=True, _nrt=False, inline="always")
+jit_inline = nb.njit(cache=True, _nrt=False, inline="always")
 
 
-@_jit_inline
+@jit_inline
 def offset(dx, dy, wp):
     """The index offset of ``(dx, dy)`` as a ``uint64`` (two's complement)."""
     return np.uint64(dy * wp + dx)
 
 
-@_jit_inline
+@jit_inline
 def direction_code(dx, dy):
     """``(dx + 1) + 3 (dy + 1)``: the ``came`` code of a direction and its JPS+ table column."""
     return dx + 1 + 3 * (dy + 1)
 
 
-@_jit_inline
+@jit_inline
 def forced_straight(free, model, c, d, o):
     """Whether ``c``, entered by the straight step ``d``, has a forced neighbour (``o``: the
     offset to the cells beside the line)."""
@@ -73,13 +77,13 @@ def forced_straight(free, model, c, d, o):
     return (free[c + o] and not free[c + o - d]) or (free[c - o] and not free[c - o - d])
 
 
-@_jit_inline
+@jit_inline
 def forced_diagonal_cut(free, c, h, v):
     """Whether ``c``, entered diagonally by ``h + v`` (corner cutting), has a forced neighbour."""
     return (free[c - h + v] and not free[c - h]) or (free[c + h - v] and not free[c - v])
 
 
-@_jit_inline
+@jit_inline
 def _straight_cells(free, wp, model, c, ddx, ddy, target, limit):
     """Cell by cell from ``c`` along a straight direction: the steps to the jump point, 0 for
     a dead end, or -1 if the first ``limit`` cells hold neither."""
@@ -133,17 +137,26 @@ def _fill_events(lines, model, out):
         for i in range(1, words - 1):
             out[0, line, i] = _events(lines, line, np.uint64(i), True, model)[0]
             out[1, line, i] = _events(lines, line, np.uint64(i), False, model)[0]
-        nearest = np.uint64(0)
-        for i in range(words - 2, 0, -1):
-            word = out[0, line, i]
-            if word != 0:
-                nearest = np.uint64(i * 64) + np.uint64(trailing_zeros(word))
-            out[2, line, i] = nearest
-        for i in range(1, words - 1):
-            word = out[1, line, i]
-            if word != 0:
-                nearest = np.uint64(i * 64 + 63) - np.uint64(leading_zeros(word))
-            out[3, line, i] = nearest
+        _fill_nearest(out, 0, line)
+
+
+@jit
+def _fill_nearest(out, base, line):
+    """Planes ``base + 2`` and ``base + 3`` of ``line``: for every word, the bit position of the
+    first event of plane ``base`` (scans toward higher bits) at or beyond it, and of plane
+    ``base + 1`` (toward lower bits) at or before it."""
+    words = out.shape[2]
+    nearest = np.uint64(0)
+    for i in range(words - 2, 0, -1):
+        word = out[base, line, i]
+        if word != 0:
+            nearest = np.uint64(i * 64) + np.uint64(trailing_zeros(word))
+        out[base + 2, line, i] = nearest
+    for i in range(1, words - 1):
+        word = out[base + 1, line, i]
+        if word != 0:
+            nearest = np.uint64(i * 64 + 63) - np.uint64(leading_zeros(word))
+        out[base + 3, line, i] = nearest
 
 
 def event_lines(free: np.ndarray, width_p: int, model: int) -> tuple[np.ndarray, np.ndarray]:
@@ -166,7 +179,120 @@ def event_lines(free: np.ndarray, width_p: int, model: int) -> tuple[np.ndarray,
     return cached(free, f"events-{width_p}-{cut}", make)  # type: ignore[return-value]
 
 
-@_jit_inline
+@jit_inline
+def _stepping_line(model, hp_less_one, x, y, ddx, ddy):
+    """``(plane, line)`` of the stepping-scan events (:func:`stepping_lines`) that a scan from
+    ``(x, y)`` along ``(ddx, ddy)`` reads; the bit position along the line is ``y``."""
+    d = (1 - ddy) >> 1  # scans toward higher y, or lower
+    if model == MODEL_4:
+        return d, x  # the columns
+    if ddx == ddy:
+        return d, x - y + hp_less_one  # the diagonals of constant x - y
+    return 4 + d, x + y  # those of constant x + y
+
+
+@jit_inline
+def _stepping_dead(free, wp, model, n, ddx, ddy):
+    """Whether a stepping scan along ``(ddx, ddy)`` cannot enter cell ``n``."""
+    if not free[n]:
+        return True
+    return (
+        model == MODEL_8
+        and ddx != 0
+        and not (free[n - offset(ddx, 0, wp)] and free[n - offset(0, ddy, wp)])
+    )
+
+
+@jit
+def _straight_jump_bits(free, row_ev, col_ev, wp, hp, out):
+    """``out[c]``: bit ``i`` set where the straight scan from cell ``c`` along direction ``i``
+    (``+x``, ``-x``, ``+y``, ``-y``), with no target, finds a jump point — where the first
+    event beyond ``c`` on its line is a free cell. One sweep per line and direction."""
+    spare = np.uint64(_SPARE)
+    for y in range(1, hp - 1):
+        for bit, ev, start, stop, step in ((0, 0, wp - 2, 0, -1), (1, 1, 1, wp - 1, 1)):
+            jumps = False  # the next event ahead; the border cells are blocked
+            for x in range(start, stop, step):
+                c = np.uint64(y * wp + x)
+                if jumps:
+                    out[c] |= np.uint8(1 << bit)
+                p = np.uint64(x) + spare
+                if (row_ev[ev, y, p >> _SIX] >> (p & _LOW6)) & ONE:
+                    jumps = free[c]
+    for x in range(1, wp - 1):
+        for bit, ev, start, stop, step in ((2, 0, hp - 2, 0, -1), (3, 1, 1, hp - 1, 1)):
+            jumps = False
+            for y in range(start, stop, step):
+                c = np.uint64(y * wp + x)
+                if jumps:
+                    out[c] |= np.uint8(1 << bit)
+                p = np.uint64(y) + spare
+                if (col_ev[ev, x, p >> _SIX] >> (p & _LOW6)) & ONE:
+                    jumps = free[c]
+
+
+@jit
+def _fill_stepping(free, jumps, wp, hp, model, out):
+    """The stepping-scan events of every cell and stepping direction (:func:`stepping_lines`)
+    into ``out``, then their per-word nearest positions."""
+    n_dirs = 2 if model == MODEL_4 else 4
+    for y in range(hp):
+        for x in range(wp):
+            c = np.uint64(y * wp + x)
+            border = x == 0 or y == 0 or x == wp - 1 or y == hp - 1
+            for i in range(n_dirs):
+                ddx, ddy = (0, 1 - 2 * i) if model == MODEL_4 else _DIAGONALS[i]
+                if border or _stepping_dead(free, wp, model, c, ddx, ddy):
+                    event = True
+                elif ddx == 0:  # "4": a horizontal branch finds a jump point
+                    event = (jumps[c] & 3) != 0
+                else:  # a branch along (ddx, 0) or (0, ddy) finds one, or a forced diagonal
+                    a = (jumps[c] >> ((1 - ddx) >> 1)) & 1
+                    b = (jumps[c] >> (2 + ((1 - ddy) >> 1))) & 1
+                    event = a != 0 or b != 0
+                    if model == MODEL_8_CUT:
+                        event = event or forced_diagonal_cut(
+                            free, c, offset(ddx, 0, wp), offset(0, ddy, wp)
+                        )
+                if event:
+                    plane, line = _stepping_line(model, hp - 1, x, y, ddx, ddy)
+                    p = np.uint64(y + _SPARE)
+                    out[plane, line, p >> _SIX] |= ONE << (p & _LOW6)
+    for line in range(out.shape[1]):
+        _fill_nearest(out, 0, line)
+        _fill_nearest(out, 4, line)
+
+
+def stepping_lines(free: np.ndarray, width_p: int, model: int) -> np.ndarray:
+    """The events of the stepping scans (diagonals; ``"4"``: verticals) of a padded grid for a
+    movement model code, packed along the lines those scans follow.
+
+    A cell is an event of a stepping direction if the scan cannot enter it (blocked; without
+    corner cutting, a side cell of the move blocked) or would stop there without a target: a
+    branch's straight scan finds a jump point (a forced neighbour before a blocked cell), or
+    (corner cutting) the cell has a forced diagonal neighbour. Lines: for ``"4"`` the columns;
+    otherwise the diagonals of constant ``x − y`` (planes 0–3) and of constant ``x + y``
+    (planes 4–7). The bit position along a line is the cell's ``y``, and each group of four
+    planes is laid out as :func:`event_lines`' (events toward higher and lower ``y``, then
+    their per-word nearest positions), so :func:`_scan_events` reads them. Made once per
+    padded grid and model, then cached with the grid (read-only).
+    """
+
+    def make() -> np.ndarray:
+        hp = free.size // width_p
+        row_ev, col_ev = event_lines(free, width_p, model)
+        jumps = np.zeros(free.size, dtype=np.uint8)
+        _straight_jump_bits(free, row_ev, col_ev, width_p, hp, jumps)
+        words = (hp + 63) // 64 + 2  # as the packed lines: a spare word each side
+        out = np.zeros((8, width_p + hp - 1, words), dtype=np.uint64)
+        _fill_stepping(free, jumps, width_p, hp, model, out)
+        out.setflags(write=False)
+        return out
+
+    return cached(free, f"stepping-{width_p}-{model}", make)  # type: ignore[return-value]
+
+
+@jit_inline
 def _scan_events(events, d, line, x, step, target_at):
     """From ``x`` along ``line`` of the event words ``events[d]`` (for scans by ``step``,
     ±1): the number of steps to the first cell that stops the scan. The target (at
@@ -199,7 +325,7 @@ def _scan_events(events, d, line, x, step, target_at):
     return x + _SPARE - np.int64(stop)
 
 
-@_jit_inline
+@jit_inline
 def _straight(free, row_ev, col_ev, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty):
     """A straight scan from ``c = (x, y)``, by cells or by blocks."""
     if scan == SCAN_CELL:
@@ -217,11 +343,11 @@ def _straight(free, row_ev, col_ev, wp, model, scan, c, x, y, ddx, ddy, target, 
     return k if free[c + np.uint64(k) * offset(ddx, ddy, wp)] else 0
 
 
-@_jit_inline
-def _stepping(free, row_ev, col_ev, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty):
-    """A diagonal scan, or a ``"4"`` vertical one: one cell at a time, trying at every cell the
-    two straight scans that branch off it — along ``(ddx, 0)`` and ``(0, ddy)`` from a
-    diagonal, both horizontals from a vertical."""
+@jit_inline
+def _stepping_cells(free, wp, model, c, ddx, ddy, target):
+    """A diagonal scan, or a ``"4"`` vertical one, cell by cell: trying at every cell the two
+    straight scans that branch off it — along ``(ddx, 0)`` and ``(0, ddy)`` from a diagonal,
+    both horizontals from a vertical."""
     diagonal = ddx != 0
     h = offset(ddx, 0, wp)
     v = offset(0, ddy, wp)
@@ -231,8 +357,6 @@ def _stepping(free, row_ev, col_ev, wp, model, scan, c, x, y, ddx, ddy, target, 
         if diagonal and model == MODEL_8 and not (free[c + h] and free[c + v]):
             return 0
         c += h + v
-        x += ddx
-        y += ddy
         k += 1
         if not free[c]:
             return 0
@@ -240,13 +364,62 @@ def _stepping(free, row_ev, col_ev, wp, model, scan, c, x, y, ddx, ddy, target, 
             return k
         if diagonal and model == MODEL_8_CUT and forced_diagonal_cut(free, c, h, v):
             return k
-        if _straight(free, row_ev, col_ev, wp, model, scan, c, x, y, a_dx, 0, target, tx, ty):
+        if _straight_cells(free, wp, model, c, a_dx, 0, target, _NO_LIMIT):
             return k
-        if _straight(free, row_ev, col_ev, wp, model, scan, c, x, y, b_dx, b_dy, target, tx, ty):
+        if _straight_cells(free, wp, model, c, b_dx, b_dy, target, _NO_LIMIT):
             return k
 
 
-@_jit_inline
+@jit_inline
+def _stepping_block(free, row_ev, col_ev, step_ev, wp, model, c, x, y, ddx, ddy, target, tx, ty):
+    """:func:`_stepping_cells` by blocks: the first event along the scan's line of
+    :func:`stepping_lines` is where the cell scan would stop (or meet its dead end) if there
+    were no target, two reads for any length. The target can stop it only at the one cell in
+    the target's row or column (``"4"``: row) that the scan passes: that cell's branch is
+    scanned for it directly."""
+    if _stepping_dead(free, wp, model, c + offset(ddx, ddy, wp), ddx, ddy):
+        return 0  # most scans in clutter: decided from cells already in cache
+    plane, line = _stepping_line(model, step_ev.shape[1] - wp, x, y, ddx, ddy)
+    k = _scan_events(step_ev, plane, line, y, ddy, -1)
+    dead = _stepping_dead(free, wp, model, c + np.uint64(k) * offset(ddx, ddy, wp), ddx, ddy)
+    reach = k - 1 if dead else k  # the last step at which the scan could stop
+    ir = (ty - y) * ddy  # steps to the target's row
+    if ddx == 0:
+        m, on_line = ir, tx == x
+    else:
+        ic = (tx - x) * ddx  # and to its column
+        m, on_line = min(ir, ic), ir == ic
+    if 0 < m <= reach:
+        if on_line:
+            return m  # the target itself
+        if ddx == 0:  # "4": the horizontal branch toward the target
+            bdx, bdy = (1 if tx > x else -1), 0
+        elif ir < ic:
+            bdx, bdy = ddx, 0
+        else:
+            bdx, bdy = 0, ddy
+        n = c + np.uint64(m) * offset(ddx, ddy, wp)
+        nx, ny = x + m * ddx, y + m * ddy
+        if _straight(
+            free, row_ev, col_ev, wp, model, SCAN_BLOCK, n, nx, ny, bdx, bdy, target, tx, ty
+        ):
+            return m
+    return 0 if dead else k
+
+
+@jit_inline
+def _stepping_scan(
+    free, row_ev, col_ev, step_ev, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty
+):
+    """A stepping scan (:func:`is_stepping`) from ``c = (x, y)``, by cells or by blocks."""
+    if scan == SCAN_CELL:
+        return _stepping_cells(free, wp, model, c, ddx, ddy, target)
+    return _stepping_block(
+        free, row_ev, col_ev, step_ev, wp, model, c, x, y, ddx, ddy, target, tx, ty
+    )
+
+
+@jit_inline
 def jump_plus(model, x, y, ddx, ddy, tx, ty, dist):
     """JPS+: the steps to the next jump point from a table entry, with the target's stop.
 
@@ -276,13 +449,13 @@ def jump_plus(model, x, y, ddx, ddy, tx, ty, dist):
     return dist if dist > 0 else 0
 
 
-@_jit_inline
+@jit_inline
 def is_stepping(model, ddx, ddy):
     """Whether scans along ``(ddx, ddy)`` step and branch: diagonals, and ``"4"``'s verticals."""
     return (ddx != 0 and ddy != 0) or (model == MODEL_4 and ddy != 0)
 
 
-@_jit_inline
+@jit_inline
 def branches(ddx, ddy):
     """``(a_dx, a_dy, b_dx, b_dy)``: the two straight scans that branch off a stepping scan
     along ``(ddx, ddy)`` — ``(ddx, 0)`` and ``(0, ddy)`` from a diagonal, both horizontals from
@@ -292,14 +465,16 @@ def branches(ddx, ddy):
     return 1, 0, -1, 0
 
 
-@_jit_inline
-def jump(free, row_ev, col_ev, table, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty):
+@jit_inline
+def jump(free, row_ev, col_ev, step_ev, table, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty):
     """Steps from ``c = (x, y)`` along ``(ddx, ddy)`` to the next jump point, or 0 if none."""
     if scan == SCAN_PLUS:
         dist = table[c, direction_code(ddx, ddy)]
         return jump_plus(model, x, y, ddx, ddy, tx, ty, dist)
     if is_stepping(model, ddx, ddy):
-        return _stepping(free, row_ev, col_ev, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty)
+        return _stepping_scan(
+            free, row_ev, col_ev, step_ev, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty
+        )
     return _straight(free, row_ev, col_ev, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty)
 
 
@@ -308,7 +483,9 @@ BRANCHED, DEAD_END, JUMP_HERE = 0, 1, 2
 
 
 @jit
-def branch_scan(free, row_ev, col_ev, table, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty):
+def branch_scan(
+    free, row_ev, col_ev, step_ev, table, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty
+):
     """A stepping scan (:func:`is_stepping`) with intermediate pruning (Harabor & Grastien
     2014): from ``c = (x, y)`` to the next cell from which a branch finds something.
 
@@ -325,7 +502,9 @@ def branch_scan(free, row_ev, col_ev, table, wp, model, scan, c, x, y, ddx, ddy,
         if k == 0:
             return 0, 0, 0, DEAD_END
     else:
-        k = _stepping(free, row_ev, col_ev, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty)
+        k = _stepping_scan(
+            free, row_ev, col_ev, step_ev, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty
+        )
         if k == 0:
             return 0, 0, 0, DEAD_END
     n = c + np.uint64(k) * offset(ddx, ddy, wp)
@@ -336,6 +515,10 @@ def branch_scan(free, row_ev, col_ev, table, wp, model, scan, c, x, y, ddx, ddy,
         free, n, offset(ddx, 0, wp), offset(0, ddy, wp)
     ):
         return k, 0, 0, JUMP_HERE
-    ka = jump(free, row_ev, col_ev, table, wp, model, scan, n, nx, ny, a_dx, a_dy, target, tx, ty)
-    kb = jump(free, row_ev, col_ev, table, wp, model, scan, n, nx, ny, b_dx, b_dy, target, tx, ty)
+    ka = jump(
+        free, row_ev, col_ev, step_ev, table, wp, model, scan, n, nx, ny, a_dx, a_dy, target, tx, ty
+    )
+    kb = jump(
+        free, row_ev, col_ev, step_ev, table, wp, model, scan, n, nx, ny, b_dx, b_dy, target, tx, ty
+    )
     return k, ka, kb, BRANCHED

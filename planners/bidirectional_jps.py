@@ -44,7 +44,6 @@ from planners._state import (
     closed_nodes,
     new_counters,
     release_with,
-    scratch_directions,
 )
 from planners.bidirectional import proven
 from planners.jps import jps_expand, reject_enter_cost, scan_tables
@@ -54,10 +53,10 @@ from planners.problem import GridProblem
 # Kept in step with planners.bidirectional._bidirectional_kernel (see there).
 @jit
 def _bidirectional_jps_kernel(
-    free, row_ev, col_ev, table, wp, start, goal, model, scan, hmode, bias, first_meeting,
+    free, row_ev, col_ev, step_ev, table, wp, start, goal, model, scan, hmode, bias, first_meeting,
     st_f, came_f, nodes_f, keys_f, gs_f, touched_f, nt_f,
     st_b, came_b, nodes_b, keys_b, gs_b, touched_b, nt_b,
-    counters, mu_box, budget, out_dx, out_dy,
+    counters, mu_box, budget,
 ):  # fmt: skip
     size_f, size_b = counters[SIZE_F], counters[SIZE_B]
     expansions, generated = counters[EXPANSIONS], counters[GENERATED]
@@ -80,16 +79,16 @@ def _bidirectional_jps_kernel(
         if turn == 0:
             u, size_f = pop(nodes_f, keys_f, gs_f, st_f, size_f)
             size_f, gen, cand, node, hit = jps_expand(
-                free, row_ev, col_ev, table, wp, model, scan, hmode, tx, ty, goal_u, bias, st_f,
-                came_f, nodes_f, keys_f, gs_f, touched_f, nt_f, size_f, u, st_b, first_meeting,
-                False, out_dx, out_dy,
+                free, row_ev, col_ev, step_ev, table, wp, model, scan, hmode, tx, ty, goal_u, bias,
+                st_f, came_f, nodes_f, keys_f, gs_f, touched_f, nt_f, size_f, u, st_b,
+                first_meeting, False,
             )  # fmt: skip
         else:
             u, size_b = pop(nodes_b, keys_b, gs_b, st_b, size_b)
             size_b, gen, cand, node, hit = jps_expand(
-                free, row_ev, col_ev, table, wp, model, scan, hmode, sx, sy, start_u, bias, st_b,
-                came_b, nodes_b, keys_b, gs_b, touched_b, nt_b, size_b, u, st_f, first_meeting,
-                False, out_dx, out_dy,
+                free, row_ev, col_ev, step_ev, table, wp, model, scan, hmode, sx, sy, start_u, bias,
+                st_b, came_b, nodes_b, keys_b, gs_b, touched_b, nt_b, size_b, u, st_f,
+                first_meeting, False,
             )  # fmt: skip
         turn = 1 - turn
         generated += gen
@@ -121,7 +120,6 @@ class BidirectionalJPSEngine:
         release_with(self, self.forward, self.backward)
         self.counters = new_counters(1, 1)
         self.mu = np.array([np.inf])
-        self._dirs = scratch_directions()
         if s == t:
             self.counters[STATUS], self.counters[MEET] = FOUND, s
             self.mu[0] = 0.0
@@ -130,11 +128,11 @@ class BidirectionalJPSEngine:
         """Run up to ``budget`` expansions (both directions); returns the status."""
         p, f, b, tab = self.problem, self.forward, self.backward, self.tables
         return _bidirectional_jps_kernel(
-            p.free, tab.row_ev, tab.col_ev, tab.table, p.padded_width, p.start, p.goal,
+            p.free, tab.row_ev, tab.col_ev, tab.step_ev, tab.table, p.padded_width, p.start, p.goal,
             p.moves.code, tab.scan, p.moves.heuristic, p.priority_bias, self._first_meeting,
             f.state, f.came, f.nodes, f.keys, f.gs, f.touched, f.n_touched,
             b.state, b.came, b.nodes, b.keys, b.gs, b.touched, b.n_touched,
-            self.counters, self.mu, budget, self._dirs[0], self._dirs[1],
+            self.counters, self.mu, budget,
         )  # fmt: skip
 
     def route(self) -> tuple[np.ndarray, np.ndarray, float]:

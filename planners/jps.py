@@ -37,9 +37,9 @@ reported with the jump points as the path's turning points. Bidirectional JPS an
 (whose security matrix applies at the paper's jump points) search without it.
 
 How a scan finds its jump point is the engine's ``scan`` (:mod:`planners._jps_scans`):
-``"block"`` (the default) reads 64 cells per step from bit-packed rows and columns — every
-straight scan, in every model; diagonal scans and ``"4"``'s vertical scans still step cell by
-cell, each step running two block scans — and ``"cell"`` tests one cell per step. They find
+``"block"`` (the default) reads 64 cells per step from bit-packed lines — rows and columns for
+the straight scans, diagonals (``"4"``: columns) for the stepping scans, whose per-map words
+mark where a branch finds a jump point — and ``"cell"`` tests one cell per step. They find
 the same jump points, so the two searches are identical (paths, costs, jump points, counts);
 ``"plus"`` is JPS+ (:mod:`planners.jps_plus`).
 
@@ -54,6 +54,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from planners._grid_tables import cached
 from planners._heap import CLOSED, pop, push_or_decrease
 from planners._jit import jit
 from planners._jps_scans import (
@@ -67,8 +68,10 @@ from planners._jps_scans import (
     direction_code,
     event_lines,
     is_stepping,
+    jit_inline,
     jump,
     offset,
+    stepping_lines,
 )
 from planners._moves import heuristic
 from planners._paths import fill_segments
@@ -81,65 +84,62 @@ from planners._state import (
     RUNNING,
     SIZE_F,
     STATUS,
-    acquire_side,
+    acquire_blank,
     closed_nodes,
     mark_reached,
     new_counters,
     release_with,
-    scratch_directions,
+    seed,
 )
 from planners.errors import PlannerConfigError
 from planners.jps_plus import jump_table
 from planners.movement import MODEL_4, MODEL_8, MODEL_8_CUT, SQRT2
 from planners.problem import GridProblem
 
+# The start's successor directions as a list of _directions: (1, 0), (0, 1), (-1, 0), (0, -1),
+# then (1, 1), (-1, 1), (-1, -1), (1, -1); by their came codes, four bits each.
+_ROOT_STRAIGHT, _ROOT_ALL = 0x1375, 0x20681375
+
+
+@jit_inline
+def _with(seq, n, dx, dy):
+    """``(seq, n)`` with direction ``(dx, dy)`` appended (see :func:`_directions`)."""
+    return seq | (direction_code(dx, dy) << (4 * n)), n + 1
+
 
 @jit
-def _directions(free, wp, model, u, pdx, pdy, out_dx, out_dy):
-    """Write the successor directions of ``u``, reached along ``(pdx, pdy)``; returns how many."""
-    n = 0
+def _directions(free, wp, model, u, pdx, pdy):
+    """The successor directions of ``u``, reached along ``(pdx, pdy)``: ``(seq, n)``, the ``n``
+    directions' ``came`` codes (:func:`direction_code`) four bits each from the lowest, in the
+    order their scans run (a list in one integer: no scratch array to pass)."""
     if pdx == 0 and pdy == 0:
-        for ddx, ddy in ((1, 0), (0, 1), (-1, 0), (0, -1)):
-            out_dx[n], out_dy[n] = ddx, ddy
-            n += 1
-        if model != MODEL_4:
-            for ddx, ddy in ((1, 1), (-1, 1), (-1, -1), (1, -1)):
-                out_dx[n], out_dy[n] = ddx, ddy
-                n += 1
-        return n
+        return (_ROOT_STRAIGHT, 4) if model == MODEL_4 else (_ROOT_ALL, 8)
+    seq, n = 0, 0
     if pdx != 0 and pdy != 0:
-        out_dx[0], out_dy[0] = pdx, 0
-        out_dx[1], out_dy[1] = 0, pdy
-        out_dx[2], out_dy[2] = pdx, pdy
-        n = 3
+        seq, n = _with(seq, n, pdx, 0)
+        seq, n = _with(seq, n, 0, pdy)
+        seq, n = _with(seq, n, pdx, pdy)
         if model == MODEL_8_CUT:
             if not free[u + offset(-pdx, 0, wp)] and free[u + offset(-pdx, pdy, wp)]:
-                out_dx[n], out_dy[n] = -pdx, pdy
-                n += 1
+                seq, n = _with(seq, n, -pdx, pdy)
             if not free[u + offset(0, -pdy, wp)] and free[u + offset(pdx, -pdy, wp)]:
-                out_dx[n], out_dy[n] = pdx, -pdy
-                n += 1
-        return n
+                seq, n = _with(seq, n, pdx, -pdy)
+        return seq, n
     if model == MODEL_4 and pdy != 0:
-        out_dx[0], out_dy[0] = 0, pdy
-        out_dx[1], out_dy[1] = 1, 0
-        out_dx[2], out_dy[2] = -1, 0
-        return 3
-    out_dx[0], out_dy[0] = pdx, pdy
-    n = 1
+        seq, n = _with(seq, n, 0, pdy)
+        seq, n = _with(seq, n, 1, 0)
+        return _with(seq, n, -1, 0)
+    seq, n = _with(seq, n, pdx, pdy)
     for s in (-1, 1):
         ox, oy = (0, s) if pdy == 0 else (s, 0)
         if model == MODEL_8_CUT:
             if not free[u + offset(ox, oy, wp)] and free[u + offset(ox + pdx, oy + pdy, wp)]:
-                out_dx[n], out_dy[n] = pdx + ox, pdy + oy
-                n += 1
+                seq, n = _with(seq, n, pdx + ox, pdy + oy)
         elif free[u + offset(ox, oy, wp)] and not free[u + offset(ox - pdx, oy - pdy, wp)]:
-            out_dx[n], out_dy[n] = ox, oy
-            n += 1
+            seq, n = _with(seq, n, ox, oy)
             if model == MODEL_8:
-                out_dx[n], out_dy[n] = pdx + ox, pdy + oy
-                n += 1
-    return n
+                seq, n = _with(seq, n, pdx + ox, pdy + oy)
+    return seq, n
 
 
 @jit
@@ -165,8 +165,8 @@ def _relax(
 
 @jit
 def _expand_pruned(
-    free, row_ev, col_ev, table, wp, model, scan, hmode, tx, ty, target, bias, st, came, nodes,
-    keys, gs, touched, n_touched, size, u, ux, uy, ddx, ddy,
+    free, row_ev, col_ev, step_ev, table, wp, model, scan, hmode, tx, ty, target, bias, st, came,
+    nodes, keys, gs, touched, n_touched, size, u, ux, uy, ddx, ddy,
 ):  # fmt: skip
     """The jump points of a stepping scan from ``u`` with intermediate pruning: the scan goes
     on past the cells whose branches find jump points, and those jump points are offered
@@ -178,8 +178,9 @@ def _expand_pruned(
     generated = 0
     while True:
         k, ka, kb, outcome = branch_scan(
-            free, row_ev, col_ev, table, wp, model, scan, c, cx, cy, ddx, ddy, target, tx, ty
-        )
+            free, row_ev, col_ev, step_ev, table, wp, model, scan, c, cx, cy, ddx, ddy, target,
+            tx, ty,
+        )  # fmt: skip
         if outcome == DEAD_END:
             return size, generated
         c += np.uint64(k) * offset(ddx, ddy, wp)
@@ -204,8 +205,8 @@ def _expand_pruned(
 
 @jit
 def jps_expand(
-    free, row_ev, col_ev, table, wp, model, scan, hmode, tx, ty, target, bias, st, came, nodes,
-    keys, gs, touched, n_touched, size, u, other, first_meeting, prune, out_dx, out_dy,
+    free, row_ev, col_ev, step_ev, table, wp, model, scan, hmode, tx, ty, target, bias, st, came,
+    nodes, keys, gs, touched, n_touched, size, u, other, first_meeting, prune,
 ):  # fmt: skip
     """Jump from ``u`` along each successor direction and relax the jump points found.
 
@@ -225,17 +226,21 @@ def jps_expand(
     generated = 0
     meet_cost = np.inf
     meet = -1
-    n_dirs = _directions(free, wp, model, u, pdx, pdy, out_dx, out_dy)
+    seq, n_dirs = _directions(free, wp, model, u, pdx, pdy)
     for i in range(n_dirs):
-        ddx, ddy = out_dx[i], out_dy[i]
+        code = (seq >> (4 * i)) & 15
+        ddx, ddy = code % 3 - 1, code // 3 - 1
         if prune and is_stepping(model, ddx, ddy):
             size, gen = _expand_pruned(
-                free, row_ev, col_ev, table, wp, model, scan, hmode, tx, ty, target, bias, st,
-                came, nodes, keys, gs, touched, n_touched, size, u, ux, uy, ddx, ddy,
+                free, row_ev, col_ev, step_ev, table, wp, model, scan, hmode, tx, ty, target, bias,
+                st, came, nodes, keys, gs, touched, n_touched, size, u, ux, uy, ddx, ddy,
             )  # fmt: skip
             generated += gen
             continue
-        k = jump(free, row_ev, col_ev, table, wp, model, scan, u, ux, uy, ddx, ddy, target, tx, ty)
+        k = jump(
+            free, row_ev, col_ev, step_ev, table, wp, model, scan, u, ux, uy, ddx, ddy, target, tx,
+            ty,
+        )  # fmt: skip
         if k == 0:
             continue
         j = u + offset(k * ddx, k * ddy, wp)
@@ -266,14 +271,20 @@ def jps_expand(
 # Kept in step with planners.astar._astar_kernel (see there).
 @jit
 def _jps_kernel(
-    free, row_ev, col_ev, table, wp, goal, model, scan, hmode, bias, st, came, nodes, keys, gs,
-    touched, n_touched, counters, budget, no_other, prune, out_dx, out_dy,
+    free, row_ev, col_ev, step_ev, table, wp, start, goal, model, scan, hmode, bias, st, came,
+    nodes, keys, gs, touched, n_touched, counters, budget, no_other, prune,
 ):  # fmt: skip
+    tx, ty = goal % wp, goal // wp
+    if n_touched[0] == 0:  # the first slice: the root goes on the open list
+        key = heuristic(hmode, start % wp, start // wp, tx, ty)
+        if bias.size > 0:
+            key += bias[start]
+        seed(st, nodes, keys, gs, touched, n_touched, np.uint64(start), key)
+        counters[SIZE_F] = 1
     size = counters[SIZE_F]
     expansions = counters[EXPANSIONS]
     generated = counters[GENERATED]
     status = counters[STATUS]
-    tx, ty = goal % wp, goal // wp
     target = np.uint64(goal)
     done = 0
     while status == RUNNING:
@@ -289,8 +300,8 @@ def _jps_kernel(
             status = FOUND
             break
         size, gen, _, _, _ = jps_expand(
-            free, row_ev, col_ev, table, wp, model, scan, hmode, tx, ty, target, bias, st, came,
-            nodes, keys, gs, touched, n_touched, size, u, no_other, False, prune, out_dx, out_dy,
+            free, row_ev, col_ev, step_ev, table, wp, model, scan, hmode, tx, ty, target, bias, st,
+            came, nodes, keys, gs, touched, n_touched, size, u, no_other, False, prune,
         )  # fmt: skip
         generated += gen
     counters[SIZE_F] = size
@@ -341,7 +352,8 @@ def _route_sizes(st, goal, wp, model):
 @jit
 def _fill_route(st, goal, wp, model, turns, cells):
     """The path to ``goal``: its turning points (jump points and bends) from the root into
-    ``turns``, every cell into ``cells``, both sized by :func:`_route_sizes`."""
+    ``turns``, every cell into ``cells``, both sized by :func:`_route_sizes`; returns its
+    cost (read here: a record's field read from Python costs more than this call)."""
     i = turns.size - 1
     node = goal
     turns[i] = node
@@ -355,6 +367,7 @@ def _fill_route(st, goal, wp, model, turns, cells):
         turns[i] = parent
         node = parent
     fill_segments(turns, wp, cells)
+    return st[goal].g
 
 
 def reject_enter_cost(problem: GridProblem, planner: str = "JPS") -> None:
@@ -380,6 +393,7 @@ class ScanTables:
     scan: int
     row_ev: np.ndarray = field(default_factory=lambda: _NO_EVENTS)
     col_ev: np.ndarray = field(default_factory=lambda: _NO_EVENTS)
+    step_ev: np.ndarray = field(default_factory=lambda: _NO_EVENTS)
     table: np.ndarray = field(default_factory=lambda: _NO_TABLE)
 
 
@@ -387,14 +401,17 @@ def scan_tables(problem: GridProblem, scan: str) -> ScanTables:
     """The tables of ``scan`` (``"cell"``, ``"block"`` or ``"plus"``) for ``problem``'s map,
     made on first use and cached with the map (see :mod:`planners._grid_tables`)."""
     code = SCAN_CODES[scan]
-    if code == SCAN_BLOCK:
-        events = event_lines(problem.free, problem.padded_width, problem.moves.code)
-        return ScanTables(code, *events)
-    if code == SCAN_PLUS:
-        return ScanTables(
-            code, table=jump_table(problem.free, problem.padded_width, problem.moves.code)
-        )
-    return ScanTables(code)
+    free, wp, model = problem.free, problem.padded_width, problem.moves.code
+
+    def make() -> ScanTables:
+        if code == SCAN_BLOCK:
+            return ScanTables(code, *event_lines(free, wp, model), stepping_lines(free, wp, model))
+        if code == SCAN_PLUS:
+            return ScanTables(code, table=jump_table(free, wp, model))
+        return ScanTables(code)
+
+    # One look-up per search, not one per table: it is part of every query's set-up.
+    return cached(free, f"scan-{code}-{wp}-{model}", make)  # type: ignore[return-value]
 
 
 class JPSEngine:
@@ -411,22 +428,19 @@ class JPSEngine:
         self.problem = problem
         self.tables = scan_tables(problem, scan)
         self.prune = prune
-        s, t, wp = problem.start, problem.goal, problem.padded_width
-        bias = problem.priority_bias
-        key = float(heuristic(problem.moves.heuristic, s % wp, s // wp, t % wp, t // wp))
-        self.side = acquire_side(problem.free.size, s, key + (float(bias[s]) if bias.size else 0.0))
+        # The kernel's first slice puts the start on the open list.
+        self.side = acquire_blank(problem.free.size)
         release_with(self, self.side)
-        self.counters = new_counters(1)
-        self._dirs = scratch_directions()
+        self.counters = new_counters(0)
 
     def advance(self, budget: int) -> int:
         """Run up to ``budget`` expansions (jump points taken off the open list)."""
         p, side, tab = self.problem, self.side, self.tables
         return _jps_kernel(
-            p.free, tab.row_ev, tab.col_ev, tab.table, p.padded_width, p.goal, p.moves.code,
-            tab.scan, p.moves.heuristic, p.priority_bias, side.state, side.came, side.nodes,
-            side.keys, side.gs, side.touched, side.n_touched, self.counters, budget, NO_OTHER,
-            self.prune, self._dirs[0], self._dirs[1],
+            p.free, tab.row_ev, tab.col_ev, tab.step_ev, tab.table, p.padded_width, p.start,
+            p.goal, p.moves.code, tab.scan, p.moves.heuristic, p.priority_bias, side.state,
+            side.came, side.nodes, side.keys, side.gs, side.touched, side.n_touched,
+            self.counters, budget, NO_OTHER, self.prune,
         )  # fmt: skip
 
     def route(self) -> tuple[np.ndarray, np.ndarray, float]:
@@ -437,8 +451,8 @@ class JPSEngine:
         turns, cells = np.empty(n_turns, dtype=np.int64), np.empty(n_cells, dtype=np.int64)
         # Two compiled calls, not chain() and interpolate()'s four: here they cost more than
         # the walks themselves.
-        _fill_route(st, p.goal, p.padded_width, p.moves.code, turns, cells)
-        return cells, turns, float(st[p.goal]["g"])
+        cost = _fill_route(st, p.goal, p.padded_width, p.moves.code, turns, cells)
+        return cells, turns, cost
 
     def expanded(self) -> np.ndarray:
         """Padded indices of the jump points taken off the open list."""

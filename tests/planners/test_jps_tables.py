@@ -10,7 +10,14 @@ import maps
 import planners
 from planners import MOVEMENTS, PlannerConfigError
 from planners._grid_tables import SPARE_BITS, bit_lines
-from planners._jps_scans import SCAN_CELL, direction_code, jump
+from planners._jps_scans import (
+    SCAN_BLOCK,
+    SCAN_CELL,
+    direction_code,
+    event_lines,
+    jump,
+    stepping_lines,
+)
 from planners.jps_plus import jump_table
 from planners.movement import MODEL_4, model_code
 from planners.problem import make_problem
@@ -59,8 +66,8 @@ def test_jps_plus_table_is_the_online_scan(movement, seed):
         y, x = divmod(int(c), wp)
         for dx, dy in _EIGHT if model != MODEL_4 else [d for d in _EIGHT if 0 in d]:
             k = jump(
-                free, empty, empty, table, wp, model, SCAN_CELL, np.uint64(c), x, y, dx, dy,
-                no_target, -1, -1,
+                free, empty, empty, empty, table, wp, model, SCAN_CELL, np.uint64(c), x, y, dx,
+                dy, no_target, -1, -1,
             )  # fmt: skip
             entry = int(table[c, direction_code(dx, dy)])
             if k:
@@ -79,6 +86,46 @@ def _legal_steps(occ, x, y, dx, dy, movement):
         if dx and dy and movement == "8" and (occ[y, nx] or occ[ny, x]):
             return n
         x, y, n = nx, ny, n + 1
+
+
+def open_grid(seed: int) -> np.ndarray:
+    """Mostly open (long diagonals, across several 64-cell words), with a few walls, blocks
+    and single cells: the stepping scans' events of every kind."""
+    rng = np.random.default_rng(seed)
+    h, w = (int(v) for v in rng.integers(60, 150, size=2))
+    occ = rng.random((h, w)) < rng.uniform(0.0, 0.03)
+    for _ in range(int(rng.integers(0, 6))):
+        x0, y0 = int(rng.integers(0, w)), int(rng.integers(0, h))
+        occ[y0 : y0 + int(rng.integers(1, 30)), x0 : x0 + int(rng.integers(1, 4))] = True
+    return occ
+
+
+@pytest.mark.parametrize("movement", MOVEMENTS)
+@pytest.mark.parametrize("seed", range(3))
+def test_block_stepping_scans_are_the_cell_scans(movement, seed):
+    # From every free cell along every stepping direction (diagonals; "4": verticals), the
+    # scan on the stepping lines' events stops where the cell scan does, for a target the
+    # scans cannot reach and for targets in the rows and columns they pass.
+    occ = open_grid(seed) if seed else random_grid(7)
+    rng = np.random.default_rng(seed)
+    problem = make_problem(occ, (0, 0), (0, 0), movement)
+    free, wp, model = problem.free, problem.padded_width, model_code(movement)
+    row_ev, col_ev = event_lines(free, wp, model)
+    step_ev = stepping_lines(free, wp, model)
+    no_table = np.zeros((0, 9), dtype=np.int16)
+    cells = np.flatnonzero(free)
+    targets = [0, *rng.choice(cells, size=min(6, cells.size), replace=False)]  # 0: blocked
+    steps = [(0, 1), (0, -1)] if model == MODEL_4 else [d for d in _EIGHT if all(d)]
+    tables = (free, row_ev, col_ev, step_ev, no_table, wp, model)
+    for target in targets:
+        ty, tx = divmod(int(target), wp)
+        goal = (np.uint64(target), tx, ty)
+        for c in rng.choice(cells, size=min(3000, cells.size), replace=False):
+            y, x = divmod(int(c), wp)
+            for dx, dy in steps:
+                cell = jump(*tables, SCAN_CELL, np.uint64(c), x, y, dx, dy, *goal)
+                block = jump(*tables, SCAN_BLOCK, np.uint64(c), x, y, dx, dy, *goal)
+                assert cell == block, (x, y, dx, dy, tx, ty)
 
 
 def test_jps_plus_table_is_made_once_per_map():
