@@ -49,7 +49,7 @@ from scipy import ndimage
 import maps
 import planners
 from maps.grid import GridMap
-from planners._jps_scans import event_lines
+from planners._jps_scans import event_lines, stepping_lines
 from planners.jps_plus import jump_table
 from planners.movement import MODEL_8, SQRT2
 from planners.problem import make_problem
@@ -100,18 +100,20 @@ def long_queries(name: str, grid: GridMap, n: int, seed: int) -> list[Query]:
     return [candidates[i] for i in order[:n]]
 
 
-def table_build_ms(grid: GridMap) -> tuple[float, float]:
-    """Milliseconds to build the block scans' event words and the JPS+ table (``"8"``) of a
-    fresh padded grid."""
+def table_build_ms(grid: GridMap) -> tuple[float, float, float]:
+    """Milliseconds to build the block scans' event words of the straight and of the stepping
+    scans, and the JPS+ table (``"8"``), of a fresh padded grid."""
     problem = make_problem(grid, *_any_free_pair(grid), "8")
     free = problem.free.copy()
     free.setflags(write=False)
     t0 = time.perf_counter()
     event_lines(free, problem.padded_width, MODEL_8)
     t1 = time.perf_counter()
-    jump_table(free, problem.padded_width, MODEL_8)
+    stepping_lines(free, problem.padded_width, MODEL_8)
     t2 = time.perf_counter()
-    return (t1 - t0) * 1e3, (t2 - t1) * 1e3
+    jump_table(free, problem.padded_width, MODEL_8)
+    t3 = time.perf_counter()
+    return (t1 - t0) * 1e3, (t2 - t1) * 1e3, (t3 - t2) * 1e3
 
 
 def must_expand(grid: GridMap, start: tuple[int, int], goal: tuple[int, int]) -> int:
@@ -284,7 +286,7 @@ def _ratio(a: Sequence[float], b: Sequence[float]) -> float:
     return statistics.median(a) / statistics.median(b)
 
 
-def report(name: str, grid: GridMap, results: dict[str, list], build: tuple[float, float],
+def report(name: str, grid: GridMap, results: dict[str, list], build: tuple[float, ...],
            base: list | None, floor: list[int] | None) -> tuple[str, dict[str, float]]:  # fmt: skip
     """One table row for a map, and the figures the targets are checked on."""
     t = {label: [r[0] for r in rows] for label, rows in results.items()}
@@ -320,7 +322,8 @@ def report(name: str, grid: GridMap, results: dict[str, list], build: tuple[floa
         + " | ".join(f"{statistics.median(t[label]) * 1e3:.4f}" for label, _, _ in CONFIGS)
         + f" | {figures['block_vs_cell']:.1f} | {figures['plus_vs_block']:.2f} | "
         f"{base_jps_cells} | "
-        f"{build[0]:.1f} / {build[1]:.1f} | {astar_exp:.0f} | {base_cells} | {floor_cell} | "
+        f"{' / '.join(f'{ms:.1f}' for ms in build)} | {astar_exp:.0f} | {base_cells} | "
+        f"{floor_cell} | "
         f"{'yes' if agree else 'NO'} |"
     )
     return row, figures
@@ -408,7 +411,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     print()
     print(f"| map | size | queries | {head} | block / cell | plus / block | baseline jps ms | "
           "baseline / jps (time_s) | baseline / jps (whole call) | "
-          "tables ms (events / JPS+) | astar expansions | baseline astar expansions | "
+          "tables ms (events / stepping / JPS+) | astar expansions | baseline astar expansions | "
           "baseline / ours | must expand (f < C*) | costs agree |")  # fmt: skip
     print("|---|---|---:|" + "---:|" * (len(CONFIGS) + 10) + "---|")
     print("\n".join(rows))
