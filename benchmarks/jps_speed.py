@@ -173,7 +173,9 @@ import maps, planners
 grids = {}
 for line in sys.stdin:
     name, s, g = json.loads(line)
-    grid = grids.setdefault(name, maps.load(name))
+    if name not in grids:  # one GridMap per map, as ours: its padded grid is made once
+        grids[name] = maps.load(name)
+    grid = grids[name]
     gc.disable()
     t0 = time.perf_counter()
     r = planners.solve("jps", grid, tuple(s), tuple(g))
