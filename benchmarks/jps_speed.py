@@ -25,6 +25,13 @@ the subprocess solves one query per request, so it takes its turn in the same ro
 ours measured both ways (what ``time_s`` covers may differ between the two versions: the
 whole call is like with like).
 
+By default a query's repeats go round the planners in rotation, so that every run finds the
+caches as the other planners left them: *cold*, like a planner called now and then. With
+``--in-a-row`` each planner runs its repeats of a query one after the other (the first planner
+rotated query by query), so that its best run is *warm*, like a planner called in a tight loop
+— as benchmarks that repeat one search commonly measure. On short searches the two differ by
+several times (the cold run is bound by memory latency).
+
 The fixed cost of a ``planners.solve`` call is measured on a tiny map beside pyastar2d's call.
 
 Run with ``python -m benchmarks.jps_speed`` from the repository root.
@@ -186,11 +193,23 @@ for line in sys.stdin:
 BASE_LABEL = "baseline jps"
 
 
+def run_order(n_configs: int, repeat: int, query: int, in_a_row: bool) -> list[int]:
+    """The order in which a query's configurations run: by default each repeat goes round all
+    of them, in an order rotated by one per repeat, so that every run finds the caches as the
+    others left them (*cold*); ``in_a_row``: each configuration's repeats one after the other,
+    the first configuration rotated by one per query, so that the best run is *warm*."""
+    if in_a_row:
+        return [(k + query) % n_configs for k in range(n_configs) for _ in range(repeat)]
+    return [(k + rep) % n_configs for rep in range(repeat) for k in range(n_configs)]
+
+
 def time_queries(
-    name: str, grid: GridMap, queries: Sequence[Query], repeat: int, base: BaselineJPS | None
-) -> dict[str, list]:
-    """Per configuration: ``(best time_s, expansions, cost, best whole call)`` of every query;
-    with ``base``, the baseline's ``jps`` takes its turn too (expansions not known: -1)."""
+    name: str, grid: GridMap, queries: Sequence[Query], repeat: int, base: BaselineJPS | None,
+    in_a_row: bool = False,
+) -> dict[str, list]:  # fmt: skip
+    """Per configuration: ``(best time_s, expansions, cost, best whole call)`` of every query,
+    the runs in :func:`run_order`; with ``base``, the baseline's ``jps`` takes its turn too
+    (expansions not known: -1)."""
     configs: list[tuple[str, str, dict]] = list(CONFIGS)
     if base is not None:
         configs.append((BASE_LABEL, "", {}))
@@ -198,28 +217,27 @@ def time_queries(
     for _, planner, params in CONFIGS:  # the per-map tables, before any clock
         planners.solve(planner, grid, *queries[0], **params)
     out: dict[str, list] = {label: [] for label, _, _ in configs}
-    for s, g in queries:
+    for q, (s, g) in enumerate(queries):
         best = dict.fromkeys(out, float("inf"))
         wall = dict.fromkeys(out, float("inf"))
         last: dict[str, tuple[int, float]] = {}
-        for rep in range(repeat):
-            for k in range(len(configs)):
-                label, planner, params = configs[(k + rep) % len(configs)]
-                if label == BASE_LABEL:
-                    time_s, call_s, cost = base.solve(name, s, g)  # type: ignore[union-attr]
-                    last[label] = (-1, cost)
-                else:
-                    gc.disable()
-                    try:
-                        t0 = time.perf_counter()
-                        result = planners.solve(planner, grid, s, g, **params)
-                        call_s = time.perf_counter() - t0
-                    finally:
-                        gc.enable()
-                    time_s = result.time_s
-                    last[label] = (result.expansions, result.cost)
-                best[label] = min(best[label], time_s)
-                wall[label] = min(wall[label], call_s)
+        for k in run_order(len(configs), repeat, q, in_a_row):
+            label, planner, params = configs[k]
+            if label == BASE_LABEL:
+                time_s, call_s, cost = base.solve(name, s, g)  # type: ignore[union-attr]
+                last[label] = (-1, cost)
+            else:
+                gc.disable()
+                try:
+                    t0 = time.perf_counter()
+                    result = planners.solve(planner, grid, s, g, **params)
+                    call_s = time.perf_counter() - t0
+                finally:
+                    gc.enable()
+                time_s = result.time_s
+                last[label] = (result.expansions, result.cost)
+            best[label] = min(best[label], time_s)
+            wall[label] = min(wall[label], call_s)
         for label in out:
             out[label].append((best[label], *last[label], wall[label]))
     return out
@@ -381,6 +399,11 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--seed", type=int, default=17, help="seed of the random queries")
     parser.add_argument("--baseline", help="directory with an older planners package (A* only)")
     parser.add_argument("--calls", type=positive_int, default=2000, help="tiny-map calls")
+    parser.add_argument(
+        "--in-a-row",
+        action="store_true",
+        help="each planner's repeats of a query one after the other (warm caches)",
+    )
     return parser
 
 
@@ -397,7 +420,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         for name, grid in grids.items():
             print(f"timing {name} ...", file=sys.stderr, flush=True)
             build = table_build_ms(grid)
-            results = time_queries(name, grid, queries[name], args.repeat, server)
+            results = time_queries(name, grid, queries[name], args.repeat, server, args.in_a_row)
             floor = (
                 [must_expand(grid, s, g) for s, g in queries[name]] if name in FLOOR_MAPS else None
             )
@@ -408,7 +431,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             server.close()
     head = " | ".join(f"{label} ms" for label, _, _ in CONFIGS)
     print(f"Kernels warmed up (compiled or loaded) in {compile_s:.2f} s, not timed below.")
-    print(f"Median over the queries of the best of {args.repeat} runs of SearchResult.time_s.")
+    order = "one planner's in a row (warm)" if args.in_a_row else "in rotation (cold)"
+    print(f"Median over the queries of the best of {args.repeat} runs of SearchResult.time_s, "
+          f"the runs of a query {order}.")  # fmt: skip
     print("baseline / jps: ratios of the baseline's jps to ours, by time_s and by whole call.")
     print()
     print(f"| map | size | queries | {head} | block / cell | plus / block | baseline jps ms | "
