@@ -204,31 +204,30 @@ def _stepping_dead(free, wp, model, n, ddx, ddy):
 
 
 @jit
+def _sweep_jumps(free, events, line, first, last, step, c0, stride, bit, out):
+    """One line of :func:`_straight_jump_bits`: cells ``c0 + i * stride`` for ``i`` from
+    ``first`` to ``last`` by ``step`` (against the scan), the scan's events in ``events``."""
+    jumps = False  # the next event ahead; the border cells are blocked
+    for i in range(first, last + step, step):
+        c = np.uint64(c0 + i * stride)
+        if jumps:
+            out[c] |= np.uint8(1 << bit)
+        p = np.uint64(i + _SPARE)
+        if (events[line, p >> _SIX] >> (p & _LOW6)) & ONE:
+            jumps = free[c]
+
+
+@jit
 def _straight_jump_bits(free, row_ev, col_ev, wp, hp, out):
     """``out[c]``: bit ``i`` set where the straight scan from cell ``c`` along direction ``i``
     (``+x``, ``-x``, ``+y``, ``-y``), with no target, finds a jump point — where the first
     event beyond ``c`` on its line is a free cell. One sweep per line and direction."""
-    spare = np.uint64(_SPARE)
     for y in range(1, hp - 1):
-        for bit, ev, start, stop, step in ((0, 0, wp - 2, 0, -1), (1, 1, 1, wp - 1, 1)):
-            jumps = False  # the next event ahead; the border cells are blocked
-            for x in range(start, stop, step):
-                c = np.uint64(y * wp + x)
-                if jumps:
-                    out[c] |= np.uint8(1 << bit)
-                p = np.uint64(x) + spare
-                if (row_ev[ev, y, p >> _SIX] >> (p & _LOW6)) & ONE:
-                    jumps = free[c]
+        _sweep_jumps(free, row_ev[0], y, wp - 2, 1, -1, y * wp, 1, 0, out)
+        _sweep_jumps(free, row_ev[1], y, 1, wp - 2, 1, y * wp, 1, 1, out)
     for x in range(1, wp - 1):
-        for bit, ev, start, stop, step in ((2, 0, hp - 2, 0, -1), (3, 1, 1, hp - 1, 1)):
-            jumps = False
-            for y in range(start, stop, step):
-                c = np.uint64(y * wp + x)
-                if jumps:
-                    out[c] |= np.uint8(1 << bit)
-                p = np.uint64(y) + spare
-                if (col_ev[ev, x, p >> _SIX] >> (p & _LOW6)) & ONE:
-                    jumps = free[c]
+        _sweep_jumps(free, col_ev[0], x, hp - 2, 1, -1, x, wp, 2, out)
+        _sweep_jumps(free, col_ev[1], x, 1, hp - 2, 1, x, wp, 3, out)
 
 
 @jit
