@@ -24,6 +24,7 @@ import numpy as np
 
 from planners._heap import CLOSED, UNSEEN
 from planners._jit import jit
+from planners._moves import heuristic
 
 # Kernel outcomes (``counters[STATUS]``).
 RUNNING, FOUND, NO_PATH = 0, 1, 2
@@ -137,6 +138,21 @@ def seed(st, nodes, keys, gs, touched, n_touched, root, root_key):
     n_touched[0] = 1
 
 
+@jit
+def seed_first_slice(
+    hmode, root, tx, ty, wp, bias, st, nodes, keys, gs, touched, n_touched, counters
+):
+    """On a unidirectional kernel's first slice (nothing reached yet), put ``root`` on the
+    open list with its heuristic key to ``(tx, ty)`` (and bias), as :func:`seed` does."""
+    if n_touched[0] != 0:
+        return
+    key = heuristic(hmode, root % wp, root // wp, tx, ty)
+    if bias.size > 0:
+        key += bias[root]
+    seed(st, nodes, keys, gs, touched, n_touched, np.uint64(root), key)
+    counters[SIZE_F] = 1
+
+
 def release_side(side: Side) -> None:
     """Reset ``side`` and keep it for the next search on a grid of the same size."""
     _reset(side.state, side.came, side.touched, side.n_touched)
@@ -203,8 +219,3 @@ def new_counters(open_forward: int, open_backward: int = 0) -> np.ndarray:
     if open_forward or open_backward:  # blank sides (see seed) start with empty open lists
         counters[SIZE_F], counters[SIZE_B] = open_forward, open_backward
     return counters
-
-
-def scratch_directions() -> np.ndarray:
-    """Room for the successor directions of one JPS node: ``(2, 8)`` of ``(dx, dy)``."""
-    return np.zeros((2, 8), dtype=np.int64)

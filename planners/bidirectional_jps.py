@@ -40,10 +40,11 @@ from planners._state import (
     SIZE_F,
     STATUS,
     TURN,
-    acquire_side,
+    acquire_blank,
     closed_nodes,
     new_counters,
     release_with,
+    seed,
 )
 from planners.bidirectional import proven
 from planners.jps import jps_expand, reject_enter_cost, scan_tables
@@ -58,11 +59,18 @@ def _bidirectional_jps_kernel(
     st_b, came_b, nodes_b, keys_b, gs_b, touched_b, nt_b,
     counters, mu_box, budget,
 ):  # fmt: skip
+    sx, sy, tx, ty = start % wp, start // wp, goal % wp, goal // wp
+    if nt_f[0] == 0:  # the first slice: each root goes on its open list
+        h = heuristic(hmode, sx, sy, tx, ty)
+        key_s = h + (bias[start] if bias.size > 0 else 0.0)
+        key_t = h + (bias[goal] if bias.size > 0 else 0.0)
+        seed(st_f, nodes_f, keys_f, gs_f, touched_f, nt_f, np.uint64(start), key_s)
+        seed(st_b, nodes_b, keys_b, gs_b, touched_b, nt_b, np.uint64(goal), key_t)
+        counters[SIZE_F], counters[SIZE_B] = 1, 1
     size_f, size_b = counters[SIZE_F], counters[SIZE_B]
     expansions, generated = counters[EXPANSIONS], counters[GENERATED]
     status, meet, turn = counters[STATUS], counters[MEET], counters[TURN]
     mu = mu_box[0]
-    sx, sy, tx, ty = start % wp, start // wp, goal % wp, goal // wp
     start_u, goal_u = np.uint64(start), np.uint64(goal)
     done = 0
     while status == RUNNING:
@@ -112,16 +120,14 @@ class BidirectionalJPSEngine:
         self.problem = problem
         self.tables = scan_tables(problem, scan)
         self._first_meeting = stop == "first-meeting"
-        s, t, wp = problem.start, problem.goal, problem.padded_width
-        h = float(heuristic(problem.moves.heuristic, s % wp, s // wp, t % wp, t // wp))
-        bias = problem.priority_bias
-        self.forward = acquire_side(problem.free.size, s, h + (float(bias[s]) if bias.size else 0))
-        self.backward = acquire_side(problem.free.size, t, h + (float(bias[t]) if bias.size else 0))
+        # The kernel's first slice puts the start and the goal on their open lists.
+        self.forward = acquire_blank(problem.free.size)
+        self.backward = acquire_blank(problem.free.size)
         release_with(self, self.forward, self.backward)
-        self.counters = new_counters(1, 1)
+        self.counters = new_counters(0, 0)
         self.mu = np.array([np.inf])
-        if s == t:
-            self.counters[STATUS], self.counters[MEET] = FOUND, s
+        if problem.start == problem.goal:  # found before any expansion
+            self.counters[STATUS], self.counters[MEET] = FOUND, problem.start
             self.mu[0] = 0.0
 
     def advance(self, budget: int) -> int:

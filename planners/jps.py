@@ -89,7 +89,7 @@ from planners._state import (
     mark_reached,
     new_counters,
     release_with,
-    seed,
+    seed_first_slice,
 )
 from planners.errors import PlannerConfigError
 from planners.jps_plus import jump_table
@@ -275,12 +275,9 @@ def _jps_kernel(
     nodes, keys, gs, touched, n_touched, counters, budget, no_other, prune,
 ):  # fmt: skip
     tx, ty = goal % wp, goal // wp
-    if n_touched[0] == 0:  # the first slice: the root goes on the open list
-        key = heuristic(hmode, start % wp, start // wp, tx, ty)
-        if bias.size > 0:
-            key += bias[start]
-        seed(st, nodes, keys, gs, touched, n_touched, np.uint64(start), key)
-        counters[SIZE_F] = 1
+    seed_first_slice(
+        hmode, start, tx, ty, wp, bias, st, nodes, keys, gs, touched, n_touched, counters
+    )
     size = counters[SIZE_F]
     expansions = counters[EXPANSIONS]
     generated = counters[GENERATED]
