@@ -77,6 +77,7 @@ class Search:
         """``__init__`` from the prepared configuration on."""
         self.spec = prep.config.spec
         self.params = dict(prep.config.params)
+        self._new_engine = prep.config.new_engine
         self._optimal = prep.config.optimal
         if self.params.get("ompl_simplifier", "none") != "none":
             raise PlannerConfigError(
@@ -110,7 +111,7 @@ class Search:
         self.safety_fallback = False
         # The engine's map-sized arrays are allocated (once per map size, then pooled) before
         # the clock starts: time_s is the search alone.
-        self._engine = self.spec.make_engine(problem, self.params)
+        self._engine = self._engine_for(problem)
         self._time_s = 0.0
         self._status = int(self._engine.counters[STATUS])
         self._route: _Route | None = None
@@ -119,6 +120,12 @@ class Search:
     def _problem_of(self, attempt: GridMap | np.ndarray) -> GridProblem:
         """The query on one attempt's grid, with the planner's per-cell arrays."""
         return make_problem(attempt, self.start, self.goal, self.params["movement"], **self._arrays)
+
+    def _engine_for(self, problem: GridProblem) -> Any:
+        """A fresh engine for one attempt: the configuration's bound engine, once the
+        attempt's per-cell costs are checked (a fall-back attempt has a grid of its own)."""
+        self.spec.check_costs(problem)
+        return self._new_engine(problem)
 
     @property
     def done(self) -> bool:
@@ -175,7 +182,7 @@ class Search:
         self._earlier_expanded.append(cells_of(self._engine.expanded(), problem.padded_width))
         self._attempts.pop(0)
         problem = self._problem_of(self._attempts[0])
-        self._engine = self.spec.make_engine(problem, self.params)
+        self._engine = self._engine_for(problem)
         self._status = int(self._engine.counters[STATUS])
         self.safety_fallback = True
 
