@@ -481,7 +481,7 @@ def jump(free, row_ev, col_ev, step_ev, table, wp, model, scan, c, x, y, ddx, dd
 BRANCHED, DEAD_END, JUMP_HERE = 0, 1, 2
 
 
-@jit
+@jit_inline
 def branch_scan(
     free, row_ev, col_ev, step_ev, table, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty
 ):

@@ -24,6 +24,15 @@ def _trace(st, node, out):
         node = st[node].parent
 
 
+@jit
+def trace_into(st, node, out):
+    """Write the nodes from the root of the search tree in ``st`` to ``node``, inclusive, into
+    the start of ``out``; returns how many (for kernels that trace their path themselves)."""
+    n = _depth(st, node)
+    _trace(st, node, out[:n])
+    return n
+
+
 def chain(state: np.ndarray, node: int) -> np.ndarray:
     """The nodes from the root of the search tree in ``state`` (a side's node records) to
     ``node``, inclusive. Sized first, then filled: a map-sized buffer costs more than the walk."""

@@ -52,7 +52,9 @@ class Side:
 
     ``state`` holds a :data:`NODE` record per cell. ``came[v]`` is the direction ``v`` was
     reached in, ``(dx + 1) + 3 (dy + 1)`` (4: none; used by JPS). ``touched[:n_touched[0]]``
-    lists every node whose ``g`` is finite.
+    lists every node whose ``g`` is finite. ``path`` is where a kernel that traces the found
+    path in its last slice writes it (its cells, then its turning points: room for two
+    map-sized lists), so that the path costs no further compiled call; never reset.
     """
 
     state: np.ndarray
@@ -62,6 +64,7 @@ class Side:
     gs: np.ndarray
     touched: np.ndarray
     n_touched: np.ndarray
+    path: np.ndarray
 
     @property
     def g(self) -> np.ndarray:
@@ -112,6 +115,7 @@ def acquire_blank(n_cells: int) -> Side:
             gs=np.empty(n_cells),
             touched=np.empty(n_cells, dtype=np.int32),
             n_touched=np.zeros(1, dtype=np.int64),
+            path=np.empty(2 * n_cells, dtype=np.int64),
         )
     return side
 

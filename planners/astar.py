@@ -19,7 +19,7 @@ import numpy as np
 from planners._heap import CLOSED, pop, push_or_decrease
 from planners._jit import jit
 from planners._moves import heuristic
-from planners._paths import chain
+from planners._paths import trace_into
 from planners._state import (
     EXPANSIONS,
     FOUND,
@@ -112,9 +112,11 @@ def astar_expand(
 @jit
 def _astar_kernel(
     free, wp, start, goal, hmode, dx, dy, delta, cost, side_a, side_b, strict,
-    enter_cost, step_scale, bias, st, nodes, keys, gs, touched, n_touched, counters, budget,
-    no_other,
+    enter_cost, step_scale, bias, st, nodes, keys, gs, touched, n_touched, path, counters,
+    budget, no_other,
 ):  # fmt: skip
+    """Run up to ``budget`` expansions; returns ``(status, path cells, cost)``, the path traced
+    into ``path`` once the goal is found (``0, inf`` before)."""
     tx, ty = goal % wp, goal // wp
     seed_first_slice(
         hmode, start, tx, ty, wp, bias, st, nodes, keys, gs, touched, n_touched, counters
@@ -147,7 +149,9 @@ def _astar_kernel(
     counters[EXPANSIONS] = expansions
     counters[GENERATED] = generated
     counters[STATUS] = status
-    return status
+    if status == FOUND:
+        return status, trace_into(st, goal, path), st[goal].g
+    return status, 0, np.inf
 
 
 class AStarEngine:
@@ -165,18 +169,18 @@ class AStarEngine:
     def advance(self, budget: int) -> int:
         """Run up to ``budget`` expansions; returns the status (running, found, no path)."""
         p, m, side = self.problem, self.problem.moves, self.side
-        return _astar_kernel(
+        status, self._n_path, self._cost = _astar_kernel(
             p.free, p.padded_width, p.start, p.goal, self._hmode, m.dx, m.dy, m.delta, m.cost,
             m.side_a, m.side_b, m.strict, p.enter_cost, p.step_scale, p.priority_bias,
-            side.state, side.nodes, side.keys, side.gs, side.touched, side.n_touched,
+            side.state, side.nodes, side.keys, side.gs, side.touched, side.n_touched, side.path,
             self.counters, budget, NO_OTHER,
         )  # fmt: skip
+        return status
 
     def route(self) -> tuple[np.ndarray, None, float]:
         """Padded indices of the cell path, ``None`` for the waypoints (the turning points of
-        the path) and the cost; valid once the goal has been found."""
-        t = self.problem.goal
-        return chain(self.side.state, t), None, float(self.side.state[t]["g"])
+        the path) and the cost; valid once the goal has been found (the kernel traced it)."""
+        return self.side.path[: self._n_path].copy(), None, self._cost
 
     def expanded(self) -> np.ndarray:
         """Padded indices of the nodes taken off the open list."""

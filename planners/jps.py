@@ -107,7 +107,7 @@ def _with(seq, n, dx, dy):
     return seq | (direction_code(dx, dy) << (4 * n)), n + 1
 
 
-@jit
+@jit_inline
 def _directions(free, wp, model, u, pdx, pdy):
     """The successor directions of ``u``, reached along ``(pdx, pdy)``: ``(seq, n)``, the ``n``
     directions' ``came`` codes (:func:`direction_code`) four bits each from the lowest, in the
@@ -142,7 +142,7 @@ def _directions(free, wp, model, u, pdx, pdy):
     return seq, n
 
 
-@jit
+@jit_inline
 def _relax(
     st, came, nodes, keys, gs, touched, n_touched, size, hmode, tx, ty, bias, exact_ties, u, j,
     jx, jy, ng, direction,
@@ -163,7 +163,7 @@ def _relax(
     return push_or_decrease(nodes, keys, gs, st, size, j, key, ng, exact_ties), True
 
 
-@jit
+@jit_inline
 def _expand_pruned(
     free, row_ev, col_ev, step_ev, table, wp, model, scan, hmode, tx, ty, target, bias, st, came,
     nodes, keys, gs, touched, n_touched, size, u, ux, uy, ddx, ddy,
@@ -272,8 +272,10 @@ def jps_expand(
 @jit
 def _jps_kernel(
     free, row_ev, col_ev, step_ev, table, wp, start, goal, model, scan, hmode, bias, st, came,
-    nodes, keys, gs, touched, n_touched, counters, budget, no_other, prune,
+    nodes, keys, gs, touched, n_touched, path, counters, budget, no_other, prune,
 ):  # fmt: skip
+    """Run up to ``budget`` expansions; returns ``(status, path cells, turning points, cost)``,
+    the path traced into ``path`` once the goal is found (see :func:`_trace_route`)."""
     tx, ty = goal % wp, goal // wp
     seed_first_slice(
         hmode, start, tx, ty, wp, bias, st, nodes, keys, gs, touched, n_touched, counters
@@ -305,7 +307,10 @@ def _jps_kernel(
     counters[EXPANSIONS] = expansions
     counters[GENERATED] = generated
     counters[STATUS] = status
-    return status
+    if status == FOUND:
+        n_cells, n_turns, cost = _trace_route(st, goal, wp, model, path)
+        return status, n_cells, n_turns, cost
+    return status, 0, 0, np.inf
 
 
 @jit
@@ -365,6 +370,15 @@ def _fill_route(st, goal, wp, model, turns, cells):
         node = parent
     fill_segments(turns, wp, cells)
     return st[goal].g
+
+
+@jit
+def _trace_route(st, goal, wp, model, path):
+    """Write the path to ``goal`` into ``path``: its cells, then its turning points; returns
+    ``(cells, turning points, cost)``."""
+    n_turns, n_cells = _route_sizes(st, goal, wp, model)
+    turns = path[n_cells : n_cells + n_turns]
+    return n_cells, n_turns, _fill_route(st, goal, wp, model, turns, path[:n_cells])
 
 
 def reject_enter_cost(problem: GridProblem, planner: str = "JPS") -> None:
@@ -433,23 +447,22 @@ class JPSEngine:
     def advance(self, budget: int) -> int:
         """Run up to ``budget`` expansions (jump points taken off the open list)."""
         p, side, tab = self.problem, self.side, self.tables
-        return _jps_kernel(
+        status, self._n_cells, self._n_turns, self._cost = _jps_kernel(
             p.free, tab.row_ev, tab.col_ev, tab.step_ev, tab.table, p.padded_width, p.start,
             p.goal, p.moves.code, tab.scan, p.moves.heuristic, p.priority_bias, side.state,
-            side.came, side.nodes, side.keys, side.gs, side.touched, side.n_touched,
+            side.came, side.nodes, side.keys, side.gs, side.touched, side.n_touched, side.path,
             self.counters, budget, NO_OTHER, self.prune,
         )  # fmt: skip
+        return status
 
     def route(self) -> tuple[np.ndarray, np.ndarray, float]:
         """The cell path, its turning points (the jump points on it and, with pruning, the
-        bends between them) and the cost; valid once the goal is found."""
-        p, st = self.problem, self.side.state
-        n_turns, n_cells = _route_sizes(st, p.goal, p.padded_width, p.moves.code)
-        turns, cells = np.empty(n_turns, dtype=np.int64), np.empty(n_cells, dtype=np.int64)
-        # Two compiled calls, not chain() and interpolate()'s four: here they cost more than
-        # the walks themselves.
-        cost = _fill_route(st, p.goal, p.padded_width, p.moves.code, turns, cells)
-        return cells, turns, cost
+        bends between them) and the cost; valid once the goal is found. The kernel traced
+        them in its last slice: on a short search further compiled calls would cost more
+        than the walks themselves."""
+        path, n_cells = self.side.path, self._n_cells
+        cells, turns = path[:n_cells], path[n_cells : n_cells + self._n_turns]
+        return cells.copy(), turns.copy(), self._cost
 
     def expanded(self) -> np.ndarray:
         """Padded indices of the jump points taken off the open list."""

@@ -11,6 +11,7 @@ from planners import _state
 from planners._heap import UNSEEN
 from planners._state import NO_DIRECTION, acquire_blank, release_now, release_side, release_with
 from planners.astar import AStarEngine
+from planners.jps import JPSEngine
 from planners.problem import make_problem
 
 
@@ -66,3 +67,23 @@ def test_a_side_given_back_while_the_pool_is_held_does_not_deadlock():
     worker.start()
     worker.join(timeout=10)
     assert not worker.is_alive(), "returning a side under the pool's lock deadlocked"
+
+
+def test_a_route_outlives_the_side_it_was_traced_in():
+    # The kernels trace the found path into their side's pooled buffer: a route must be a
+    # copy, not a view that the next search on the same pooled side writes over.
+    grid = np.zeros((15, 15), dtype=bool)  # a size no other test uses
+    grid[7, 2:13] = True
+    for engine_of in (AStarEngine, JPSEngine, lambda p: JPSEngine(p, scan="plus")):
+        engine = engine_of(make_problem(grid, (0, 0), (14, 14), "8"))
+        engine.advance(10**9)
+        cells, turns, _ = engine.route()
+        kept = cells.copy(), None if turns is None else turns.copy()
+        side = engine.side
+        release_now(engine)
+        other = engine_of(make_problem(grid, (14, 0), (0, 14), "8"))
+        assert other.side is side  # the pooled side, reused
+        other.advance(10**9)
+        assert np.array_equal(cells, kept[0]) and other.route()[0][0] != cells[0]
+        assert turns is None or np.array_equal(turns, kept[1])
+        release_now(other)
