@@ -32,6 +32,12 @@ rotated query by query), so that its best run is *warm*, like a planner called i
 — as benchmarks that repeat one search commonly measure. On short searches the two differ by
 several times (the cold run is bound by memory latency).
 
+``--kernel-alone`` also times, for ours, the search kernel alone: each query's search run back
+to back inside one compiled loop, in batches of at least 5 ms (the search state reset between
+runs, inside the loop), so that no Python call, no dispatch and no cache left cold by another
+planner is in the time — what a C++ library's own benchmark of a search measures. The
+baseline's kernel is not timed so (its arguments differ from version to version).
+
 The fixed cost of a ``planners.solve`` call is measured on a tiny map beside pyastar2d's call.
 
 Run with ``python -m benchmarks.jps_speed`` from the repository root.
@@ -50,6 +56,7 @@ import tempfile
 import time
 from collections.abc import Sequence
 
+import numba
 import numpy as np
 from scipy import ndimage
 
@@ -57,6 +64,8 @@ import maps
 import planners
 from maps.grid import GridMap
 from planners._jps_scans import event_lines, stepping_lines
+from planners._state import MEET, NO_OTHER, _reset
+from planners.jps import JPSEngine, _jps_kernel
 from planners.jps_plus import jump_table
 from planners.movement import MODEL_8, SQRT2
 from planners.problem import make_problem
@@ -243,6 +252,74 @@ def time_queries(
     return out
 
 
+@numba.njit
+def _kernel_runs(
+    runs, free, row_ev, col_ev, step_ev, table, wp, start, goal, model, scan, hmode, bias, st,
+    came, nodes, keys, gs, touched, n_touched, path, counters, no_other, prune,
+):  # fmt: skip
+    """``runs`` searches of one query by the JPS kernel, the state reset before each."""
+    for _ in range(runs):
+        _reset(st, came, touched, n_touched)
+        counters[:] = 0
+        counters[MEET] = -1
+        _jps_kernel(
+            free, row_ev, col_ev, step_ev, table, wp, start, goal, model, scan, hmode, bias, st,
+            came, nodes, keys, gs, touched, n_touched, path, counters, 2**62, no_other, prune,
+        )  # fmt: skip
+
+
+KERNEL_BATCH_S = 5e-3  # the least duration of a batch of the kernel-alone timing
+
+
+def kernel_alone_s(grid: GridMap, query: Query, scan: str) -> tuple[float, float]:
+    """Seconds per search of ``jps`` (``scan``) on ``query`` by the kernel alone, hot: the best
+    of three batches of searches in one compiled loop (:func:`_kernel_runs`), each batch at
+    least :data:`KERNEL_BATCH_S` long; and the search's cost, to check it against the query's."""
+    engine = JPSEngine(make_problem(grid, *query, "8"), scan=scan)
+    p, tab, side = engine.problem, engine.tables, engine.side
+    args = (
+        p.free, tab.row_ev, tab.col_ev, tab.step_ev, tab.table, p.padded_width, p.start, p.goal,
+        p.moves.code, tab.scan, p.moves.heuristic, p.priority_bias, side.state, side.came,
+        side.nodes, side.keys, side.gs, side.touched, side.n_touched, side.path, engine.counters,
+        NO_OTHER, engine.prune,
+    )  # fmt: skip
+    t0 = time.perf_counter()
+    _kernel_runs(1, *args)  # compiled, and the caches filled
+    runs = max(1, int(KERNEL_BATCH_S / (time.perf_counter() - t0)))
+    best = float("inf")
+    for _ in range(3):
+        t0 = time.perf_counter()
+        _kernel_runs(runs, *args)
+        best = min(best, (time.perf_counter() - t0) / runs)
+    return best, float(side.state["g"][p.goal])
+
+
+def kernel_table(grids: dict[str, GridMap], queries: dict[str, list[Query]],
+                 times: dict[str, dict[str, list]]) -> list[str]:  # fmt: skip
+    """Per map, the median over its queries of the kernel alone (µs) of ``jps`` and ``jps-plus``,
+    beside the median ``time_s`` of the same queries (``times``: :func:`time_queries`' rows)."""
+    lines = [
+        "| map | jps kernel alone µs | jps time_s µs | jps-plus kernel alone µs | "
+        "jps-plus time_s µs | costs agree |",
+        "|---|---:|---:|---:|---:|---|",
+    ]
+    for name, grid in grids.items():
+        cells, agree = [], True
+        for label, scan in (("jps block", "block"), ("jps-plus", "plus")):
+            alone = [kernel_alone_s(grid, q, scan) for q in queries[name]]
+            rows = times[name][label]
+            agree = agree and all(
+                abs(c - r[2]) <= COST_TOLERANCE * (1 + c)
+                for (_, c), r in zip(alone, rows, strict=True)
+            )
+            cells += [statistics.median(t for t, _ in alone), statistics.median(r[0] for r in rows)]
+        lines.append(
+            f"| {name} | " + " | ".join(f"{v * 1e6:.1f}" for v in cells)
+            + f" | {'yes' if agree else 'NO'} |"
+        )  # fmt: skip
+    return lines
+
+
 _BASELINE_SCRIPT = """
 import json, sys
 import maps, planners
@@ -404,6 +481,11 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="each planner's repeats of a query one after the other (warm caches)",
     )
+    parser.add_argument(
+        "--kernel-alone",
+        action="store_true",
+        help="also time our jps kernels alone, back to back in one compiled loop (hot)",
+    )
     return parser
 
 
@@ -415,12 +497,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     queries = {n: long_queries(n, g, args.queries, args.seed) for n, g in grids.items()}
     base = baseline_astar(args.baseline, queries) if args.baseline else {}
     server = BaselineJPS(args.baseline) if args.baseline else None
-    rows, figures = [], {}
+    rows, figures, times = [], {}, {}
     try:
         for name, grid in grids.items():
             print(f"timing {name} ...", file=sys.stderr, flush=True)
             build = table_build_ms(grid)
             results = time_queries(name, grid, queries[name], args.repeat, server, args.in_a_row)
+            times[name] = results
             floor = (
                 [must_expand(grid, s, g) for s, g in queries[name]] if name in FLOOR_MAPS else None
             )
@@ -445,6 +528,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     print()
     print("\n".join(targets(figures)))
     print()
+    if args.kernel_alone:
+        print(
+            "The kernel alone: per query the best of 3 batches of searches in one compiled loop "
+            "(hot), median over the queries; beside it the time_s above."
+        )
+        print()
+        print("\n".join(kernel_table(grids, queries, times)))
+        print()
     print("\n".join(fixed_cost(args.calls)))
     return 0
 
