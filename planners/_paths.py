@@ -33,6 +33,20 @@ def trace_into(st, node, out):
     return n
 
 
+@jit
+def trace_meeting(st_f, st_b, meet, out):
+    """Write the path through ``meet`` of a bidirectional search into the start of ``out``: the
+    forward tree's nodes from its root to ``meet``, then the backward tree's from ``meet``'s
+    parent there to its root; returns how many."""
+    n = trace_into(st_f, meet, out)
+    node = st_b[meet].parent
+    while node >= 0:
+        out[n] = node
+        n += 1
+        node = st_b[node].parent
+    return n
+
+
 def chain(state: np.ndarray, node: int) -> np.ndarray:
     """The nodes from the root of the search tree in ``state`` (a side's node records) to
     ``node``, inclusive. Sized first, then filled: a map-sized buffer costs more than the walk."""
@@ -59,19 +73,13 @@ def fill_segments(jumps, wp, out):
 
 
 @jit
-def _count_segment_cells(jumps, wp):
+def segment_cells(jumps, wp):
+    """How many cells :func:`fill_segments` writes for the jump points ``jumps``."""
     n = 1
     for i in range(jumps.size - 1):
         a, b = jumps[i], jumps[i + 1]
         n += max(abs(b % wp - a % wp), abs(b // wp - a // wp))
     return n
-
-
-def interpolate(jumps: np.ndarray, wp: int) -> np.ndarray:
-    """The cells of a chain of straight or diagonal segments (jump points), each cell once."""
-    out = np.empty(_count_segment_cells(jumps, wp), dtype=np.int64)
-    fill_segments(jumps, wp, out)
-    return out
 
 
 @jit

@@ -34,7 +34,7 @@ import numpy as np
 from planners._heap import pop
 from planners._jit import jit
 from planners._moves import heuristic
-from planners._paths import chain
+from planners._paths import trace_meeting
 from planners._state import (
     EXPANSIONS,
     FOUND,
@@ -73,8 +73,10 @@ def _bidirectional_kernel(
     step_scale, bias, balanced, first_meeting,
     st_f, nodes_f, keys_f, gs_f, touched_f, nt_f,
     st_b, nodes_b, keys_b, gs_b, touched_b, nt_b,
-    counters, mu_box, budget,
+    counters, mu_box, path, budget,
 ):  # fmt: skip
+    """Run up to ``budget`` expansions; returns ``(status, path cells)``, the path through the
+    meeting node traced into ``path`` once found (0 before)."""
     sx, sy, tx, ty = start % wp, start // wp, goal % wp, goal // wp
     w_to, w_from = (0.5, 0.5) if balanced else (1.0, 0.0)
     if nt_f[0] == 0:  # the first slice: each root goes on its open list
@@ -131,7 +133,9 @@ def _bidirectional_kernel(
     counters[EXPANSIONS], counters[GENERATED] = expansions, generated
     counters[STATUS], counters[MEET], counters[TURN] = status, meet, turn
     mu_box[0] = mu
-    return status
+    if status == FOUND:
+        return status, trace_meeting(st_f, st_b, meet, path)
+    return status, 0
 
 
 class BidirectionalAStarEngine:
@@ -150,24 +154,24 @@ class BidirectionalAStarEngine:
         if problem.start == problem.goal:  # found before any expansion
             self.counters[STATUS], self.counters[MEET] = FOUND, problem.start
             self.mu[0] = 0.0
+            self.forward.path[0], self._n_path = problem.start, 1
 
     def advance(self, budget: int) -> int:
         """Run up to ``budget`` expansions (both directions); returns the status."""
         p, m, f, b = self.problem, self.problem.moves, self.forward, self.backward
-        return _bidirectional_kernel(
+        status, self._n_path = _bidirectional_kernel(
             p.free, p.padded_width, p.start, p.goal, m.heuristic, m.dx, m.dy, m.delta, m.cost,
             m.side_a, m.side_b, m.strict, p.enter_cost, p.step_scale, p.priority_bias,
             self._balanced, self._first_meeting, f.state, f.nodes, f.keys, f.gs, f.touched,
             f.n_touched, b.state, b.nodes, b.keys, b.gs, b.touched, b.n_touched, self.counters,
-            self.mu, budget,
+            self.mu, f.path, budget,
         )  # fmt: skip
+        return status
 
     def route(self) -> tuple[np.ndarray, None, float]:
-        """The cell path through the meeting node, no explicit waypoints, and its cost."""
-        meet = int(self.counters[MEET])
-        head = chain(self.forward.state, meet)
-        tail = chain(self.backward.state, meet)[::-1]
-        return np.concatenate((head, tail[1:])), None, float(self.mu[0])
+        """The cell path through the meeting node, no explicit waypoints, and its cost (the
+        kernel traced the path once found)."""
+        return self.forward.path[: self._n_path].copy(), None, float(self.mu[0])
 
     def expanded(self) -> np.ndarray:
         """Padded indices of the nodes either direction took off its open list."""

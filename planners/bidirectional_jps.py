@@ -28,7 +28,7 @@ import numpy as np
 from planners._heap import pop
 from planners._jit import jit
 from planners._moves import heuristic
-from planners._paths import chain, interpolate
+from planners._paths import fill_segments, segment_cells, trace_meeting
 from planners._state import (
     EXPANSIONS,
     FOUND,
@@ -57,8 +57,11 @@ def _bidirectional_jps_kernel(
     free, row_ev, col_ev, step_ev, table, wp, start, goal, model, scan, hmode, bias, first_meeting,
     st_f, came_f, nodes_f, keys_f, gs_f, touched_f, nt_f,
     st_b, came_b, nodes_b, keys_b, gs_b, touched_b, nt_b,
-    counters, mu_box, budget,
+    counters, mu_box, jumps, cells, budget,
 ):  # fmt: skip
+    """Run up to ``budget`` expansions; returns ``(status, jump points, cells)``, the path
+    through the meeting node traced once found — its jump points into ``jumps``, its cells into
+    ``cells`` (``0, 0`` before)."""
     sx, sy, tx, ty = start % wp, start // wp, goal % wp, goal // wp
     if nt_f[0] == 0:  # the first slice: each root goes on its open list
         h = heuristic(hmode, sx, sy, tx, ty)
@@ -109,7 +112,12 @@ def _bidirectional_jps_kernel(
     counters[EXPANSIONS], counters[GENERATED] = expansions, generated
     counters[STATUS], counters[MEET], counters[TURN] = status, meet, turn
     mu_box[0] = mu
-    return status
+    if status == FOUND:  # the jump points always fit: two trees' chains of distinct nodes
+        n_jumps = trace_meeting(st_f, st_b, meet, jumps)
+        if segment_cells(jumps[:n_jumps], wp) > cells.size:  # a path crossing itself
+            return status, n_jumps, -1
+        return status, n_jumps, fill_segments(jumps[:n_jumps], wp, cells)
+    return status, 0, 0
 
 
 class BidirectionalJPSEngine:
@@ -129,24 +137,31 @@ class BidirectionalJPSEngine:
         if problem.start == problem.goal:  # found before any expansion
             self.counters[STATUS], self.counters[MEET] = FOUND, problem.start
             self.mu[0] = 0.0
+            self.forward.path[0] = self.backward.path[0] = problem.start
+            self._n_jumps = self._n_cells = 1
 
     def advance(self, budget: int) -> int:
         """Run up to ``budget`` expansions (both directions); returns the status."""
         p, f, b, tab = self.problem, self.forward, self.backward, self.tables
-        return _bidirectional_jps_kernel(
+        status, self._n_jumps, self._n_cells = _bidirectional_jps_kernel(
             p.free, tab.row_ev, tab.col_ev, tab.step_ev, tab.table, p.padded_width, p.start, p.goal,
             p.moves.code, tab.scan, p.moves.heuristic, p.priority_bias, self._first_meeting,
             f.state, f.came, f.nodes, f.keys, f.gs, f.touched, f.n_touched,
             b.state, b.came, b.nodes, b.keys, b.gs, b.touched, b.n_touched,
-            self.counters, self.mu, budget,
+            self.counters, self.mu, f.path, b.path, budget,
         )  # fmt: skip
+        return status
 
     def route(self) -> tuple[np.ndarray, np.ndarray, float]:
-        """The cell path, the jump points on it (both halves) and the cost."""
-        meet = int(self.counters[MEET])
-        tail = chain(self.backward.state, meet)[::-1]
-        jumps = np.concatenate((chain(self.forward.state, meet), tail[1:]))
-        return interpolate(jumps, self.problem.padded_width), jumps, float(self.mu[0])
+        """The cell path, the jump points on it (both halves) and the cost (the kernel traced
+        them once found: the jump points in the forward side's buffer, the cells in the
+        backward side's, each of which holds two map-sized lists)."""
+        jumps = self.forward.path[: self._n_jumps].copy()
+        if self._n_cells < 0:  # too long for the buffer: sized here
+            cells = np.empty(segment_cells(jumps, self.problem.padded_width), dtype=np.int64)
+            fill_segments(jumps, self.problem.padded_width, cells)
+            return cells, jumps, float(self.mu[0])
+        return self.backward.path[: self._n_cells].copy(), jumps, float(self.mu[0])
 
     def expanded(self) -> np.ndarray:
         """Padded indices of the jump points either direction took off its open list."""

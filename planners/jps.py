@@ -375,8 +375,11 @@ def _fill_route(st, goal, wp, model, turns, cells):
 @jit
 def _trace_route(st, goal, wp, model, path):
     """Write the path to ``goal`` into ``path``: its cells, then its turning points; returns
-    ``(cells, turning points, cost)``."""
+    ``(cells, turning points, cost)``, or ``-1`` cells if they do not fit (a path that crosses
+    itself — a penalty in ``f`` can make one — may have more cells than the map)."""
     n_turns, n_cells = _route_sizes(st, goal, wp, model)
+    if n_cells + n_turns > path.size:
+        return -1, n_turns, st[goal].g
     turns = path[n_cells : n_cells + n_turns]
     return n_cells, n_turns, _fill_route(st, goal, wp, model, turns, path[:n_cells])
 
@@ -461,6 +464,12 @@ class JPSEngine:
         them in its last slice: on a short search further compiled calls would cost more
         than the walks themselves."""
         path, n_cells = self.side.path, self._n_cells
+        if n_cells < 0:  # too long for the buffer: sized here
+            p = self.problem
+            n_turns, n_cells = _route_sizes(self.side.state, p.goal, p.padded_width, p.moves.code)
+            turns, cells = np.empty(n_turns, dtype=np.int64), np.empty(n_cells, dtype=np.int64)
+            _fill_route(self.side.state, p.goal, p.padded_width, p.moves.code, turns, cells)
+            return cells, turns, self._cost
         cells, turns = path[:n_cells], path[n_cells : n_cells + self._n_turns]
         return cells.copy(), turns.copy(), self._cost
 

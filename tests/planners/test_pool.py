@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import gc
 import threading
 
@@ -11,6 +12,8 @@ from planners import _state
 from planners._heap import UNSEEN
 from planners._state import NO_DIRECTION, acquire_blank, release_now, release_side, release_with
 from planners.astar import AStarEngine
+from planners.bidirectional import BidirectionalAStarEngine
+from planners.bidirectional_jps import BidirectionalJPSEngine
 from planners.jps import JPSEngine
 from planners.problem import make_problem
 
@@ -74,16 +77,52 @@ def test_a_route_outlives_the_side_it_was_traced_in():
     # copy, not a view that the next search on the same pooled side writes over.
     grid = np.zeros((15, 15), dtype=bool)  # a size no other test uses
     grid[7, 2:13] = True
-    for engine_of in (AStarEngine, JPSEngine, lambda p: JPSEngine(p, scan="plus")):
+    for engine_of in ENGINES:
         engine = engine_of(make_problem(grid, (0, 0), (14, 14), "8"))
         engine.advance(10**9)
         cells, turns, _ = engine.route()
         kept = cells.copy(), None if turns is None else turns.copy()
-        side = engine.side
+        side = _sides(engine)[0]
         release_now(engine)
         other = engine_of(make_problem(grid, (14, 0), (0, 14), "8"))
-        assert other.side is side  # the pooled side, reused
+        assert side in _sides(other)  # the pooled side, reused
         other.advance(10**9)
         assert np.array_equal(cells, kept[0]) and other.route()[0][0] != cells[0]
         assert turns is None or np.array_equal(turns, kept[1])
         release_now(other)
+
+
+def test_a_route_too_long_for_the_buffer_is_sized_apart():
+    # A path that crosses itself can have more cells than the map; the kernels then leave
+    # the path to route(), which sizes its own arrays.
+    grid = np.zeros((16, 16), dtype=bool)
+    grid[8, 1:15] = True
+    for engine_of in ENGINES[1:3] + ENGINES[4:]:
+        query = make_problem(grid, (0, 0), (15, 15), "8")
+        whole = engine_of(query)
+        whole.advance(10**9)
+        expected = whole.route()
+        release_now(whole)
+        cramped = engine_of(query)
+        for name in ("side", "backward"):  # bidirectional JPS: its cells' buffer
+            if hasattr(cramped, name):
+                side = getattr(cramped, name)
+                setattr(cramped, name, dataclasses.replace(side, path=side.path[:3]))
+        cramped.advance(10**9)
+        got = cramped.route()
+        assert np.array_equal(got[0], expected[0]) and np.array_equal(got[1], expected[1])
+        assert got[2] == expected[2]
+        release_now(cramped)
+
+
+def _sides(engine) -> list:
+    return [getattr(engine, n) for n in ("side", "forward", "backward") if hasattr(engine, n)]
+
+
+ENGINES = (
+    AStarEngine,
+    JPSEngine,
+    lambda p: JPSEngine(p, scan="plus"),
+    lambda p: BidirectionalAStarEngine(p, stop="first-meeting", potential="front-to-end"),
+    lambda p: BidirectionalJPSEngine(p, stop="first-meeting"),
+)
