@@ -64,7 +64,7 @@ import maps
 import planners
 from maps.grid import GridMap
 from planners._jps_scans import event_lines, stepping_lines
-from planners._state import MEET, NO_OTHER, _reset
+from planners._state import NO_OTHER, _reset, new_counters
 from planners.jps import JPSEngine, _jps_kernel
 from planners.jps_plus import jump_table
 from planners.movement import MODEL_8, SQRT2
@@ -254,14 +254,14 @@ def time_queries(
 
 @numba.njit
 def _kernel_runs(
-    runs, free, row_ev, col_ev, step_ev, table, wp, start, goal, model, scan, hmode, bias, st,
-    came, nodes, keys, gs, touched, n_touched, path, counters, no_other, prune,
+    runs, fresh, free, row_ev, col_ev, step_ev, table, wp, start, goal, model, scan, hmode, bias,
+    st, came, nodes, keys, gs, touched, n_touched, path, counters, no_other, prune,
 ):  # fmt: skip
-    """``runs`` searches of one query by the JPS kernel, the state reset before each."""
+    """``runs`` searches of one query by the JPS kernel, the state reset before each (the
+    counters to ``fresh``, a new engine's)."""
     for _ in range(runs):
         _reset(st, came, touched, n_touched)
-        counters[:] = 0
-        counters[MEET] = -1
+        counters[:] = fresh
         _jps_kernel(
             free, row_ev, col_ev, step_ev, table, wp, start, goal, model, scan, hmode, bias, st,
             came, nodes, keys, gs, touched, n_touched, path, counters, 2**62, no_other, prune,
@@ -278,13 +278,14 @@ def kernel_alone_s(grid: GridMap, query: Query, scan: str) -> tuple[float, float
     engine = JPSEngine(make_problem(grid, *query, "8"), scan=scan)
     p, tab, side = engine.problem, engine.tables, engine.side
     args = (
-        p.free, tab.row_ev, tab.col_ev, tab.step_ev, tab.table, p.padded_width, p.start, p.goal,
-        p.moves.code, tab.scan, p.moves.heuristic, p.priority_bias, side.state, side.came,
-        side.nodes, side.keys, side.gs, side.touched, side.n_touched, side.path, engine.counters,
-        NO_OTHER, engine.prune,
+        new_counters(0), p.free, tab.row_ev, tab.col_ev, tab.step_ev, tab.table, p.padded_width,
+        p.start, p.goal, p.moves.code, tab.scan, p.moves.heuristic, p.priority_bias, side.state,
+        side.came, side.nodes, side.keys, side.gs, side.touched, side.n_touched, side.path,
+        engine.counters, NO_OTHER, engine.prune,
     )  # fmt: skip
-    t0 = time.perf_counter()
     _kernel_runs(1, *args)  # compiled, and the caches filled
+    t0 = time.perf_counter()
+    _kernel_runs(1, *args)  # one warm run sizes the batches
     runs = max(1, int(KERNEL_BATCH_S / (time.perf_counter() - t0)))
     best = float("inf")
     for _ in range(3):
