@@ -125,7 +125,8 @@ def closure_digests(root: Path, package: str, memo: dict | None = None) -> dict[
 
 
 def cache_folders(source: Path) -> list[Path]:
-    """Every folder where numba may keep the compiled code of functions defined in ``source``."""
+    """Every folder where numba may keep the compiled code of functions defined in ``source``,
+    the one it uses first."""
     from numba.core import caching, config
 
     folders = [source.parent / "__pycache__"]
@@ -166,8 +167,9 @@ def drop_stale_caches(root: Path, package: str) -> list[Path]:
     memo = memo if isinstance(memo, dict) else {}
     dropped = []
     for source, digest in closure_digests(root, package, memo).items():
-        for folder in cache_folders(source):
-            if _drop_if_stale(folder, source.stem, digest):
+        for rank, folder in enumerate(cache_folders(source)):
+            # The stamp must be where numba will write, before it writes there.
+            if _drop_if_stale(folder, source.stem, digest, create=rank == 0):
                 dropped.append(source)
     try:
         memo_path.parent.mkdir(exist_ok=True)
@@ -177,12 +179,17 @@ def drop_stale_caches(root: Path, package: str) -> list[Path]:
     except OSError:
         pass  # a read-only install: its sources do not change
     if dropped:
-        logger.info("kernel sources changed: dropped the compiled code of %d module(s)", len(dropped))
+        logger.info("sources changed: dropped the compiled code of %d module(s)", len(dropped))
     return dropped
 
 
-def _drop_if_stale(folder: Path, stem: str, digest: str) -> bool:
+def _drop_if_stale(folder: Path, stem: str, digest: str, create: bool) -> bool:
     """Numba names a function's files ``<file stem>.<qualified name>-<line>.py<ver>.nb[ic]``."""
+    if create:
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+        except OSError:
+            return False
     if not folder.is_dir():
         return False
     stamp = folder / f"{stem}{_STAMP_SUFFIX}"
