@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import contextlib
 import logging
+import threading
 import time
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
 from dataclasses import MISSING
 from dataclasses import fields as dataclass_fields
 from typing import Any, NamedTuple
@@ -25,6 +27,11 @@ from planners.result import NO_PATH as NO_PATH_STATUS
 from planners.smoothers import SMOOTHERS, smooth_path, tight_turns
 
 logger = logging.getLogger(__name__)
+# Says, once a compilation has taken longer than COMPILE_NOTICE_S, what is compiling and that
+# it happens once: a loaded cache answers well within that. The command line prints it.
+compile_notices = logging.getLogger("planners.compile")
+COMPILE_NOTICE_S = 2.0
+_notice_open = threading.Event()
 
 # A budget no search reaches: the number of cells is far below it.
 _UNLIMITED = 2**62
@@ -477,6 +484,14 @@ def warm_up(planners: Iterable[str] | None = None) -> float:
         list(registry.PLANNERS) if planners is None else [registry.get(n).name for n in planners]
     )
     t0 = time.perf_counter()
+    with _compile_notice("the kernels of " + ", ".join(names)):
+        _warm_up(names)
+    elapsed = time.perf_counter() - t0
+    logger.info("warm-up of %s took %.3f s", ", ".join(names), elapsed)
+    return elapsed
+
+
+def _warm_up(names: list[str]) -> None:
     for name in names:
         _ensure_compiled(name)
     # The smoothers too, so that a planner's first smoothed run does not load them in its time.
@@ -490,9 +505,6 @@ def warm_up(planners: Iterable[str] | None = None) -> float:
                     "resolution_m": 1.0,
                 }
             )
-    elapsed = time.perf_counter() - t0
-    logger.info("warm-up of %s took %.3f s", ", ".join(names), elapsed)
-    return elapsed
 
 
 def _ensure_compiled(name: str) -> None:
@@ -502,6 +514,12 @@ def _ensure_compiled(name: str) -> None:
         return
     spec = registry.PLANNERS[name]
     grid = np.zeros((3, 3), dtype=bool)
+    with _compile_notice(f"the {name} kernels"):
+        _run_each_movement(spec, grid)
+    _warm.add(name)
+
+
+def _run_each_movement(spec: registry.PlannerSpec, grid: np.ndarray) -> None:
     for movement in MOVEMENTS:
         problem = make_problem(grid, (0, 0), (2, 2), movement)
         engine = spec.make_engine(problem, spec.resolve({"movement": movement}))
@@ -512,7 +530,6 @@ def _ensure_compiled(name: str) -> None:
             cells_of(jumps, problem.padded_width)
         cells_of(engine.expanded(), problem.padded_width)
         del engine  # returns its arrays to the pool, which resets them (compiled too)
-    _warm.add(name)
 
 
 def _ensure_smoother_compiled(args: dict[str, Any]) -> None:
@@ -521,10 +538,37 @@ def _ensure_smoother_compiled(args: dict[str, Any]) -> None:
     if key in _warm:
         return
     grid = np.zeros((3, 3), dtype=bool)
-    for smoother in SMOOTHERS:
-        smoothed = smooth_path(smoother, grid, [(0, 0), (1, 0), (2, 1), (2, 2)], **args)
-        tight_turns(smoothed.points, args["min_turn_radius"])
+    with _compile_notice("the smoothers' kernels"):
+        for smoother in SMOOTHERS:
+            smoothed = smooth_path(smoother, grid, [(0, 0), (1, 0), (2, 1), (2, 2)], **args)
+            tight_turns(smoothed.points, args["min_turn_radius"])
     _warm.add(key)
+
+
+@contextlib.contextmanager
+def _compile_notice(what: str) -> Iterator[None]:
+    """Tell :data:`compile_notices`, in one line, what is compiling once it has taken
+    COMPILE_NOTICE_S (a notice already running covers the ones inside it)."""
+    if _notice_open.is_set():
+        yield
+        return
+    _notice_open.set()
+    timer = threading.Timer(
+        COMPILE_NOTICE_S,
+        compile_notices.info,
+        (
+            "compiling %s: numba does this once for this version of the code and caches "
+            "them (minutes on a cold cache; later runs load them in seconds)",
+            what,
+        ),
+    )
+    timer.daemon = True
+    timer.start()
+    try:
+        yield
+    finally:
+        timer.cancel()
+        _notice_open.clear()
 
 
 def _as_tuples(cells: np.ndarray) -> tuple[Cell, ...]:

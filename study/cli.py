@@ -48,6 +48,7 @@ def main(argv: list[str] | None = None) -> int:
         level=logging.INFO if args.verbose else logging.WARNING,
         format="%(levelname)s %(name)s: %(message)s",
     )
+    _show_compile_notices()
     signal.signal(signal.SIGTERM, _on_sigterm)
     try:
         return int(args.func(args) or 0)
@@ -64,6 +65,17 @@ def main(argv: list[str] | None = None) -> int:
             file=sys.stderr,
         )
         return 130
+
+
+def _show_compile_notices() -> None:
+    """Print the planners' one-line notice that kernels are compiling (``planners.api``'s
+    ``compile_notices`` logger), with or without ``--verbose``, so that nobody thinks it hung."""
+    notices = logging.getLogger("planners.compile")
+    handler = logging.StreamHandler(sys.stderr)  # this call's stderr (tests replace it)
+    handler.setFormatter(logging.Formatter("study: %(message)s"))
+    notices.handlers = [handler]
+    notices.setLevel(logging.INFO)
+    notices.propagate = False
 
 
 def _on_sigterm(signum, frame) -> None:

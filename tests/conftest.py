@@ -33,17 +33,22 @@ def _shared() -> Path:
 
 
 def pytest_configure(config: pytest.Config) -> None:
-    """In the main process: the shared folder; under xdist, the kernel cache checked once.
+    """In the main process: the shared folder; under xdist, every kernel compiled once.
 
-    Importing ``planners._jit`` drops the compiled cache when a kernel's source changed; done
-    before the workers start, two workers importing the planners at once cannot both drop it.
+    Done before the workers start, the kernels are compiled (or loaded) once, in this process,
+    instead of by every worker at once (each compiling the same code, each holding gigabytes
+    while it does); the workers then load them from numba's cache.
     """
     if _is_worker(config):
         return
     os.environ[SHARED_VARIABLE] = tempfile.mkdtemp(prefix="study-tests-")
     (_shared() / "readme-figures").mkdir()
     if config.getoption("numprocesses", None):
-        import planners._jit  # noqa: F401
+        import planners
+
+        print("conftest: compiling (or loading) every planner's kernels before the workers start")
+        seconds = planners.warm_up()
+        print(f"conftest: kernels ready in {seconds:.1f} s")
 
 
 @pytest.fixture

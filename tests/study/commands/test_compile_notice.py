@@ -1,0 +1,41 @@
+"""While kernels compile, the command line says so in one line; a loaded cache says nothing."""
+
+from __future__ import annotations
+
+import time
+
+from planners import api
+from study import cli
+
+
+def _solve(capsys) -> tuple[int, str]:
+    argv = ["solve", "paper-10x10", "--start", "0,0", "--goal", "9,9", "--planner", "astar"]
+    status = cli.main(argv)
+    return status, capsys.readouterr().err
+
+
+def test_a_slow_compilation_is_announced_once(capsys, monkeypatch):
+    slow = api._run_each_movement
+
+    def compiling(spec, grid):
+        time.sleep(0.5)
+        slow(spec, grid)
+
+    monkeypatch.setattr(api, "COMPILE_NOTICE_S", 0.05)
+    monkeypatch.setattr(api, "_run_each_movement", compiling)
+    monkeypatch.setattr(api, "_warm", set())
+    status, err = _solve(capsys)
+    assert status == 0
+    assert err.splitlines() == [
+        "study: compiling the astar kernels: numba does this once for this version of the code "
+        "and caches them (minutes on a cold cache; later runs load them in seconds)"
+    ]
+
+
+def test_a_warm_cache_says_nothing(capsys, monkeypatch):
+    monkeypatch.setattr(api, "_warm", set())
+    _solve(capsys)  # loads or compiles
+    monkeypatch.setattr(api, "_warm", set())
+    monkeypatch.setattr(api, "COMPILE_NOTICE_S", 30.0)
+    status, err = _solve(capsys)
+    assert status == 0 and err == ""
