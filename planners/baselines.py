@@ -19,6 +19,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
+from maps.yamlfile import short_repr
 from planners.errors import PlannerConfigError
 from planners.params import ParamSpec
 
@@ -28,6 +29,7 @@ RANGE = ParamSpec(
     0.0,
     "longest motion added to the tree, in cells (0: OMPL's default)",
     bounds=(0.0, None),
+    map_length="cells",
 )
 
 
@@ -74,7 +76,7 @@ class BaselineSpec:
         unknown = sorted(set(given) - set(self.param_names))
         if unknown:
             raise PlannerConfigError(
-                f"planner {self.name!r} has no parameter {', '.join(map(repr, unknown))}; "
+                f"planner {self.name!r} has no parameter {', '.join(map(short_repr, unknown))}; "
                 f"valid parameters: {', '.join(self.param_names) or 'none'}"
             )
         return {p.name: p.coerce(given.get(p.name, p.default)) for p in self.params}

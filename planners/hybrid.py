@@ -62,6 +62,7 @@ from planners.bidirectional import BidirectionalAStarEngine
 from planners.bidirectional_jps import BidirectionalJPSEngine
 from planners.errors import PlannerConfigError
 from planners.jps import JPSEngine
+from planners.params import check_map_length
 from planners.problem import GridProblem
 from planners.security import obstacle_influence, safety_distance_cells
 
@@ -107,11 +108,14 @@ def safety_costs(grid: GridMap | np.ndarray, params: Mapping[str, Any]) -> Safet
             "uniform costs: use jps=false, or the safe-astar planner"
         )
     metres = params["safety_distance_m"]
-    s = (
-        safety_distance_cells(grid, metres=metres)
-        if metres > 0
-        else safety_distance_cells(grid, cells=params["safety_distance"])
-    )
+    # Checked after the combinations above (which hold on any map) and before the (2s+1)^2
+    # matrix is made.
+    if metres > 0:
+        check_map_length(grid, "safety_distance_m", metres, "m")
+        s = safety_distance_cells(grid, metres=metres)
+    else:
+        check_map_length(grid, "safety_distance", params["safety_distance"], "cells")
+        s = safety_distance_cells(grid, cells=params["safety_distance"])
     penalty, inside = _penalty(grid, 2 * s + 1, params["outside"] == "blocked", float(params["d"]))
     rejected = inside if params["safety_rule"] == "reject" else None
     if params["penalty"] == "cost":

@@ -35,6 +35,7 @@ from scipy.ndimage import distance_transform_edt
 from maps.grid import GridMap
 from planners.errors import PlannerConfigError
 from planners.hybrid import SafetyCosts
+from planners.params import check_map_length
 from planners.problem import occupancy_of
 
 LETHAL_OBSTACLE = 254
@@ -75,7 +76,8 @@ def inflation_costs(
         return np.zeros(occ.shape, dtype=np.uint8)
     distance = distance_transform_edt(~occ)  # cells, centre to the nearest obstacle centre
     metres = distance * resolution_m
-    decay = np.exp(-cost_scaling_factor * (metres - robot_radius_m))
+    # Cells within the robot's radius cost 253 below: their exponent, positive, could overflow.
+    decay = np.exp(-cost_scaling_factor * np.maximum(metres - robot_radius_m, 0.0))
     cost = np.floor(MAX_NON_OBSTACLE * decay)
     cost[metres <= robot_radius_m] = INSCRIBED_INFLATED_OBSTACLE
     # Literally as Nav2: 0.55 / 0.05 is 11.000000000000002 in doubles, so 12 cells.
@@ -99,6 +101,8 @@ def map_inflation_costs(grid: GridMap | np.ndarray, params: Mapping[str, Any]) -
             f"inflation_radius_m = {inflation!r} is below robot_radius_m = {robot!r}: the "
             "inflation must reach at least as far as the robot"
         )
+    for name in ("robot_radius_m", "inflation_radius_m"):
+        check_map_length(grid, name, params[name], "m")
     per_map = _COSTS.setdefault(grid, {}) if isinstance(grid, GridMap) else {}
     key = (robot, inflation, params["cost_scaling_factor"])
     if key not in per_map:

@@ -24,6 +24,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any, ClassVar
 
+from maps.yamlfile import short_repr
 from planners.astar import AStarEngine
 from planners.bidirectional import BidirectionalAStarEngine
 from planners.bidirectional_jps import BidirectionalJPSEngine
@@ -110,7 +111,7 @@ class PlannerSpec:
         unknown = sorted(set(given) - set(self.param_names))
         if unknown:
             raise PlannerConfigError(
-                f"planner {self.name!r} has no parameter {', '.join(map(repr, unknown))}; "
+                f"planner {self.name!r} has no parameter {', '.join(map(short_repr, unknown))}; "
                 f"valid parameters: {', '.join(self.param_names)}"
             )
         return {
@@ -265,6 +266,11 @@ SCAN = ParamSpec(
     choices=("block", "cell"),
 )
 
+# The largest weight or factor a cost may be multiplied by: a factor of a million already
+# makes a cell a wall, and far larger ones overflow the costs to infinity (a node's penalty
+# m * d, with m up to (2s+1)^2, summed along a path).
+MAX_FACTOR = 1e6
+
 # The safety matrix (§II.C) and the hybrid's components (§II.D); see planners.hybrid.
 SAFETY_PARAMS = (
     ParamSpec(
@@ -274,6 +280,7 @@ SAFETY_PARAMS = (
         "safety distance s in cells; the security matrix is (2s+1) x (2s+1)",
         bounds=(1, None),
         engine=False,
+        map_length="cells",
     ),
     ParamSpec(
         "safety_distance_m",
@@ -283,13 +290,14 @@ SAFETY_PARAMS = (
         "whole cells with the map's resolution; overrides safety_distance",
         bounds=(0.0, None),
         engine=False,
+        map_length="m",
     ),
     ParamSpec(
         "d",
         float,
         PAPER_SAFETY_FACTOR,
         "safety factor d of eq. (5): the penalty of a node is m * d",
-        bounds=(0.0, None),
+        bounds=(0.0, MAX_FACTOR),
         engine=False,
     ),
     ParamSpec(
@@ -329,6 +337,7 @@ INFLATION_PARAMS = (
         "converted with the map's resolution",
         bounds=(0.0, None),
         engine=False,
+        map_length="m",
     ),
     ParamSpec(
         "inflation_radius_m",
@@ -337,13 +346,14 @@ INFLATION_PARAMS = (
         "how far from obstacles the inflation cost reaches, in metres (at least robot_radius_m)",
         bounds=(0.0, None),
         engine=False,
+        map_length="m",
     ),
     ParamSpec(
         "cost_scaling_factor",
         float,
         NAV2_COST_SCALING_FACTOR,
         "decay of the inflation cost, per metre: 252 * exp(-factor * (d - robot_radius_m))",
-        bounds=(0.0, None),
+        bounds=(0.0, MAX_FACTOR),
         engine=False,
     ),
 )
@@ -352,7 +362,7 @@ COST_TRAVEL_MULTIPLIER = ParamSpec(
     float,
     2.0,
     "Smac Planner 2D: a move costs its length * (1 + multiplier * cost / 252)",
-    bounds=(0.0, None),
+    bounds=(0.0, MAX_FACTOR),
     engine=False,
 )
 THETA_STAR_WEIGHTS = (
@@ -361,7 +371,7 @@ THETA_STAR_WEIGHTS = (
         float,
         1.0,
         "Nav2 Theta*: weight of a segment's length",
-        bounds=(0.0, None),
+        bounds=(0.0, MAX_FACTOR),
         engine=False,
     ),
     ParamSpec(
@@ -369,7 +379,7 @@ THETA_STAR_WEIGHTS = (
         float,
         2.0,
         "Nav2 Theta*: weight of (cost / 252)^2 per unit length in each cell a segment crosses",
-        bounds=(0.0, None),
+        bounds=(0.0, MAX_FACTOR),
         engine=False,
     ),
 )

@@ -5,11 +5,15 @@ from __future__ import annotations
 import os
 from collections.abc import Iterable
 
+# A file can hold a list of a million bad entries; the message names the first ones.
+MAX_PROBLEMS_SHOWN = 20
+
 
 class ExperimentError(ValueError):
     """A malformed experiment file, or a request the experiment cannot satisfy.
 
-    The message is one line: every problem, each prefixed by the file, joined by ``"; "``.
+    The message is one line: every problem (the first :data:`MAX_PROBLEMS_SHOWN` of them,
+    then how many more there are), each prefixed by the file, joined by ``"; "``.
 
     Parameters
     ----------
@@ -34,4 +38,7 @@ class ExperimentError(ValueError):
         where = self.path if self.path is not None else "<experiment>"
         if line is not None:
             where = f"{where}:{line}"
-        super().__init__("; ".join(f"{where}: {p}" for p in self.problems))
+        shown = [f"{where}: {p}" for p in self.problems[:MAX_PROBLEMS_SHOWN]]
+        if len(self.problems) > MAX_PROBLEMS_SHOWN:
+            shown.append(f"and {len(self.problems) - MAX_PROBLEMS_SHOWN:,} more problems")
+        super().__init__("; ".join(shown))

@@ -7,7 +7,9 @@ from typing import TYPE_CHECKING, Any
 
 import maps
 from maps.grid import GridMap
+from maps.yamlfile import short_repr
 from planners.lookup import planner_spec
+from planners.params import MapLengthError, check_map_length, check_map_lengths
 from study.experiment.errors import ExperimentError
 from study.experiment.queries import map_queries
 from study.units import (
@@ -59,8 +61,9 @@ def expand(
     """Expand the experiment into units: one per (map, query), every configuration in each.
 
     Maps are loaded to compute their queries; problems that need a
-    map — a pair on a blocked cell, too few random pairs, a map file that does not load —
-    are all collected and raised together.
+    map — a pair on a blocked cell, too few random pairs, a map file that does not load, a
+    safety distance or radius longer than the map's diagonal — are all collected and raised
+    together.
 
     Parameters
     ----------
@@ -85,7 +88,9 @@ def expand(
     problems = []
     for label, value in (("max_queries", max_queries), ("runs", runs)):
         if value is not None and (not _is_int(value) or value < 1):
-            problems.append(f"argument {label}: expected a whole number >= 1, got {value!r}")
+            problems.append(
+                f"argument {label}: expected a whole number >= 1, got {short_repr(value)}"
+            )
     if problems:
         raise ExperimentError(experiment.path, problems)
     units = []
@@ -106,6 +111,7 @@ def expand(
             )
         if max_queries is not None:
             queries = queries[:max_queries]
+        problems.extend(_length_problems(experiment, configs, grid, where))
         cells = experiment.safety.cells(grid)
         planner_configs = tuple(_configure(experiment, c, cells) for c in configs)
         for query_id, start, goal, reference in queries:
@@ -146,6 +152,31 @@ def expand(
     return units
 
 
+def _length_problems(
+    experiment: Experiment, configs: Sequence[PlannerConfig], grid: GridMap, where: str
+) -> list[str]:
+    """What is longer than ``grid``'s diagonal: the safety distance (the metrics' matrix) and
+    each configuration's lengths (:func:`planners.params.check_map_lengths`), found before
+    anything they size is made."""
+    safety = experiment.safety
+    key, value, unit = (
+        ("safety.distance_m", safety.distance_m, "m")
+        if safety.distance_m is not None
+        else ("safety.distance_cells", safety.distance_cells, "cells")
+    )
+    problems = []
+    try:
+        check_map_length(grid, key, value, unit)
+    except MapLengthError as exc:
+        problems.append(f"safety on {where}: {exc}")
+    for c in configs:
+        try:
+            check_map_lengths(planner_spec(c.planner).params, c.param_dict, grid)
+        except MapLengthError as exc:
+            problems.append(f"planners.{c.name} on {where}: {exc}")
+    return problems
+
+
 def _select(experiment: Experiment, names: Sequence[str] | None) -> tuple[PlannerConfig, ...]:
     if names is None:
         return experiment.planner_configs
@@ -155,7 +186,7 @@ def _select(experiment: Experiment, names: Sequence[str] | None) -> tuple[Planne
     unknown = [n for n in names if n not in valid]
     if unknown or not names:
         what = (
-            f"no configuration {', '.join(map(repr, unknown))}"
+            f"no configuration {', '.join(map(short_repr, unknown))}"
             if unknown
             else "no configuration selected"
         )

@@ -17,9 +17,11 @@ import yaml
 
 import maps
 from maps.grid import GridMap
+from maps.yamlfile import BoundedSafeLoader, short_repr
 from planners.errors import PlannerConfigError
 from planners.lookup import planner_names, planner_spec, with_movement
 from planners.movement import DEFAULT_MOVEMENT, MOVEMENTS
+from planners.params import MapLengthError
 from planners.registry import PLANNERS
 from study.experiment.errors import ExperimentError
 from study.experiment.expand import _is_int, _with_experiment_values
@@ -56,8 +58,23 @@ EXPERIMENTS_DIR = Path(__file__).parent
 # An experiment file is a few kilobytes; anything this large is a wrong file.
 MAX_EXPERIMENT_BYTES = 2**20
 
+# A run's time limit: at most a day. OMPL's deadline overflows its clock on far larger ones
+# (RRT* with 1e10 s stops after milliseconds) while the unit's own deadline becomes infinite.
+MAX_TIME_LIMIT_S = 86_400.0
+
+# Random queries per map: each is a unit, and drawing them takes RANDOM_TRIES_PER_QUERY
+# candidate pairs each, all at once (so that a seed always gives the same queries).
+MAX_RANDOM_QUERIES = 10_000
+
+# Whole numbers in an experiment are seeds, counts and cells, all within 64 bits; a longer one
+# (a hexadecimal literal of thousands of digits) could not even be printed in a message.
+MAX_INT_BITS = 64
+
 
 _GLOB_CHARS = frozenset("*?[")
+
+# The most characters of a user's key or text that a message repeats.
+_SHOWN_CHARS = 80
 
 
 _MISSING = object()
@@ -122,6 +139,8 @@ def load_experiment(name_or_path: str | os.PathLike) -> Experiment:
         raise ExperimentError(path, [f"invalid YAML: {problem}"], line=line) from None
     except yaml.YAMLError as exc:
         raise ExperimentError(path, [f"invalid YAML: {exc}"]) from None
+    except ValueError as exc:  # a value PyYAML's constructors cannot make, such as 2020-13-01
+        raise ExperimentError(path, [f"invalid YAML: a value cannot be read ({exc})"]) from None
     if not isinstance(raw, dict):
         kind = "an empty file" if raw is None else f"a {type(raw).__name__}"
         raise ExperimentError(
@@ -149,9 +168,22 @@ def _locate(name_or_path: str | os.PathLike) -> Path:
     return path.resolve()
 
 
-class _UniqueKeyLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
-    """The safe loader, refusing a key repeated in one mapping (PyYAML keeps the last one,
-    which would silently drop a planner configuration)."""
+class _UniqueKeyLoader(BoundedSafeLoader):
+    """The bounded safe loader (no alias bombs), refusing a key repeated in one mapping (PyYAML
+    keeps the last one, which would silently drop a planner configuration) and a whole number
+    longer than :data:`MAX_INT_BITS`."""
+
+    def construct_yaml_int(self, node):
+        value = super().construct_yaml_int(node)
+        if abs(value).bit_length() > MAX_INT_BITS:
+            raise yaml.constructor.ConstructorError(
+                None,
+                None,
+                f"a whole number of {len(node.value):,} characters is larger than "
+                f"2**{MAX_INT_BITS}",
+                node.start_mark,
+            )
+        return value
 
     def construct_mapping(self, node, deep=False):
         seen = set()
@@ -168,11 +200,14 @@ class _UniqueKeyLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
                 raise yaml.constructor.ConstructorError(
                     "while reading a mapping",
                     node.start_mark,
-                    f"key {key!r} appears twice",
+                    f"key {short_repr(key)} appears twice",
                     key_node.start_mark,
                 )
             seen.add(key)
         return super().construct_mapping(node, deep)
+
+
+_UniqueKeyLoader.add_constructor("tag:yaml.org,2002:int", _UniqueKeyLoader.construct_yaml_int)
 
 
 class _Parser:
@@ -184,7 +219,7 @@ class _Parser:
         self.problems: list[str] = []
 
     def add(self, key: str, text: str) -> None:
-        self.problems.append(f"{key}: {text}")
+        self.problems.append(f"{_cut(key)}: {text}")
 
     def experiment(self, raw: dict[Any, Any], sha256: str) -> Experiment:
         for key in raw:
@@ -199,28 +234,37 @@ class _Parser:
                 self.add(key, "missing (a required key)")
         name = raw.get("name", "")
         if "name" in raw and not _is_name(name):
-            self.add("name", f"expected a name of the characters {NAME_PATTERN}, got {name!r}")
+            self.add(
+                "name", f"expected a name of the characters {NAME_PATTERN}, got {short_repr(name)}"
+            )
         description = raw.get("description", "")
         if not isinstance(description, str):
-            self.add("description", f"expected text, got {description!r}")
+            self.add("description", f"expected text, got {short_repr(description)}")
         seed = self.integer(raw, "seed", low=0, default=0)
         movement = raw.get("movement", DEFAULT_MOVEMENT)
         # YAML reads `movement: 8` as a number; the models are named by strings.
         if _is_int(movement):
             movement = str(movement)
         if movement not in MOVEMENTS:
-            self.add("movement", f"unknown movement {movement!r}; valid: {', '.join(MOVEMENTS)}")
+            self.add(
+                "movement",
+                f"unknown movement {short_repr(movement)}; valid: {', '.join(MOVEMENTS)}",
+            )
             movement = DEFAULT_MOVEMENT
         runs = self.integer(raw, "runs", low=1, default=_UNIT_DEFAULTS["runs"])
         time_limit_s = self.number(
-            raw, "time_limit_s", above=0.0, default=_UNIT_DEFAULTS["time_limit_s"]
+            raw,
+            "time_limit_s",
+            above=0.0,
+            at_most=MAX_TIME_LIMIT_S,
+            default=_UNIT_DEFAULTS["time_limit_s"],
         )
         memory_limit_mb = self.number(
             raw, "memory_limit_mb", above=0.0, default=_UNIT_DEFAULTS["memory_limit_mb"]
         )
         simplify = raw.get("simplify", _UNIT_DEFAULTS["simplify"])
         if not isinstance(simplify, bool):
-            self.add("simplify", f"expected true or false, got {simplify!r}")
+            self.add("simplify", f"expected true or false, got {short_repr(simplify)}")
         resolution_m = self.number(raw, "resolution_m", above=0.0, default=None)
         safety = self.safety(raw.get("safety", {}))
         robot = self.robot(raw.get("robot", _MISSING))
@@ -251,11 +295,24 @@ class _Parser:
         )
 
     # -- scalar checks ----------------------------------------------------------------------
-    def integer(self, data: Mapping, key: str, *, low: int, default: Any, where: str = "") -> Any:
-        """``data[key]`` if it is a whole number >= ``low``; else a problem and ``default``."""
+    def integer(
+        self,
+        data: Mapping,
+        key: str,
+        *,
+        low: int,
+        default: Any,
+        high: int | None = None,
+        where: str = "",
+    ) -> Any:
+        """``data[key]`` if it is a whole number >= ``low`` (and <= ``high``); else a problem
+        and ``default``."""
         value = data.get(key, default)
-        if key in data and (not _is_int(value) or value < low):
-            self.add(where or key, f"expected a whole number >= {low}, got {value!r}")
+        if key in data and (
+            not _is_int(value) or value < low or (high is not None and value > high)
+        ):
+            limits = f">= {low}" + ("" if high is None else f" and <= {high:,}")
+            self.add(where or key, f"expected a whole number {limits}, got {short_repr(value)}")
             return default
         return value
 
@@ -285,14 +342,17 @@ class _Parser:
             and (at_least is None or value >= at_least)
             and (at_most is None or value <= at_most)
         ):
-            self.add(where or key, f"expected a number {' and '.join(ranges)}, got {value!r}")
+            self.add(
+                where or key,
+                f"expected a number {' and '.join(ranges)}, got {short_repr(value)}",
+            )
             return default
         return float(value)
 
     def mapping(self, value: Any, key: str, valid: Sequence[str], what: str) -> dict | None:
         """``value`` if it is a mapping whose keys are all in ``valid``; else problems."""
         if not isinstance(value, dict):
-            self.add(key, f"expected {what}, got {value!r}")
+            self.add(key, f"expected {what}, got {short_repr(value)}")
             return None
         for k in value:
             if k not in valid:
@@ -320,7 +380,7 @@ class _Parser:
         d = self.number(data, "d", at_least=0.0, default=DEFAULT_SAFETY_FACTOR, where="safety.d")
         penalty = data.get("penalty", "paper")
         if penalty not in PENALTIES:
-            self.add("safety.penalty", f"got {penalty!r}; valid: {', '.join(PENALTIES)}")
+            self.add("safety.penalty", f"got {short_repr(penalty)}; valid: {', '.join(PENALTIES)}")
             penalty = "paper"
         return SafetySettings(
             distance_cells=None if metres is not None else cells,
@@ -345,7 +405,7 @@ class _Parser:
         )
         name = data.get("name", "")
         if not isinstance(name, str):
-            self.add("robot.name", f"expected text, got {name!r}")
+            self.add("robot.name", f"expected text, got {short_repr(name)}")
             name = ""
         if radius is None:
             return None
@@ -366,7 +426,8 @@ class _Parser:
         if not isinstance(raw, list) or not raw:
             self.add(
                 "maps",
-                f"expected a non-empty list of catalogue names, globs or map files, got {raw!r}",
+                "expected a non-empty list of catalogue names, globs or map files, got "
+                + short_repr(raw),
             )
             return ()
         refs: list[MapRef] = []
@@ -383,7 +444,7 @@ class _Parser:
                 self.add(
                     key,
                     "expected a catalogue name, a glob, a map file or a mapping "
-                    f"{{map: NAME, options: {{...}}}}, got {item!r}",
+                    f"{{map: NAME, options: {{...}}}}, got {short_repr(item)}",
                 )
                 continue
             for target, label in self.expand(text, key):
@@ -397,12 +458,12 @@ class _Parser:
 
     def map_options(self, raw: Any, key: str) -> tuple[tuple[str, Any], ...]:
         if not isinstance(raw, dict):
-            self.add(key, f"expected a mapping of maps.load options, got {raw!r}")
+            self.add(key, f"expected a mapping of maps.load options, got {short_repr(raw)}")
             return ()
         good = []
         for k, v in raw.items():
             if not isinstance(k, str) or not (v is None or isinstance(v, (str, int, float, bool))):
-                self.add(f"{key}.{k}", f"expected a name and a plain value, got {v!r}")
+                self.add(f"{key}.{k}", f"expected a name and a plain value, got {short_repr(v)}")
                 continue
             good.append((k, v))
         return tuple(sorted(good))
@@ -421,20 +482,24 @@ class _Parser:
             if not matches:
                 self.add(
                     key,
-                    f"{text!r} matches no catalogue map and no file in {self.folder}; "
+                    f"{short_repr(text)} matches no catalogue map and no file in {self.folder}; "
                     "`study maps list` lists the catalogue",
                 )
             return matches
         path = self.folder / text
         if path.is_file():
             return [(str(path.resolve()), text)]
-        close = difflib.get_close_matches(text, names, n=3)
+        close = _close_matches(text, names, 3)
         hint = (
             f"did you mean {' or '.join(map(repr, close))}?"
             if close
             else f"catalogue maps: {', '.join(names)}"
         )
-        self.add(key, f"{text!r} is not a catalogue map or file (looked for {path}); {hint}")
+        self.add(
+            key,
+            f"{short_repr(text)} is not a catalogue map or file (looked for {_cut(str(path))}); "
+            + hint,
+        )
         return []
 
     def queries(self, raw: Any, seed: int) -> QuerySettings:
@@ -445,7 +510,7 @@ class _Parser:
             return QuerySettings()
         own = data.get("map", False)
         if not isinstance(own, bool):
-            self.add("queries.map", f"expected true or false, got {own!r}")
+            self.add("queries.map", f"expected true or false, got {short_repr(own)}")
             own = False
         scen = None
         if "scen" in data:
@@ -468,7 +533,9 @@ class _Parser:
 
     def pairs(self, raw: Any) -> tuple[QueryPair, ...]:
         if not isinstance(raw, list) or not raw:
-            self.add("queries.pairs", f"expected a list of {{id, start, goal}}, got {raw!r}")
+            self.add(
+                "queries.pairs", f"expected a list of {{id, start, goal}}, got {short_repr(raw)}"
+            )
             return ()
         result = []
         ids: set[Any] = set()
@@ -485,11 +552,11 @@ class _Parser:
             if not _is_name(query_id):
                 self.add(
                     f"{key}.id",
-                    f"expected a name of the characters {NAME_PATTERN}, got {query_id!r}",
+                    f"expected a name of the characters {NAME_PATTERN}, got {short_repr(query_id)}",
                 )
                 continue
             if query_id in ids:
-                self.add(f"{key}.id", f"{query_id!r} is used by an earlier pair")
+                self.add(f"{key}.id", f"{short_repr(query_id)} is used by an earlier pair")
             ids.add(query_id)
             cells = [self.cell(data[k], f"{key}.{k}") for k in ("start", "goal")]
             if None not in cells:
@@ -499,7 +566,7 @@ class _Parser:
     def cell(self, raw: Any, key: str) -> tuple[int, int] | None:
         if isinstance(raw, list) and len(raw) == 2 and all(_is_int(v) and v >= 0 for v in raw):
             return (raw[0], raw[1])
-        self.add(key, f"expected a cell [x, y] of whole numbers >= 0, got {raw!r}")
+        self.add(key, f"expected a cell [x, y] of whole numbers >= 0, got {short_repr(raw)}")
         return None
 
     def random(self, raw: Any, seed: int) -> RandomQueries | None:
@@ -514,7 +581,9 @@ class _Parser:
             self.add("queries.random", f"give one of {', '.join(given)}, not several")
         where = "queries.random."
         return RandomQueries(
-            count=self.integer(data, "count", low=1, default=1, where=where + "count"),
+            count=self.integer(
+                data, "count", low=1, high=MAX_RANDOM_QUERIES, default=1, where=where + "count"
+            ),
             seed=self.integer(data, "seed", low=0, default=seed, where=where + "seed"),
             min_distance_cells=self.number(
                 data,
@@ -548,7 +617,8 @@ class _Parser:
             self.add(
                 "planners",
                 "expected a non-empty mapping of configuration name -> {planner: NAME, "
-                f"<parameter>: value, ...}}, got {raw!r}; planners: {', '.join(planner_names())}",
+                f"<parameter>: value, ...}}, got {short_repr(raw)}; planners: "
+                + ", ".join(planner_names()),
             )
             return ()
         configs = []
@@ -573,14 +643,16 @@ class _Parser:
             return None
         if not isinstance(body, dict):
             self.add(
-                key, f"expected a mapping {{planner: NAME, <parameter>: value, ...}}, got {body!r}"
+                key,
+                "expected a mapping {planner: NAME, <parameter>: value, ...}, got "
+                + short_repr(body),
             )
             return None
         planner = body.get("planner", _MISSING)
         if planner is _MISSING or planner not in valid:
-            what = "missing" if planner is _MISSING else f"unknown planner {planner!r}"
+            what = "missing" if planner is _MISSING else f"unknown planner {short_repr(planner)}"
             hint = ""
-            if planner is not _MISSING:
+            if isinstance(planner, str):
                 # OMPL's planners are named with a prefix: "rrt" is meant as "ompl-rrt".
                 prefixed = f"ompl-{planner}"
                 hint = f" (did you mean {prefixed!r}?)" if prefixed in valid else ""
@@ -623,7 +695,8 @@ class _Parser:
         if not isinstance(raw, list) or not raw:
             self.add(
                 "metrics",
-                f"expected a non-empty list of metric names (omit it for all), got {raw!r}; "
+                "expected a non-empty list of metric names (omit it for all), got "
+                f"{short_repr(raw)}; "
                 f"metrics: {', '.join(METRIC_NAMES)}",
             )
             return ()
@@ -631,11 +704,11 @@ class _Parser:
             if name not in METRIC_NAMES:
                 self.add(
                     f"metrics[{index}]",
-                    f"unknown metric {name!r}{_suggest(name, METRIC_NAMES)}; metrics: "
+                    f"unknown metric {short_repr(name)}{_suggest(name, METRIC_NAMES)}; metrics: "
                     + ", ".join(METRIC_NAMES),
                 )
             elif raw.index(name) != index:
-                self.add(f"metrics[{index}]", f"{name!r} is listed twice")
+                self.add(f"metrics[{index}]", f"{short_repr(name)} is listed twice")
         return tuple(raw)
 
 
@@ -656,6 +729,10 @@ def _costs_problem(
         full = with_movement(planner, full, movement)
         # A tiny map is enough: the combinations a planner refuses do not depend on the map.
         spec.costs(GridMap(np.zeros((3, 3), dtype=bool)), spec.resolve(full))
+    except MapLengthError:
+        # Checked after those combinations, before anything is made: a length too long for
+        # the tiny map is checked on each of the experiment's maps (study.experiment.expand).
+        return None
     except PlannerConfigError as exc:
         if "penalty" not in params:
             return f"{exc} (its penalty is the experiment's safety.penalty; set penalty here)"
@@ -672,5 +749,19 @@ def _is_name(value: Any) -> bool:
 
 
 def _suggest(value: Any, valid: Iterable[str]) -> str:
-    close = difflib.get_close_matches(str(value), list(valid), n=1)
+    close = _close_matches(value, valid, 1)
     return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def _close_matches(value: Any, valid: Iterable[str], n: int) -> list[str]:
+    """Up to ``n`` names of ``valid`` close to ``value``: none for anything but a short text
+    (difflib's work grows with the text, and a long one is close to no name)."""
+    if not isinstance(value, str) or len(value) > _SHOWN_CHARS:
+        return []
+    return difflib.get_close_matches(value, list(valid), n=n)
+
+
+def _cut(text: str) -> str:
+    """``text`` cut to :data:`_SHOWN_CHARS` characters: a key or path written by the user,
+    shown before a problem."""
+    return text if len(text) <= _SHOWN_CHARS else text[: _SHOWN_CHARS - 3] + "..."

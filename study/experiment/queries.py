@@ -16,6 +16,7 @@ from maps.catalog import CatalogEntry
 from maps.errors import MapFormatError
 from maps.grid import GridMap
 from maps.movingai import Scenario
+from maps.yamlfile import short_repr
 from planners.clearance import clearances
 
 if TYPE_CHECKING:
@@ -162,7 +163,7 @@ def map_queries(
     repeated = sorted({i for i in ids if ids.count(i) > 1})
     if repeated:
         problems.append(
-            f"queries on {where}: query id {', '.join(map(repr, repeated))} is used twice; "
+            f"queries on {where}: query id {', '.join(map(short_repr, repeated))} is used twice; "
             "give the pairs other ids"
         )
     return found

@@ -260,7 +260,7 @@ def test_narrowing_mistakes_are_errors():
         ),
         ({"planners": "{}"}, ["planners: expected a non-empty mapping", "ompl-rrtstar"]),
         ({"runs": "five"}, ["runs: expected a whole number >= 1, got 'five'"]),
-        ({"time_limit_s": "0"}, ["time_limit_s: expected a number > 0, got 0"]),
+        ({"time_limit_s": "0"}, ["time_limit_s: expected a number > 0 and <= 86400, got 0"]),
         ({"seed": "-1"}, ["seed: expected a whole number >= 0, got -1"]),
         ({"movement": "6"}, ["movement: unknown movement '6'; valid: 4, 8, 8-corner-cutting"]),
         (
