@@ -44,7 +44,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--scheduler",
         metavar="ADDRESS",
-        help="run on a Dask cluster instead, e.g. tcp://10.0.0.5:8786 (see the README)",
+        help=(
+            "run on a Dask cluster instead, e.g. tcp://10.0.0.5:8786, or tls://10.0.0.5:8786 "
+            "with the certificates in Dask's configuration (see the README: whoever can reach "
+            "the scheduler can run code on its workers)"
+        ),
     )
     parser.add_argument("--resume", action="store_true", help="continue an interrupted run in DIR")
     parser.add_argument(

@@ -21,6 +21,13 @@ unit fails: the watcher reports it as a :class:`UnitFailure` naming the reason, 
 retries it once, and the worker — local or Dask — goes on with the next unit in a new process.
 A unit process also dies with the process watching it (Linux's parent-death signal), so that
 a killed driver or Dask worker leaves no unit behind.
+
+A unit process imports nothing from its working directory — the folder ``study run`` or
+``dask worker`` was started in — where a stray ``uuid.py`` would run in every unit and a copy
+of ``study/`` would replace the code the manifest names: it starts with ``-P`` (no working
+directory first on ``sys.path``) and takes its parent's import path (:func:`_import_path`)
+before it imports the project. The environment is its parent's, ``PYTHONPATH`` and
+``NUMBA_CACHE_DIR`` included.
 """
 
 from __future__ import annotations
@@ -51,8 +58,11 @@ logger = logging.getLogger(__name__)
 # Seconds between two looks at a running unit's deadline and memory. A process that allocates
 # at r MB/s can overshoot its memory limit by about r * POLL_S before it is stopped.
 POLL_S = 0.1
-# How a unit process starts: a fresh interpreter that runs `_unit_main` on its job file.
-_UNIT_COMMAND = "from study.run.engines import _unit_main; _unit_main()"
+# How a unit process starts: a fresh interpreter that takes the import path given after its
+# job file, then runs `_unit_main` on the job file.
+_UNIT_COMMAND = (
+    "import sys; sys.path[:] = sys.argv[2:]; from study.run.engines import _unit_main; _unit_main()"
+)
 
 
 @dataclass(frozen=True)
@@ -94,6 +104,21 @@ def resident_mb(pid: int) -> float | None:
     return pages * mmap.PAGESIZE / 2**20
 
 
+def _import_path() -> list[str]:
+    """This process's ``sys.path`` for a unit process to import from, without the entries that
+    stand for the working directory: ``''`` (``python -c`` puts it first) and, in a process
+    started with ``python -m`` (and no ``-P``), the working directory's path that it put first.
+
+    Any other entry — ``PYTHONPATH``, user site-packages, a path added at run time — is kept,
+    so that the unit process imports the code this process runs.
+    """
+    path = [entry for entry in sys.path if entry]
+    started_as_module = getattr(sys.modules.get("__main__"), "__spec__", None) is not None
+    if started_as_module and not sys.flags.safe_path and os.getcwd() in path:
+        path.remove(os.getcwd())
+    return path
+
+
 def _die_with_parent(parent_pid: int) -> None:
     """Have the kernel kill this process when its parent dies (Linux; elsewhere a no-op)."""
     if not sys.platform.startswith("linux"):
@@ -112,8 +137,6 @@ def _unit_main() -> None:
     _die_with_parent(job["parent_pid"])
     # Ctrl-C reaches the whole process group; the watcher stops its unit processes itself.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    # Where the parent imports from (as multiprocessing's spawn does), then the unit.
-    sys.path[:] = job["sys_path"]
     unit = pickle.loads(job["unit"])
     result = Path(job["result"])
     _write_atomically(result.with_suffix(".rss"), repr(resident_mb(os.getpid())).encode())
@@ -173,7 +196,6 @@ class UnitProcess:
         self._baseline_mb: float | None = None
         job = {
             "parent_pid": os.getpid(),
-            "sys_path": list(sys.path),
             "unit": pickle.dumps(unit, protocol=pickle.HIGHEST_PROTOCOL),
             "result": str(self._result),
         }
@@ -182,7 +204,7 @@ class UnitProcess:
         self.sentinel, alive = os.pipe()
         try:
             self.process = subprocess.Popen(
-                [sys.executable, "-c", _UNIT_COMMAND, str(self._job)],
+                [sys.executable, "-P", "-c", _UNIT_COMMAND, str(self._job), *_import_path()],
                 stdin=subprocess.DEVNULL,
                 pass_fds=(alive,),
             )
@@ -349,6 +371,58 @@ class SchedulerLost(RuntimeError):
 
 # Seconds between two looks at the scheduler connection while units run on the cluster.
 SCHEDULER_POLL_S = 0.25
+# Dask's configuration of the driver's TLS certificates (its client role).
+_TLS_KEYS = (
+    "distributed.comm.tls.ca-file",
+    "distributed.comm.tls.client.cert",
+    "distributed.comm.tls.client.key",
+)
+
+
+def _environment_variable(key: str) -> str:
+    """The variable that sets Dask configuration ``key``.
+
+    >>> _environment_variable("distributed.comm.tls.ca-file")
+    'DASK_DISTRIBUTED__COMM__TLS__CA_FILE'
+    """
+    return "DASK_" + key.upper().replace(".", "__").replace("-", "_")
+
+
+def _check_security(address: str) -> None:
+    """Refuse, in one line, a scheduler address that the driver's Dask configuration cannot
+    reach as it asks: a ``tls://`` address without the certificates, or with ones that do not
+    load, or another scheme where the configuration requires encryption.
+
+    ``distributed.Client`` reads the same configuration (``Security()``) when it is given no
+    ``security``, as here; without these checks it fails with a traceback.
+    """
+    from distributed.comm.addressing import parse_address
+    from distributed.security import Security
+
+    security = Security()
+    tls = parse_address(address)[0] == "tls"
+    if security.require_encryption and not tls:
+        raise EngineError(
+            "the Dask configuration requires encryption (distributed.comm.require-encryption): "
+            f"the scheduler's address must be tls://HOST:PORT, not {address}"
+        )
+    if not tls:
+        return
+    if not (security.tls_ca_file and security.tls_client_cert):
+        raise EngineError(
+            f"the Dask scheduler at {address} uses TLS, and no certificates are configured: set "
+            f"{', '.join(_TLS_KEYS)} in the Dask configuration (or the environment variables "
+            f"{', '.join(map(_environment_variable, _TLS_KEYS))})"
+        )
+    try:
+        security.get_connection_args("client")
+    except OSError as exc:  # a missing file, or an ssl.SSLError
+        files = (security.tls_ca_file, security.tls_client_cert, security.tls_client_key)
+        # The configuration may hold a certificate's PEM text instead of its file's name.
+        shown = ["(PEM text)" if value and "\n" in value else value for value in files]
+        named = ", ".join(f"{key} {value}" for key, value in zip(_TLS_KEYS, shown, strict=True))
+        message = f"the TLS certificates for {address} do not load ({named}): {exc}"
+        raise EngineError(message) from exc
 
 
 class DaskEngine:
@@ -365,8 +439,9 @@ class DaskEngine:
     Parameters
     ----------
     address : str
-        The scheduler, e.g. ``tcp://10.0.0.5:8786`` — or a ``distributed.Client``-compatible
-        cluster object (tests pass a ``LocalCluster``).
+        The scheduler, e.g. ``tcp://10.0.0.5:8786``, or ``tls://10.0.0.5:8786`` with the TLS
+        certificates in Dask's configuration (``distributed.comm.tls.*``) — or a
+        ``distributed.Client``-compatible cluster object (tests pass a ``LocalCluster``).
     connect_timeout_s : float
         How long to try to reach the scheduler.
     deadline : callable
@@ -383,6 +458,8 @@ class DaskEngine:
     ) -> None:
         from distributed import Client
 
+        if isinstance(address, str):
+            _check_security(address)
         try:
             self._client = Client(address, timeout=f"{connect_timeout_s}s")
         except (OSError, TimeoutError, ValueError) as exc:

@@ -84,17 +84,33 @@ def _fault_planners_registered():
 
 
 class Cluster:
-    """A ``dask scheduler`` and a ``dask worker`` with two worker processes, on loopback."""
+    """A ``dask scheduler`` and a ``dask worker`` with two worker processes, on loopback.
 
-    def __init__(self, folder: Path) -> None:
+    Parameters
+    ----------
+    folder : Path
+        Where the logs and the workers' local directory go.
+    env : mapping
+        Variables added to every process's environment (such as Dask's configuration).
+    cwd : Path
+        The folder the processes are started in (default: this process's).
+    """
+
+    def __init__(
+        self, folder: Path, *, env: Mapping[str, str] | None = None, cwd: Path | None = None
+    ) -> None:
         self.folder = folder
+        self.cwd = cwd
         self.processes: list[subprocess.Popen] = []
+        extra = dict(env or {})
         # The scheduler never runs a planner; the workers' unit processes need the test ones.
-        self.scheduler = self._start("scheduler", os.environ, "scheduler", *self._scheduler_args())
+        self.scheduler = self._start(
+            "scheduler", {**os.environ, **extra}, "scheduler", *self._scheduler_args()
+        )
         self.address = self._read_address()
         self.workers = self._start(
             "worker",
-            fault_planners.environment(),
+            {**fault_planners.environment(), **extra},
             "worker",
             self.address,
             "--nthreads",
@@ -128,6 +144,7 @@ class Cluster:
                 stdout=out,
                 stderr=subprocess.STDOUT,
                 env=env,
+                cwd=self.cwd,
                 start_new_session=True,  # its own process group: stopped with its children
             )
         self.processes.append(process)
@@ -159,11 +176,12 @@ class Cluster:
 
 
 @contextlib.contextmanager
-def cluster(folder: Path) -> Iterator[Cluster]:
+def cluster(folder: Path, **options) -> Iterator[Cluster]:
+    """A :class:`Cluster` in ``folder`` (made if need be), stopped on the way out."""
     folder.mkdir(parents=True, exist_ok=True)
     started = None
     try:
-        started = Cluster(folder)
+        started = Cluster(folder, **options)
         yield started
     finally:
         if started is not None:
