@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import argparse
+import os
 from collections.abc import Callable
+from pathlib import Path
 
 from study.errors import UsageError
 
@@ -40,3 +42,23 @@ def number_type(
 
 
 positive_int = number_type(int, lambda v: v >= 1, "a positive whole number")
+
+
+def utf8_path(path: Path, what: str, advice: str) -> None:
+    """Refuse ``path`` with a ``UsageError`` if its name is not UTF-8: the command could
+    neither print it nor pass it on as text. The message shows such bytes as ``\\xNN``.
+
+    Parameters
+    ----------
+    path : Path
+        The path from the command line.
+    what : str
+        The argument it came from, such as ``--out``.
+    advice : str
+        What to do instead.
+    """
+    try:
+        str(path).encode("utf-8")
+    except UnicodeEncodeError:
+        shown = os.fsencode(path).decode("utf-8", "backslashreplace")
+        raise UsageError(f"{what} {shown} is not a UTF-8 path: {advice}") from None

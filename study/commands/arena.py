@@ -24,7 +24,7 @@ import sqlite3
 import warnings
 from pathlib import Path
 
-from study.commands._args import number_type
+from study.commands._args import number_type, utf8_path
 from study.errors import UsageError
 from study.results import DATABASE
 
@@ -71,7 +71,8 @@ def arena_database(folder: Path) -> Path:
     if not database.is_file():
         raise UsageError(f"no {DATABASE} in {folder}: is it a `study run` folder?")
     try:
-        with sqlite3.connect(f"file:{database}?mode=ro", uri=True) as db:
+        # Read-only needs a URI, whose path part must be quoted (# ? % are URI syntax).
+        with sqlite3.connect(f"{database.absolute().as_uri()}?mode=ro", uri=True) as db:
             tables = {row[0] for row in db.execute("SELECT name FROM sqlite_master")}
     except sqlite3.DatabaseError as exc:
         raise UsageError(f"{database} is not an SQLite database ({exc})") from None
@@ -99,6 +100,8 @@ def _check_port_free(port: int) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    # Planner Arena opens the database by a name in text.
+    utf8_path(args.results, "RESULTS_DIR", "Planner Arena cannot open it; rename the folder")
     database = arena_database(args.results)
     _check_port_free(args.port)
     # Planner Arena reads DATABASE when its app module is imported: set it first.

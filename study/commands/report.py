@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from study.commands._args import number_type
+from study.commands._args import number_type, utf8_path
+from study.errors import UsageError
 from study.report import write_report
 from study.results import ResultsError
 from study.stats import Rule
@@ -59,9 +60,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Write the report; prints the files written."""
+    if args.out is not None:
+        utf8_path(args.out, "--out", "choose a folder whose name is UTF-8")
     for path in write_report(args.results, args.out, rule_from(args)):
         print(path)
     return 0
 
 
-USER_ERRORS = (ResultsError,)
+USER_ERRORS = (ResultsError, UsageError)

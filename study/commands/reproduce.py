@@ -57,10 +57,7 @@ def run(args: argparse.Namespace) -> int:
     out = args.out or Path("results") / ("paper-quick" if args.quick else "paper")
     stored = stored_identity(out)
     if args.reuse:
-        if stored is None:
-            raise ResultsError(f"{out}: no results to reuse; run `study reproduce` first")
-        if stored["narrowing"] != identity(experiment, narrowing)["narrowing"]:
-            raise UsageError(f"{out} holds a run with other settings ({stored['narrowing']})")
+        check_reusable(out, stored, identity(experiment, narrowing))
     else:
         if stored is not None and stored != identity(experiment, narrowing):
             # Results of other code or settings are kept aside, never mixed in or deleted;
@@ -85,6 +82,48 @@ def run(args: argparse.Namespace) -> int:
     for path in write_report(out, rule=rule_from(args)):
         print(path)
     return 1 if not args.reuse and summary.failures else 0
+
+
+def check_reusable(out: Path, stored: dict | None, wanted: dict) -> None:
+    """Refuse to report from ``out`` unless it holds a run of the experiment file and the
+    narrowing of ``wanted`` (the code may differ: the report names the code that ran).
+
+    Parameters
+    ----------
+    out : Path
+        The results folder.
+    stored : dict or None
+        Its :func:`~study.run.runner.stored_identity`.
+    wanted : dict
+        The paper run's :func:`~study.run.runner.identity` with these options.
+
+    Raises
+    ------
+    ResultsError
+        ``out`` holds no results.
+    UsageError
+        They are of another experiment, another version of its file, or other settings.
+    """
+    if stored is None:
+        raise ResultsError(f"{out}: no results to reuse; run `study reproduce` first")
+    before, now = stored.get("experiment") or {}, wanted["experiment"]
+    if before.get("name") != now["name"]:
+        raise UsageError(
+            f"{out} holds a run of the experiment {before.get('name')!r}, not {now['name']!r}: "
+            "choose the folder of a `study reproduce` run with --out"
+        )
+    if before.get("sha256") != now["sha256"]:
+        raise UsageError(
+            f"{out} holds a run of another version of {now['file']} (SHA-256 "
+            f"{str(before.get('sha256'))[:16]}…, now {now['sha256'][:16]}…): run `study "
+            "reproduce` without --reuse to run the current one"
+        )
+    if stored.get("narrowing") != wanted["narrowing"]:
+        raise UsageError(
+            f"{out} holds a run with other settings (narrowing {stored.get('narrowing')}; "
+            f"with these options {wanted['narrowing']}): add or drop --quick, or choose "
+            "another --out"
+        )
 
 
 USER_ERRORS = (ResultsError, UsageError)

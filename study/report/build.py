@@ -515,10 +515,14 @@ def build_report(
     bound = sorted(budget_bound(grouped))
     reference = IMPROVED if IMPROVED in set(grouped["planner_config"]) else None
     limits = sorted(set(grouped["time_limit_s"])) if "time_limit_s" in grouped else []
+    compared = (
+        f"with its ratio to `{reference}` and the verdict of the paired test"
+        if reference is not None
+        else f"with no ratio or paired test: the reference planner `{IMPROVED}` did not run"
+    )
     doc.paragraph(
-        "Median over queries of OMPL's time per run (the same clock for every planner), with "
-        f"its ratio to `{reference}` and the verdict of the paired test; the grid planners' "
-        "own search timer is in the appendix's metrics table. "
+        "Median over queries of OMPL's time per run (the same clock for every planner), "
+        f"{compared}; the grid planners' own search timer is in the appendix's metrics table. "
         + (
             f"{', '.join(f'`{b}`' for b in bound)} run until their time limit "
             f"({', '.join(human.duration(x) for x in limits)}): their time is the budget, not "

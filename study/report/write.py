@@ -3,14 +3,20 @@ and a self-contained ``report.html``."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
+from study.errors import UsageError
 from study.figures import save_figure
 from study.report.build import build_report
 from study.report.document import FIGURE_DIR
 from study.report.progress import load_progress
-from study.results import load_results
+from study.results import atomic_write_text, load_results
 from study.stats import Rule
+
+# Written into a report folder other than the results folder, naming the results folder it
+# reports on: a later report of those results may overwrite the folder, nothing else may.
+MARKER = ".study-report.json"
 
 
 def write_report(
@@ -18,20 +24,24 @@ def write_report(
 ) -> list[Path]:
     """Write the report of the results folder ``folder`` into ``out`` (default: ``folder``).
 
-    Returns every file written: ``table2.csv`` and ``table2.md`` for results of the paper's
-    maps, the report's CSV tables (``tables/*.csv``), ``figures/<name>.png`` and ``.pdf``,
-    ``report.md`` and ``report.html``.
+    An ``out`` other than ``folder`` must be new, empty, or a folder that an earlier report of
+    the same results folder wrote: the report marks it with ``.study-report.json``.
+
+    Returns every file written: ``.study-report.json`` in such an ``out``, ``table2.csv`` and
+    ``table2.md`` for results of the paper's maps, the report's CSV tables (``tables/*.csv``),
+    ``figures/<name>.png`` and ``.pdf``, ``report.md`` and ``report.html``.
 
     Raises
     ------
     ResultsError
         ``folder`` is not a study's results, or holds no committed runs.
+    UsageError
+        ``out`` is a file, or holds files this report did not write.
     """
     runs, paths, manifest = load_results(folder)
-    report = build_report(runs, paths, manifest, rule, progress=load_progress(folder))
     out = Path(out or folder)
-    out.mkdir(parents=True, exist_ok=True)
-    written: list[Path] = []
+    written = _prepare_out(Path(folder), out)
+    report = build_report(runs, paths, manifest, rule, progress=load_progress(folder))
     if report.table2 is not None:
         report.table2.to_csv(out / "table2.csv", index=False)
         (out / "table2.md").write_text(report.table2_document.markdown())
@@ -46,3 +56,38 @@ def write_report(
     (out / "report.md").write_text(report.document.markdown())
     (out / "report.html").write_text(report.document.html(out))
     return [*written, out / "report.md", out / "report.html"]
+
+
+def _prepare_out(folder: Path, out: Path) -> list[Path]:
+    """Check that the report may be written into ``out`` and create it; the marker written."""
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"{out} is a file, not a folder: choose a folder for the report (--out)")
+    if out.resolve() == folder.resolve():
+        return []
+    results = str(folder.resolve())
+    try:
+        if out.is_dir() and any(out.iterdir()):
+            other = _report_of(out)
+            if other is None:
+                raise UsageError(
+                    f"{out} is not empty and holds no report of {folder}: choose a new or "
+                    "empty folder with --out (a report would overwrite report.md, figures/ …)"
+                )
+            if other != results:
+                raise UsageError(
+                    f"{out} holds the report of {other}, not of {folder}: choose a new or "
+                    "empty folder with --out"
+                )
+        out.mkdir(parents=True, exist_ok=True)
+        atomic_write_text(out / MARKER, json.dumps({"report_of": results}) + "\n")
+    except OSError as exc:
+        raise UsageError(f"cannot write the report into {out}: {exc.strerror}") from None
+    return [out / MARKER]
+
+
+def _report_of(out: Path) -> str | None:
+    """The results folder whose report ``out`` holds (``None``: none, or not readable)."""
+    try:
+        return json.loads((out / MARKER).read_text())["report_of"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
