@@ -14,7 +14,6 @@ from planners import PlannerConfigError, QueryError, SearchResult
 from study.commands._args import key_values
 from study.commands.maps import add_map_options, parse_map_options
 from study.errors import UsageError
-from study.figures.maps import map_picture
 
 
 def planner_help() -> str:
@@ -107,6 +106,8 @@ def run(args: argparse.Namespace) -> int:
         args.planner, grid, start, goal, return_expanded=args.png is not None, **params
     )
     if args.png is not None:
+        from study.figures.maps import map_picture  # matplotlib, only for a picture
+
         try:
             picture = map_picture(
                 grid,

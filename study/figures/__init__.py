@@ -17,18 +17,38 @@ backend; `save_figure` writes them. Sizes are those of a two-column paper (`styl
 one column, `style.PAGE_IN` for the full width), with fonts of 7–8 pt.
 """
 
-from study.figures.ablation import ablation_figure
-from study.figures.convergence import convergence_figure
-from study.figures.distributions import box_figure, ecdf_figure
-from study.figures.layout import save_figure
-from study.figures.maps import (
-    comparison_figure,
-    draw_map,
-    paths_figure,
-    safety_figure,
-    search_figure,
-)
-from study.figures.pareto import pareto_figure, robot_figure
+import importlib
+
+# Each name loads its module on first use, so that a command that needs one figure module
+# (``study solve --png`` needs only the map pictures) does not import the statistics behind
+# the others.
+_MODULES = {
+    "ablation_figure": "ablation",
+    "box_figure": "distributions",
+    "comparison_figure": "maps",
+    "convergence_figure": "convergence",
+    "draw_map": "maps",
+    "ecdf_figure": "distributions",
+    "pareto_figure": "pareto",
+    "paths_figure": "maps",
+    "robot_figure": "pareto",
+    "safety_figure": "maps",
+    "save_figure": "layout",
+    "search_figure": "maps",
+}
+
+
+def __getattr__(name: str):
+    if name not in _MODULES:
+        raise AttributeError(f"module 'study.figures' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f"study.figures.{_MODULES[name]}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)
+
 
 __all__ = [
     "ablation_figure",
