@@ -21,7 +21,8 @@ import numpy as np
 from maps.errors import MapFormatError
 from maps.grid import GridMap, Provenance
 from maps.imagefile import read_image_channels
-from maps.limits import check_cell_count
+from maps.limits import check_cell_count, open_regular_file
+from maps.yamlfile import short_repr
 
 
 def load_image_map(
@@ -77,7 +78,8 @@ def load_npy_map(
     Parameters
     ----------
     path : str or os.PathLike
-        A ``.npy`` file holding a 2-D boolean or numeric array (pickled objects are refused).
+        A ``.npy`` file holding a 2-D boolean or numeric array (an array of Python objects, which
+        only unpickling could load, is refused).
     resolution_m : float
         Metres per cell.
     threshold : float, optional
@@ -88,19 +90,7 @@ def load_npy_map(
         Defaults to the file name's stem.
     """
     path = Path(path)
-    try:
-        # Memory-map first so that the shape is checked before anything large is read.
-        array = np.load(path, mmap_mode="r", allow_pickle=False)
-    except FileNotFoundError:
-        raise MapFormatError(path, "file not found") from None
-    except (ValueError, OSError, EOFError) as exc:
-        raise MapFormatError(path, f"not a readable .npy array ({exc})") from None
-    if not isinstance(array, np.ndarray) or array.ndim != 2:
-        shape = getattr(array, "shape", None)
-        raise MapFormatError(path, f"expected a 2-D array (H, W), got shape {shape}")
-    if array.size == 0:
-        raise MapFormatError(path, f"the array is empty (shape {array.shape})")
-    check_cell_count(array.shape[0], array.shape[1], path)
+    array = _map_npy(path)
     if array.dtype == bool:
         blocked = np.array(array)
         note = "boolean array, True = blocked"
@@ -129,12 +119,62 @@ def load_npy_map(
     )
 
 
+# What a loadable .npy file is, for the messages about one that is not.
+_NPY_EXPECTED = "expected a 2-D boolean or real numeric array written by numpy.save"
+# The header readers of the .npy versions numpy.save writes for such arrays.
+_NPY_HEADERS = {
+    (1, 0): np.lib.format.read_array_header_1_0,
+    (2, 0): np.lib.format.read_array_header_2_0,
+}
+
+
+def _map_npy(path: Path) -> np.ndarray:
+    """The array of a ``.npy`` file, memory-mapped once its header has been checked, so that
+    nothing large is read before its shape is known."""
+    with open_regular_file(path) as file:
+        try:
+            version = np.lib.format.read_magic(file)
+        except ValueError:
+            raise MapFormatError(
+                path, f"not a .npy file (it does not start with NumPy's header); {_NPY_EXPECTED}"
+            ) from None
+        read_header = _NPY_HEADERS.get(version)
+        if read_header is None:
+            raise MapFormatError(
+                path, f".npy format version {version[0]}.{version[1]} is not supported (1.0, 2.0)"
+            )
+        try:
+            shape, fortran_order, dtype = read_header(file)
+        except ValueError as exc:
+            raise MapFormatError(path, f"damaged .npy header ({exc}); {_NPY_EXPECTED}") from None
+        if len(shape) != 2:
+            raise MapFormatError(path, f"expected a 2-D array (H, W), got shape {shape}")
+        if 0 in shape:
+            raise MapFormatError(path, f"the array is empty (shape {shape})")
+        check_cell_count(shape[0], shape[1], path)
+        if dtype.hasobject:
+            raise MapFormatError(
+                path, f"the array holds Python objects, which are never loaded; {_NPY_EXPECTED}"
+            )
+        offset = file.tell()
+        needed = shape[0] * shape[1] * dtype.itemsize
+        present = os.fstat(file.fileno()).st_size - offset
+        if present < needed:
+            raise MapFormatError(
+                path,
+                f"the file ends after {present:,} bytes of data; its header's {shape} {dtype} "
+                f"array needs {needed:,}",
+            )
+        order = "F" if fortran_order else "C"
+        return np.memmap(file, dtype=dtype, mode="r", offset=offset, shape=shape, order=order)
+
+
 def _check_threshold(threshold: float) -> None:
     _check_finite(threshold, "threshold")
     if not 0.0 <= threshold <= 1.0:
-        raise ValueError(f"threshold must be in [0, 1], got {threshold!r}")
+        raise ValueError(f"threshold must be in [0, 1], got {short_repr(threshold)}")
 
 
 def _check_finite(value: float, label: str) -> None:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ValueError(f"{label} must be a finite number, got {value!r}")
+        raise ValueError(f"{label} must be a finite number, got {short_repr(value)}")

@@ -18,6 +18,7 @@ from typing import Any
 from maps.errors import MapFormatError
 from maps.grid import GridMap
 from maps.movingai import Scenario
+from maps.yamlfile import short_list, short_repr
 
 DATA_DIR = Path(__file__).resolve().parent / "data"
 
@@ -161,7 +162,9 @@ def entry(name: str) -> CatalogEntry:
     for item in catalog():
         if item.name == name:
             return item
-    raise KeyError(f"no map called {name!r} in the catalogue; known: {', '.join(catalog_names())}")
+    raise KeyError(
+        f"no map called {short_repr(name)} in the catalogue; known: {', '.join(catalog_names())}"
+    )
 
 
 def catalog_names() -> list[str]:
@@ -252,7 +255,7 @@ def _load_yaml_map(path: Path, options: dict[str, Any]) -> GridMap:
     if is_rmf_building_yaml(data):
         if "level" not in options:
             raise MapFormatError(
-                path, f"an Open-RMF building needs a level; levels: {', '.join(rmf_levels(path))}"
+                path, f"an Open-RMF building needs a level; levels: {short_list(rmf_levels(path))}"
             )
         return _call(load_rmf_level, path, options)
     if is_grid_yaml(data):
@@ -275,7 +278,7 @@ def _call(loader: Callable[..., GridMap], path: Path, options: dict[str, Any]) -
     if unknown:
         raise MapFormatError(
             path,
-            f"option {unknown[0]!r} does not apply to this map format; its options: "
+            f"option {short_repr(unknown[0])} does not apply to this map format; its options: "
             f"{', '.join(accepted)}",
         )
     try:

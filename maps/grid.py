@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from maps.limits import check_cell_count
+from maps.yamlfile import short_repr
 
 
 @dataclass(frozen=True)
@@ -84,16 +85,11 @@ class GridMap:
             raise ValueError(f"occupancy must have at least one cell, got shape {occ.shape}")
         occ.setflags(write=False)
         object.__setattr__(self, "occupancy", occ)
-        res = float(self.resolution_m)
-        if not math.isfinite(res) or res <= 0:
-            raise ValueError(f"resolution_m must be a positive number, got {self.resolution_m!r}")
-        object.__setattr__(self, "resolution_m", res)
-        origin = tuple(float(v) for v in self.origin_m)
-        if len(origin) == 2:
-            origin = (*origin, 0.0)
-        if len(origin) != 3 or not all(math.isfinite(v) for v in origin):
+        object.__setattr__(self, "resolution_m", _positive_resolution(self.resolution_m))
+        origin = _origin(self.origin_m)
+        if origin is None:
             raise ValueError(
-                f"origin_m must be (x, y[, yaw]) finite numbers, got {self.origin_m!r}"
+                f"origin_m must be (x, y[, yaw]) finite numbers, got {short_repr(self.origin_m)}"
             )
         object.__setattr__(self, "origin_m", origin)
 
@@ -173,9 +169,7 @@ class GridMap:
         >>> g.at_resolution(0.1).occupancy.astype(int).tolist()
         [[0, 1], [1, 1]]
         """
-        new = float(resolution_m)
-        if not math.isfinite(new) or new <= 0:
-            raise ValueError(f"resolution_m must be a positive number, got {resolution_m!r}")
+        new = _positive_resolution(resolution_m)
         ratio = new / self.resolution_m
         new_h = max(1, math.ceil(self.height / ratio - 1e-9))
         new_w = max(1, math.ceil(self.width / ratio - 1e-9))
@@ -220,7 +214,7 @@ class GridMap:
             A positive whole number.
         """
         if isinstance(factor, bool) or not isinstance(factor, (int, np.integer)) or factor < 1:
-            raise ValueError(f"factor must be a positive whole number, got {factor!r}")
+            raise ValueError(f"factor must be a positive whole number, got {short_repr(factor)}")
         if factor == 1:
             return self
         return self.at_resolution(self.resolution_m * int(factor))
@@ -260,3 +254,27 @@ def _any_blocked(occ: np.ndarray, rows, cols) -> np.ndarray:
         + table[np.ix_(r0, c0)]
     )
     return total > 0
+
+
+def _positive_resolution(value: object) -> float:
+    """``value`` as a positive finite float; a ``ValueError`` naming it otherwise."""
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        number = math.nan
+    if not math.isfinite(number) or number <= 0:
+        raise ValueError(f"resolution_m must be a positive number, got {short_repr(value)}")
+    return number
+
+
+def _origin(value: object) -> tuple[float, float, float] | None:
+    """``(x, y[, yaw])`` as three finite floats (yaw 0 when absent), or ``None``."""
+    try:
+        origin = tuple(float(v) for v in value)
+    except (TypeError, ValueError):
+        return None
+    if len(origin) == 2:
+        origin = (*origin, 0.0)
+    if len(origin) != 3 or not all(math.isfinite(v) for v in origin):
+        return None
+    return origin

@@ -32,7 +32,7 @@ from maps.errors import MapFormatError
 from maps.grid import GridMap, Provenance
 from maps.limits import check_cell_count
 from maps.movingai import Scenario
-from maps.yamlfile import read_yaml_mapping
+from maps.yamlfile import read_yaml_mapping, short_repr
 
 _ALLOWED_KEYS = {"name", "description", "resolution_m", "licence", "note", "grid", "queries"}
 
@@ -66,12 +66,12 @@ def load_grid_yaml(path: str | os.PathLike, *, name: str | None = None) -> GridM
     return GridMap(
         occupancy,
         resolution_m=resolution,
-        name=name or str(data.get("name") or path.stem),
+        name=name or _text(path, data.get("name"), "name") or path.stem,
         provenance=Provenance(
             source=str(path),
             format="gridyaml",
-            licence=str(data.get("licence", "")),
-            note=str(data.get("note", "")),
+            licence=_text(path, data.get("licence", ""), "licence"),
+            note=_text(path, data.get("note", ""), "note"),
         ),
     )
 
@@ -90,7 +90,9 @@ def _parse_grid(path: Path, data: dict[str, Any]) -> np.ndarray:
     unknown = sorted(set(map(str, data)) - _ALLOWED_KEYS)
     if unknown:
         raise MapFormatError(
-            path, f"unknown key {unknown[0]!r}; expected keys: {', '.join(sorted(_ALLOWED_KEYS))}"
+            path,
+            f"unknown key {short_repr(unknown[0])}; expected keys: "
+            f"{', '.join(sorted(_ALLOWED_KEYS))}",
         )
     text = data.get("grid")
     if not isinstance(text, str) or not text.strip():
@@ -112,12 +114,19 @@ def _parse_grid(path: Path, data: dict[str, Any]) -> np.ndarray:
     return np.array([[c == "#" for c in row] for row in rows], dtype=bool)
 
 
+def _text(path: Path, value: Any, where: str) -> str:
+    """A text field: a scalar, as text (a list or mapping is a mistake, and could be huge)."""
+    if isinstance(value, (list, dict)):
+        raise MapFormatError(path, f"{where} must be text, got a {type(value).__name__}")
+    return "" if value is None else str(value)
+
+
 def _resolution(path: Path, data: dict[str, Any]) -> float:
     value = data.get("resolution_m", 1.0)
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise MapFormatError(path, f"resolution_m must be a number, got {value!r}")
+        raise MapFormatError(path, f"resolution_m must be a number, got {short_repr(value)}")
     if not math.isfinite(value) or value <= 0:
-        raise MapFormatError(path, f"resolution_m must be positive, got {value!r}")
+        raise MapFormatError(path, f"resolution_m must be positive, got {short_repr(value)}")
     return float(value)
 
 
@@ -153,7 +162,7 @@ def _parse_queries(path: Path, data: dict[str, Any], occupancy: np.ndarray) -> l
                 map_name=path.name,
                 width=width,
                 height=height,
-                name=str(query["name"]),
+                name=_text(path, query["name"], f"{where}.name"),
             )
         )
     return result

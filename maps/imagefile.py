@@ -10,7 +10,7 @@ import numpy as np
 from PIL import Image, UnidentifiedImageError
 
 from maps.errors import MapFormatError
-from maps.limits import check_cell_count
+from maps.limits import check_cell_count, open_regular_file
 
 
 def read_image_channels(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray | None]:
@@ -34,16 +34,15 @@ def read_image_channels(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray
     Raises
     ------
     MapFormatError
-        If the file is missing, is not an image Pillow can decode, or is too large.
+        If the file is missing, is not a regular file, is not an image Pillow can decode, or is
+        too large.
     """
     path = Path(path)
-    if not path.is_file():
-        raise MapFormatError(path, "image file not found")
     try:
-        with warnings.catch_warnings():
+        with warnings.catch_warnings(), open_regular_file(path, "image file") as file:
             # Our own cell limit applies below; Pillow's bomb warning would only repeat it.
             warnings.simplefilter("ignore", Image.DecompressionBombWarning)
-            with Image.open(path) as img:
+            with Image.open(file) as img:
                 width, height = img.size
                 check_cell_count(height, width, path)
                 img.load()

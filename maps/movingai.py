@@ -30,11 +30,24 @@ import numpy as np
 
 from maps.errors import MapFormatError
 from maps.grid import GridMap, Provenance
-from maps.limits import check_cell_count
+from maps.limits import check_cell_count, open_regular_file, read_bytes, read_capped
+from maps.yamlfile import short_repr
 
 BLOCKED_TERRAIN = frozenset("@OT")
 FREE_TERRAIN = frozenset(".G")
 POLICIES = ("free", "blocked")
+
+# The header ("type octile", "height H", "width W", "map") is some forty bytes; this leaves
+# room for blank lines and stays below Python's limit on the digits of an integer.
+MAP_HEADER_BYTES = 4096
+# Read past the rows the header declares: room for the blank lines a file may end with.
+MAP_SLACK_BYTES = 4096
+# A scenario line is under 70 bytes in the Moving AI sets (the map field may be a longer path),
+# and their largest file, maze512-1-0's, has 11,961 problems: 256 bytes for each of 100,000
+# lines is ample, and a file beyond that is refused before it is read.
+MAX_SCEN_LINE_BYTES = 256
+MAX_SCEN_LINES = 100_000
+MAX_SCEN_BYTES = MAX_SCEN_LINE_BYTES * MAX_SCEN_LINES
 
 _HEADER_LINE = re.compile(r"^(type|height|width)\s+(\S+)\s*$")
 
@@ -104,7 +117,9 @@ def load_movingai_map(
     ------
     MapFormatError
         For a bad header, a row of the wrong width, a wrong number of rows or an unknown
-        character; the message gives the line and column.
+        character (the message gives the line and column), a file that is not a regular file,
+        or one that goes on past what its header's size needs (the message gives the line):
+        no more of the file is read than that.
 
     Examples
     --------
@@ -116,23 +131,18 @@ def load_movingai_map(
     """
     for label, policy in (("swamp", swamp), ("water", water)):
         if policy not in POLICIES:
-            raise ValueError(f"{label} must be one of {POLICIES}, got {policy!r}")
+            raise ValueError(f"{label} must be one of {POLICIES}, got {short_repr(policy)}")
     path = Path(path)
-    lines = _read_lines(path)
-    height, width, first_row = _parse_map_header(path, lines)
-    check_cell_count(height, width, path)
+    lines, height, width, first_row, cut_line = _read_map_lines(path)
     rows = lines[first_row : first_row + height]
-    if len(rows) < height:
-        raise MapFormatError(
-            path,
-            f"expected {height} map rows after 'map', found {len(rows)}",
-            line=first_row + len(rows) + 1,
-        )
-    for extra, text in enumerate(lines[first_row + height :], start=first_row + height + 1):
-        if text.strip():
+    if cut_line is None:
+        if len(rows) < height:
             raise MapFormatError(
-                path, f"unexpected text after the {height} map rows: {text[:40]!r}", line=extra
+                path,
+                f"expected {height} map rows after 'map', found {len(rows)}",
+                line=first_row + len(rows) + 1,
             )
+        _check_after_rows(path, lines, first_row, height)
     passable = FREE_TERRAIN | {c for c, p in (("S", swamp), ("W", water)) if p == "free"}
     known = FREE_TERRAIN | BLOCKED_TERRAIN | {"S", "W"}
     occupancy = np.empty((height, width), dtype=bool)
@@ -153,6 +163,22 @@ def load_movingai_map(
                 line=lineno,
             )
         occupancy[y] = ~np.isin(chars, [c.encode() for c in passable])
+    if cut_line is not None:
+        # The rows read are all right, so the file is longer than its header allows here.
+        if cut_line <= first_row + height:
+            raise MapFormatError(
+                path,
+                f"map row {cut_line - first_row - 1} is longer than the width {width} the header "
+                "declares",
+                line=cut_line,
+            )
+        _check_after_rows(path, lines, first_row, height)
+        raise MapFormatError(
+            path,
+            f"more data than the {width}x{height} map its header declares: the file goes on "
+            f"past its {height} rows and {MAP_SLACK_BYTES:,} bytes after them",
+            line=cut_line,
+        )
     return GridMap(
         occupancy,
         resolution_m=1.0,
@@ -199,13 +225,17 @@ def load_scenarios(path: str | os.PathLike, grid: GridMap | None = None) -> list
     MapFormatError
         For a missing or unknown version line, a line without nine fields, non-numeric fields,
         a negative or non-finite length, coordinates outside the declared size, or (with
-        ``grid``) a line that names another map or declares another size.
+        ``grid``) a line that names another map or declares another size; for a file that is
+        not a regular file or has more than :data:`MAX_SCEN_BYTES` bytes.
     """
     path = Path(path)
-    lines = _read_lines(path)
-    if not lines or not re.fullmatch(r"version\s+1(\.0+)?\s*", lines[0]):
-        got = lines[0][:40] if lines else "an empty file"
-        raise MapFormatError(path, f"expected 'version 1' on the first line, got {got!r}", line=1)
+    lines = _decode_lines(path, read_capped(path, MAX_SCEN_BYTES, "scenario file"))
+    if not lines:
+        raise MapFormatError(path, "empty file: expected 'version 1' on the first line")
+    if not re.fullmatch(r"version\s+1(\.0+)?\s*", lines[0]):
+        raise MapFormatError(
+            path, f"expected 'version 1' on the first line, got {lines[0][:40]!r}", line=1
+        )
     expected_map = _map_file_name(grid) if grid is not None else None
     scenarios = []
     for lineno, text in enumerate(lines[1:], start=2):
@@ -226,7 +256,7 @@ def _check_against_grid(path: Path, sc: Scenario, grid: GridMap, expected_map: s
     named = _base_name(sc.map_name)
     if expected_map and named != expected_map:
         raise MapFormatError(
-            path, f"scenario is for map {named!r}, not {expected_map!r}", line=sc.line
+            path, f"scenario is for map {short_repr(named)}, not {expected_map!r}", line=sc.line
         )
     if (sc.width, sc.height) != (grid.width, grid.height):
         raise MapFormatError(
@@ -268,7 +298,9 @@ def _parse_scenario(path: Path, lineno: int, text: str) -> Scenario:
         raise MapFormatError(path, "field optimal_length must be a number", line=lineno) from None
     if not math.isfinite(length) or length < 0:
         raise MapFormatError(
-            path, f"optimal_length must be a finite number >= 0, got {numbers[6]}", line=lineno
+            path,
+            f"optimal_length must be a finite number >= 0, got {short_repr(numbers[6])}",
+            line=lineno,
         )
     bucket, width, height, sx, sy, gx, gy = ints
     if width <= 0 or height <= 0:
@@ -299,16 +331,39 @@ def _is_int(text: str) -> bool:
     return True
 
 
-def _read_lines(path: Path) -> list[str]:
-    """The file's lines without their LF or CRLF endings; one clear error if it is unreadable."""
-    try:
-        data = path.read_bytes()
-    except FileNotFoundError:
-        raise MapFormatError(path, "file not found") from None
-    except IsADirectoryError:
-        raise MapFormatError(path, "is a directory, not a file") from None
-    except OSError as exc:
-        raise MapFormatError(path, f"cannot read the file ({exc.strerror})") from None
+def _read_map_lines(path: Path) -> tuple[list[str], int, int, int, int | None]:
+    """Read a ``.map`` file, no further than its header's size allows.
+
+    Returns the complete lines read, the height and width, the index of the first map row and,
+    when the file goes on past what its map can need, the 1-based line where it is cut (that
+    line is not among the lines returned).
+    """
+    with open_regular_file(path) as file:
+        head = read_bytes(file, MAP_HEADER_BYTES, path)
+        if not head:
+            raise MapFormatError(path, "empty file: expected a Moving AI .map header")
+        header = _decode_lines(path, head)
+        complete = len(head) < MAP_HEADER_BYTES
+        if not complete and not head.endswith(b"\n"):
+            header.pop()  # cut by the read: not a header line
+        height, width, first_row = _parse_map_header(path, header, complete)
+        check_cell_count(height, width, path)
+        # The byte offset of the first map row (one past the end when the file ends at 'map').
+        body = sum(len(line) + 1 for line in head.split(b"\n", first_row)[:first_row])
+        # A row is its characters and a line end (CRLF at most).
+        limit = body + height * (width + 2) + MAP_SLACK_BYTES
+        data = head + read_bytes(file, max(0, limit + 1 - len(head)), path)
+    if len(data) <= limit:
+        return _decode_lines(path, data), height, width, first_row, None
+    data = data[:limit]
+    lines = _decode_lines(path, data)
+    if not data.endswith(b"\n"):
+        lines.pop()  # the line the limit cuts
+    return lines, height, width, first_row, data.count(b"\n") + 1
+
+
+def _decode_lines(path: Path, data: bytes) -> list[str]:
+    """The lines of ASCII ``data`` without their LF or CRLF endings."""
     try:
         text = data.decode("ascii")
     except UnicodeDecodeError as exc:
@@ -320,8 +375,19 @@ def _read_lines(path: Path) -> list[str]:
     return lines
 
 
-def _parse_map_header(path: Path, lines: list[str]) -> tuple[int, int, int]:
-    """Return ``(height, width, index of the first map row)``."""
+def _check_after_rows(path: Path, lines: list[str], first_row: int, height: int) -> None:
+    """Refuse text on the lines after the ``height`` map rows."""
+    end = first_row + height
+    for extra, text in enumerate(lines[end:], start=end + 1):
+        if text.strip():
+            raise MapFormatError(
+                path, f"unexpected text after the {height} map rows: {text[:40]!r}", line=extra
+            )
+
+
+def _parse_map_header(path: Path, lines: list[str], complete: bool) -> tuple[int, int, int]:
+    """Return ``(height, width, index of the first map row)``; ``complete`` is whether
+    ``lines`` run to the end of the file."""
     values: dict[str, str] = {}
     for index, text in enumerate(lines):
         lineno = index + 1
@@ -346,12 +412,19 @@ def _parse_map_header(path: Path, lines: list[str]) -> tuple[int, int, int]:
         if key in values:
             raise MapFormatError(path, f"header line '{key}' appears twice", line=lineno)
         if key == "type" and value != "octile":
-            raise MapFormatError(path, f"map type must be 'octile', got {value!r}", line=lineno)
+            raise MapFormatError(
+                path, f"map type must be 'octile', got {short_repr(value)}", line=lineno
+            )
         if key in ("height", "width") and not (value.isdigit() and int(value) > 0):
             raise MapFormatError(
-                path, f"{key} must be a positive whole number, got {value!r}", line=lineno
+                path, f"{key} must be a positive whole number, got {short_repr(value)}", line=lineno
             )
         values[key] = value
     else:
+        if not complete:
+            raise MapFormatError(
+                path,
+                f"no 'map' line in the first {MAP_HEADER_BYTES:,} bytes: not a Moving AI .map file",
+            )
         raise MapFormatError(path, "no 'map' line: not a Moving AI .map file", line=len(lines))
     return int(values["height"]), int(values["width"]), index + 1

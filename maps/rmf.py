@@ -94,8 +94,8 @@ import numpy as np
 
 from maps.errors import MapFormatError
 from maps.grid import GridMap, Provenance
-from maps.limits import check_cell_count
-from maps.yamlfile import read_yaml_mapping
+from maps.limits import check_cell_count, open_regular_file, read_bytes, read_capped
+from maps.yamlfile import read_yaml_mapping, short_list, short_repr
 
 logger = logging.getLogger(__name__)
 
@@ -107,6 +107,9 @@ RMF_LIFT_GAP_M = 0.05
 DOOR_POLICIES = ("open", "closed")
 OUTSIDE_POLICIES = ("blocked", "free")
 LIFT_POLICIES = ("blocked", "free")
+
+# A ROS package.xml is a few kilobytes; the licence is not looked for in a larger file.
+_PACKAGE_XML_BYTES = 2**20
 
 # Tolerance, in cell units, of the rectangle–square overlap test: far below any real geometry
 # and far above the rounding error of coordinates of a few thousand cells.
@@ -273,16 +276,20 @@ def load_rmf_level(
     used = sorted({i for edge in walls + door_edges for i in edge} | {i for p in floors for i in p})
     if not used:
         raise MapFormatError(
-            building.path, f"level {level!r}: no walls, doors or floors to rasterise"
+            building.path, f"level {short_repr(level)}: no walls, doors or floors to rasterise"
         )
     pts = verts[used]
     if not np.all(np.isfinite(pts)):
-        raise MapFormatError(building.path, f"level {level!r}: vertex coordinates out of range")
+        raise MapFormatError(
+            building.path, f"level {short_repr(level)}: vertex coordinates out of range"
+        )
     lo = pts.min(axis=0) - margin
     hi = pts.max(axis=0) + margin
     extent = (hi - lo) / res
     if not np.all(np.isfinite(extent)):
-        raise MapFormatError(building.path, f"level {level!r}: vertex coordinates out of range")
+        raise MapFormatError(
+            building.path, f"level {short_repr(level)}: vertex coordinates out of range"
+        )
     width = max(1, math.ceil(extent[0] - 1e-9))
     height = max(1, math.ceil(extent[1] - 1e-9))
     check_cell_count(height, width, building.path)
@@ -290,7 +297,9 @@ def load_rmf_level(
     for lift, corners, _ in shafts:
         # Beyond 2**52 cells coordinates lose whole cells; such a lift is no real geometry.
         if not np.all(np.abs(raster.to_cells(corners)) < 2.0**52):
-            raise MapFormatError(building.path, f"lift {lift!r}: position or size out of range")
+            raise MapFormatError(
+                building.path, f"lift {short_repr(lift)}: position or size out of range"
+            )
 
     floor = np.zeros((height, width), dtype=bool)
     for poly in floors:
@@ -336,14 +345,14 @@ def load_rmf_level(
 def _positive(value: Any, what: str) -> float:
     number = _as_float(value)
     if number is None or number <= 0:
-        raise ValueError(f"{what} must be a positive finite number, got {value!r}")
+        raise ValueError(f"{what} must be a positive finite number, got {short_repr(value)}")
     return number
 
 
 def _non_negative(value: Any, what: str) -> float:
     number = _as_float(value)
     if number is None or number < 0:
-        raise ValueError(f"{what} must be a finite number >= 0, got {value!r}")
+        raise ValueError(f"{what} must be a finite number >= 0, got {short_repr(value)}")
     return number
 
 
@@ -359,7 +368,9 @@ def _as_float(value: Any) -> float | None:
 
 def _choice(value: Any, what: str, choices: tuple[str, ...]) -> None:
     if value not in choices:
-        raise ValueError(f"{what} must be one of {', '.join(map(repr, choices))}, got {value!r}")
+        raise ValueError(
+            f"{what} must be one of {', '.join(map(repr, choices))}, got {short_repr(value)}"
+        )
 
 
 # -- reading the file --------------------------------------------------------------------------
@@ -387,30 +398,37 @@ class _Building:
             raise MapFormatError(self.path, "'levels' is empty: the building has no levels")
         for lname, node in self.levels.items():
             if not isinstance(node, dict):
-                raise MapFormatError(self.path, f"level {lname!r}: expected a mapping")
+                raise MapFormatError(self.path, f"level {short_repr(lname)}: expected a mapping")
         system = data.get("coordinate_system", "reference_image")
         if system != "reference_image":
             raise MapFormatError(
                 self.path,
-                f"coordinate_system {system!r} is not supported (only 'reference_image')",
+                f"coordinate_system {short_repr(system)} is not supported (only 'reference_image')",
             )
         ref = data.get("reference_level_name", next(iter(self.levels)))
         if str(ref) not in self.levels:
             raise MapFormatError(
-                self.path, f"reference_level_name {ref!r} is not a level ({self._level_list()})"
+                self.path,
+                f"reference_level_name {short_repr(ref)} is not a level ({self._level_list()})",
             )
         self.reference = str(ref)
         title = data.get("building_name", data.get("name"))
+        if isinstance(title, (list, dict)):
+            raise MapFormatError(
+                self.path, f"building_name must be text, got a {type(title).__name__}"
+            )
         self.name = str(title) if title is not None else self.path.name.split(".")[0]
         self._frames: dict[str, RmfLevelFrame] = {}
 
     def _level_list(self) -> str:
-        return "levels are " + ", ".join(map(repr, self.levels))
+        return "levels are " + short_list(self.levels)
 
     def level_name(self, level: Any) -> str:
         key = str(level)
         if key not in self.levels:
-            raise MapFormatError(self.path, f"unknown level {level!r}: {self._level_list()}")
+            raise MapFormatError(
+                self.path, f"unknown level {short_repr(level)}: {self._level_list()}"
+            )
         return key
 
     def _list(self, level: str, key: str) -> list:
@@ -419,12 +437,13 @@ class _Building:
             return []
         if not isinstance(value, list):
             raise MapFormatError(
-                self.path, f"level {level!r}: '{key}' must be a list, found {type(value).__name__}"
+                self.path,
+                f"level {short_repr(level)}: '{key}' must be a list, found {type(value).__name__}",
             )
         return value
 
     def _fail(self, level: str, key: str, index: int, message: str) -> MapFormatError:
-        return MapFormatError(self.path, f"level {level!r}: {key}[{index}]: {message}")
+        return MapFormatError(self.path, f"level {short_repr(level)}: {key}[{index}]: {message}")
 
     def vertices(self, level: str) -> np.ndarray:
         """The level's vertices as an ``(N, 2)`` array of drawing pixels."""
@@ -435,7 +454,10 @@ class _Building:
             x, y = _number(vertex[0]), _number(vertex[1])
             if x is None or y is None:
                 raise self._fail(
-                    level, "vertices", i, f"x and y must be finite numbers, got {vertex[:2]!r}"
+                    level,
+                    "vertices",
+                    i,
+                    f"x and y must be finite numbers, got {short_repr(vertex[:2])}",
                 )
             rows.append((x, y))
         return np.array(rows, dtype=float).reshape(-1, 2)
@@ -443,7 +465,10 @@ class _Building:
     def _index(self, level: str, key: str, i: int, value: Any, count: int) -> int:
         if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value < count:
             raise self._fail(
-                level, key, i, f"vertex index {value!r} out of range (the level has {count})"
+                level,
+                key,
+                i,
+                f"vertex index {short_repr(value)} out of range (the level has {count})",
             )
         return value
 
@@ -479,7 +504,8 @@ class _Building:
         number = _number(value)
         if number is None:
             raise MapFormatError(
-                self.path, f"level {level!r}: elevation must be a number, got {value!r}"
+                self.path,
+                f"level {short_repr(level)}: elevation must be a number, got {short_repr(value)}",
             )
         return number
 
@@ -490,8 +516,8 @@ class _Building:
         if not raw:
             raise MapFormatError(
                 self.path,
-                f"level {level!r} has no measurements, so its scale (metres per pixel) is "
-                "unknown; add a measurement between two vertices",
+                f"level {short_repr(level)} has no measurements, so its scale (metres per pixel) "
+                "is unknown; add a measurement between two vertices",
             )
         ratios = []
         for i, (a, b) in enumerate(self.edges(level, "measurements")):
@@ -508,7 +534,7 @@ class _Building:
                     "measurements",
                     i,
                     f"expected a positive distance in metres ({{distance: [3, metres]}}), "
-                    f"got {params!r}",
+                    f"got {short_repr(params)}",
                 )
             length = float(np.hypot(*(verts[a] - verts[b])))
             if length <= 0:
@@ -520,7 +546,9 @@ class _Building:
             ratios.append(distance / length)
         scale = sum(ratios) / len(ratios)
         if not math.isfinite(scale) or scale <= 0:
-            raise MapFormatError(self.path, f"level {level!r}: measurements give no usable scale")
+            raise MapFormatError(
+                self.path, f"level {short_repr(level)}: measurements give no usable scale"
+            )
         return scale
 
     def _fiducials(self, level: str) -> dict[str, tuple[float, float]]:
@@ -532,7 +560,10 @@ class _Building:
             x, y = _number(fid[0]), _number(fid[1])
             if x is None or y is None:
                 raise self._fail(
-                    level, "fiducials", i, f"x and y must be finite numbers, got {fid[:2]!r}"
+                    level,
+                    "fiducials",
+                    i,
+                    f"x and y must be finite numbers, got {short_repr(fid[:2])}",
                 )
             found[str(fid[2])] = (x, -y)
         return found
@@ -573,8 +604,9 @@ class _Building:
                 if ref_d <= 0 or own_d <= 0 or not math.isfinite(ref_d * own_d):
                     raise MapFormatError(
                         self.path,
-                        f"level {level!r}: two fiducials shared with {self.reference!r} "
-                        "coincide, so they give no scale (or lie out of range)",
+                        f"level {short_repr(level)}: two fiducials shared with "
+                        f"{short_repr(self.reference)} coincide, so they give no scale (or lie "
+                        "out of range)",
                     )
                 turn = math.atan2(t1[1] - t0[1], t1[0] - t0[0]) - math.atan2(
                     r1[1] - r0[1], r1[0] - r0[0]
@@ -600,7 +632,9 @@ class _Building:
             f"{len(pairs)} fiducials shared with reference level {self.reference}",
         )
         if not all(math.isfinite(v) for v in (frame.scale_m_per_px, tx, ty)):
-            raise MapFormatError(self.path, f"level {level!r}: fiducials give no usable frame")
+            raise MapFormatError(
+                self.path, f"level {short_repr(level)}: fiducials give no usable frame"
+            )
         return frame
 
     # -- lifts ---------------------------------------------------------------------------------
@@ -610,7 +644,9 @@ class _Building:
             return default
         if str(floor) not in self.levels:
             raise MapFormatError(
-                self.path, f"lift {lift!r}: {key} {floor!r} is not a level ({self._level_list()})"
+                self.path,
+                f"lift {short_repr(lift)}: {key} {short_repr(floor)} is not a level "
+                f"({self._level_list()})",
             )
         return self.elevation(str(floor))
 
@@ -625,21 +661,25 @@ class _Building:
         shafts = []
         for lift, node in lifts.items():
             if not isinstance(node, dict):
-                raise MapFormatError(self.path, f"lift {lift!r}: expected a mapping")
+                raise MapFormatError(self.path, f"lift {short_repr(lift)}: expected a mapping")
             dims = {}
             for key in ("x", "y", "width", "depth", "yaw"):
                 dims[key] = _number(node.get(key))
                 if dims[key] is None:
                     raise MapFormatError(
                         self.path,
-                        f"lift {lift!r}: {key} must be a finite number, got {node.get(key)!r}",
+                        f"lift {short_repr(lift)}: {key} must be a finite number, "
+                        f"got {short_repr(node.get(key))}",
                     )
             if dims["width"] < 0 or dims["depth"] < 0:
-                raise MapFormatError(self.path, f"lift {lift!r}: width and depth must be >= 0")
+                raise MapFormatError(
+                    self.path, f"lift {short_repr(lift)}: width and depth must be >= 0"
+                )
             level_doors = node.get("level_doors") or {}
             if not isinstance(level_doors, dict):
                 raise MapFormatError(
-                    self.path, f"lift {lift!r}: level_doors must map level names to door lists"
+                    self.path,
+                    f"lift {short_repr(lift)}: level_doors must map level names to door lists",
                 )
             low = self._lift_floor_elevation(lift, node, "lowest_floor", -math.inf)
             high = self._lift_floor_elevation(lift, node, "highest_floor", math.inf)
@@ -650,8 +690,8 @@ class _Building:
             if str(ref) not in self.levels:
                 raise MapFormatError(
                     self.path,
-                    f"lift {lift!r}: reference_floor_name {ref!r} is not a level "
-                    f"({self._level_list()})",
+                    f"lift {short_repr(lift)}: reference_floor_name {short_repr(ref)} is not a "
+                    f"level ({self._level_list()})",
                 )
             cx, cy = self.frame(str(ref)).to_world(dims["x"], dims["y"])
             half_w = dims["width"] / 2 + RMF_LIFT_GAP_M
@@ -664,7 +704,7 @@ class _Building:
                 [cx + c * local[:, 0] - s * local[:, 1], cy + s * local[:, 0] + c * local[:, 1]]
             )
             if not np.all(np.isfinite(corners)):
-                raise MapFormatError(self.path, f"lift {lift!r}: position out of range")
+                raise MapFormatError(self.path, f"lift {short_repr(lift)}: position out of range")
             opens_here = level in {str(k) for k in level_doors}
             shafts.append((str(lift), corners, opens_here))
         return shafts
@@ -675,17 +715,19 @@ def _folder_licence(path: Path) -> str:
     folder = path.parent
     for fname in ("LICENSE", "LICENSE.txt", "LICENSE.md"):
         try:
-            head = (folder / fname).read_text(encoding="utf-8", errors="replace")[:2000]
-        except OSError:
-            continue
+            with open_regular_file(folder / fname) as file:
+                head = read_bytes(file, 2000, folder / fname).decode("utf-8", errors="replace")
+        except MapFormatError:
+            continue  # no such file, or one that is not a plain file: it names no licence
         if "Apache License" in head and "Version 2.0" in head:
             return "Apache-2.0"
         if head.lstrip().startswith("MIT License"):
             return "MIT"
     try:
-        xml = (folder / "package.xml").read_text(encoding="utf-8", errors="replace")
-    except OSError:
+        data = read_capped(folder / "package.xml", _PACKAGE_XML_BYTES, "package.xml")
+    except MapFormatError:
         return ""
+    xml = data.decode("utf-8", errors="replace")
     names = [m.strip() for m in re.findall(r"<license>([^<]*)</license>", xml) if m.strip()]
     if len(names) == 1 and re.fullmatch(r"Apache(-| License | )2\.0", names[0]):
         return "Apache-2.0"

@@ -16,7 +16,8 @@ YAML keys (read with PyYAML's safe loader only):
   case as nav2 lowercases it.
 
 Beyond a non-empty ``image`` and a three-element ``origin``, nav2 checks no value when loading.
-This module also requires a finite ``resolution > 0``, a finite origin,
+This module also requires an ``image`` name of at most 4,096 characters (``PATH_MAX``), a
+finite ``resolution > 0``, a finite origin,
 ``0 <= free_thresh <= occupied_thresh <= 1`` (strictly ``free_thresh < occupied_thresh`` in
 ``scale`` mode, where nav2 would divide by zero), and ``negate`` in ``{0, 1, false, true}``
 (nav2 takes any non-zero integer as true). A number written in a form that YAML 1.1 reads as a
@@ -74,7 +75,7 @@ import numpy as np
 from maps.errors import MapFormatError
 from maps.grid import GridMap, Provenance
 from maps.imagefile import read_image_channels
-from maps.yamlfile import read_yaml_mapping
+from maps.yamlfile import read_yaml_mapping, short_repr
 
 logger = logging.getLogger(__name__)
 
@@ -91,6 +92,9 @@ UNKNOWN_POLICIES = ("blocked", "free")
 
 #: nav2 costmap's default ``lethal_cost_threshold``.
 DEFAULT_LETHAL_THRESHOLD = 100
+
+# The longest path Linux opens (PATH_MAX): a longer 'image' cannot name a file.
+_MAX_PATH_CHARS = 4096
 
 # A decimal number as yaml-cpp reads one; YAML 1.1 (PyYAML) leaves "5e-2" or "1.0e3" a string.
 _DECIMAL = re.compile(r"[-+]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?")
@@ -172,8 +176,10 @@ def read_ros_map_yaml(yaml_path: str | os.PathLike) -> RosMapMeta:
     data = read_yaml_mapping(path)
 
     image = _require(data, "image", path)
-    if not isinstance(image, str) or not image.strip():
-        raise MapFormatError(path, f"'image' must be the image's file name, got {_show(image)}")
+    if not isinstance(image, str) or not image.strip() or len(image) > _MAX_PATH_CHARS:
+        raise MapFormatError(
+            path, f"'image' must be the image's file name, got {short_repr(image)}"
+        )
     image_path = Path(image)
     if not image_path.is_absolute():
         image_path = path.parent / image_path
@@ -183,14 +189,15 @@ def read_ros_map_yaml(yaml_path: str | os.PathLike) -> RosMapMeta:
         raise MapFormatError(
             path,
             "'resolution' must be a positive number of metres per cell, "
-            f"got {_show(data['resolution'])}",
+            f"got {short_repr(data['resolution'])}",
         )
 
     origin_value = _require(data, "origin", path)
     origin = _origin(origin_value)
     if origin is None:
         raise MapFormatError(
-            path, f"'origin' must be [x, y, yaw], three finite numbers, got {_show(origin_value)}"
+            path,
+            f"'origin' must be [x, y, yaw], three finite numbers, got {short_repr(origin_value)}",
         )
 
     free = _threshold(data, "free_thresh", path)
@@ -205,7 +212,7 @@ def read_ros_map_yaml(yaml_path: str | os.PathLike) -> RosMapMeta:
     mode = mode_value.lower() if isinstance(mode_value, str) else None
     if mode not in MODES:
         raise MapFormatError(
-            path, f"'mode' must be one of {', '.join(MODES)}, got {_show(mode_value)}"
+            path, f"'mode' must be one of {', '.join(MODES)}, got {short_repr(mode_value)}"
         )
     if mode == "scale" and free == occupied:
         raise MapFormatError(
@@ -220,7 +227,7 @@ def read_ros_map_yaml(yaml_path: str | os.PathLike) -> RosMapMeta:
         negate = bool(negate_value)
     else:
         raise MapFormatError(
-            path, f"'negate' must be 0, 1, true or false, got {_show(negate_value)}"
+            path, f"'negate' must be 0, 1, true or false, got {short_repr(negate_value)}"
         )
 
     return RosMapMeta(
@@ -272,7 +279,7 @@ def occupancy_from_pixels(
     [[100, -1, 0]]
     """
     if mode not in MODES:
-        raise ValueError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
+        raise ValueError(f"mode must be one of {', '.join(MODES)}, got {short_repr(mode)}")
     lightness = np.asarray(lightness, dtype=np.float64)
     if mode == "trinary" and alpha is not None:
         # 3 * mean recovers the exact channel sum for 8-bit channels, so this is nav2's
@@ -381,7 +388,8 @@ def load_ros_map(
     """
     if unknown not in UNKNOWN_POLICIES:
         raise ValueError(
-            f"unknown must be one of {', '.join(map(repr, UNKNOWN_POLICIES))}, got {unknown!r}"
+            f"unknown must be one of {', '.join(map(repr, UNKNOWN_POLICIES))}, "
+            f"got {short_repr(unknown)}"
         )
     if (
         isinstance(lethal_threshold, bool)
@@ -389,7 +397,7 @@ def load_ros_map(
         or not OCC_GRID_FREE < lethal_threshold <= OCC_GRID_OCCUPIED
     ):
         raise ValueError(
-            f"lethal_threshold must be a whole number 1..100, got {lethal_threshold!r}"
+            f"lethal_threshold must be a whole number 1..100, got {short_repr(lethal_threshold)}"
         )
     values, meta = read_ros_occupancy(yaml_path)
     blocked = values >= lethal_threshold
@@ -453,11 +461,7 @@ def _origin(value: Any) -> tuple[float, float, float] | None:
 def _threshold(data: Mapping[str, Any], key: str, path: Path) -> float:
     value = _real(_require(data, key, path))
     if value is None or not 0.0 <= value <= 1.0:
-        raise MapFormatError(path, f"'{key}' must be a number in [0, 1], got {_show(data[key])}")
+        raise MapFormatError(
+            path, f"'{key}' must be a number in [0, 1], got {short_repr(data[key])}"
+        )
     return value
-
-
-def _show(value: Any, limit: int = 60) -> str:
-    """A short ``repr`` for an error message (fuzzed or mistaken values can be huge)."""
-    text = repr(value)
-    return text if len(text) <= limit else text[: limit - 3] + "..."

@@ -10,6 +10,7 @@ from typing import Any
 import yaml
 
 from maps.errors import MapFormatError
+from maps.limits import read_capped
 
 # A description file is a few kilobytes; a huge one is a mistake (or an attack on the parser).
 MAX_YAML_BYTES = 16 * 2**20
@@ -31,6 +32,17 @@ def short_repr(value: Any, limit: int = 80) -> str:
     """
     text = _REPR.repr(value).replace("\n", "\\n")
     return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def short_list(values: Any, count: int = 10) -> str:
+    """At most ``count`` of ``values``, each a :func:`short_repr`, and how many are left out.
+
+    >>> short_list(["L1", "L2"]), short_list(range(100), count=2)
+    ("'L1', 'L2'", '0, 1 and 98 more')
+    """
+    values = list(values)
+    shown = ", ".join(short_repr(value) for value in values[:count])
+    return shown if len(values) <= count else f"{shown} and {len(values) - count:,} more"
 
 
 def expanded_node_count(node: yaml.Node, budget: int) -> int:
@@ -99,23 +111,15 @@ def read_yaml_mapping(path: str | os.PathLike) -> dict[str, Any]:
     Raises
     ------
     MapFormatError
-        If the file cannot be read, is not valid YAML (the message gives the line), or its top
+        If the file cannot be read, is not a regular file, is larger than
+        :data:`MAX_YAML_BYTES`, is not valid YAML (the message gives the line), or its top
         level is not a mapping.
     """
     path = Path(path)
     try:
-        size = path.stat().st_size
-        if size > MAX_YAML_BYTES:
-            raise MapFormatError(path, f"{size:,} bytes is too large for a map description")
-        text = path.read_bytes().decode("utf-8")
-    except MapFormatError:
-        raise
-    except FileNotFoundError:
-        raise MapFormatError(path, "file not found") from None
+        text = read_capped(path, MAX_YAML_BYTES, "map description").decode("utf-8")
     except UnicodeDecodeError as exc:
         raise MapFormatError(path, f"not UTF-8 text ({exc.reason} at byte {exc.start})") from None
-    except OSError as exc:
-        raise MapFormatError(path, f"cannot read the file ({exc.strerror})") from None
     try:
         data = yaml.load(text, Loader=BoundedSafeLoader)
     except yaml.MarkedYAMLError as exc:

@@ -3,14 +3,20 @@
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 
 import yaml
 
 import maps
+from maps.yamlfile import BoundedSafeLoader, short_repr
 from study.commands._args import key_values
 from study.errors import UsageError
 from study.figures.maps import map_picture
+
+# Drawing takes about ten bytes a pixel (the colours, the grid lines, the image Pillow encodes):
+# 2**26 pixels, 8192 x 8192, is some 650 MiB at most.
+MAX_PICTURE_PIXELS = 2**26
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -35,7 +41,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     show.add_argument("map", help="a catalogue name (see `study maps list`) or a map file")
     show.add_argument("--png", required=True, type=Path, help="the PNG file to write")
-    show.add_argument("--scale", type=int, help="pixels per cell (default: about 800 px across)")
+    show.add_argument(
+        "--scale",
+        type=int,
+        help="pixels per cell (default: about 800 px across); the picture may have at most "
+        f"{MAX_PICTURE_PIXELS:,} pixels",
+    )
     add_map_options(show)
     show.set_defaults(func=run_show)
 
@@ -58,9 +69,12 @@ def parse_map_options(pairs: list[str]) -> dict[str, object]:
     options: dict[str, object] = {}
     for key, value in key_values(pairs, "option").items():
         try:
-            options[key] = yaml.safe_load(value) if value else ""
-        except yaml.YAMLError:
-            raise UsageError(f"option {key}={value!r}: VALUE is not a YAML scalar") from None
+            options[key] = yaml.load(value, Loader=BoundedSafeLoader) if value else ""
+        except yaml.YAMLError as exc:
+            problem = getattr(exc, "problem", None) or "invalid YAML"
+            raise UsageError(
+                f"option {key}={short_repr(value)}: VALUE is not a YAML scalar ({problem})"
+            ) from None
     return options
 
 
@@ -95,7 +109,10 @@ def run_list(args: argparse.Namespace) -> int:
 
 def run_show(args: argparse.Namespace) -> int:
     """``study maps show``: a map's facts, and its picture with ``--png``."""
+    if args.scale is not None and args.scale < 1:
+        raise UsageError(f"--scale must be at least 1 pixel per cell, got {args.scale}")
     grid = maps.load(args.map, **parse_map_options(args.option))
+    _check_picture_size(grid, args.scale)
     image = map_picture(grid, scale=args.scale)
     try:
         image.save(args.png, format="PNG")
@@ -105,6 +122,26 @@ def run_show(args: argparse.Namespace) -> int:
         f"{args.png}: {grid.name} {grid.width}x{grid.height} cells, {image.width}x{image.height} px"
     )
     return 0
+
+
+def _check_picture_size(grid: maps.GridMap, scale: int | None) -> None:
+    """Refuse a picture of more than ``MAX_PICTURE_PIXELS``, before it is drawn.
+
+    Without ``scale``, ``map_picture`` draws a map of fewer than about 800 cells a side at more
+    than one pixel a cell, into about 800 x 800 pixels, and a larger map at one pixel a cell:
+    only the latter can pass the limit, so that is the size checked.
+    """
+    per_cell = scale or 1
+    cells = grid.width * grid.height
+    pixels = cells * per_cell**2
+    if pixels <= MAX_PICTURE_PIXELS:
+        return
+    fits = math.isqrt(MAX_PICTURE_PIXELS // cells)
+    raise UsageError(
+        f"a {grid.width}x{grid.height} map at {per_cell} pixels a cell is a {pixels:,}-pixel "
+        f"picture, more than the {MAX_PICTURE_PIXELS:,} allowed"
+        + (f"; --scale {fits} or less fits" if fits else "")
+    )
 
 
 USER_ERRORS = (UsageError,)

@@ -81,7 +81,7 @@ def test_npy_rejections(tmp_path, array, kwargs, fragment):
 def test_npy_pickles_are_refused(tmp_path):
     path = tmp_path / "o.npy"
     np.save(path, np.array([[object()]], dtype=object), allow_pickle=True)
-    with pytest.raises(MapFormatError, match=r"not a readable \.npy"):
+    with pytest.raises(MapFormatError, match="holds Python objects, which are never loaded"):
         load_npy_map(path, resolution_m=1)
 
 

@@ -44,7 +44,7 @@ def test_files_load_by_path_with_format_detection():
     ros = maps.load(DATA_DIR / "ros" / "aws_bookstore" / "map.yaml")
     assert ros.provenance.format == "ros" and ros.resolution_m == pytest.approx(0.05)
     building = DATA_DIR / "rmf_hotel" / "hotel.building.yaml"
-    with pytest.raises(MapFormatError, match="needs a level; levels: L1, L2, L3"):
+    with pytest.raises(MapFormatError, match="needs a level; levels: 'L1', 'L2', 'L3'"):
         maps.load(building)
     level = maps.load(building, level="L3", resolution_m=0.2)
     assert level.provenance.format == "rmf" and level.resolution_m == 0.2

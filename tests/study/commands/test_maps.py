@@ -66,6 +66,42 @@ def test_user_errors_are_one_line_with_status_2(capsys, argv, fragment):
     assert err.count("\n") == 1 and fragment in err and "Traceback" not in err
 
 
+def flow_aliases(levels: int) -> str:
+    """A YAML flow list whose last item stands for 9**levels ones, through nested aliases."""
+    items = ["&a0 [" + ", ".join(["1"] * 9) + "]"]
+    items += [f"&a{k} [" + ", ".join([f"*a{k - 1}"] * 9) + "]" for k in range(1, levels)]
+    return "[" + ", ".join(items) + "]"
+
+
+@pytest.mark.parametrize(
+    ("extra", "fragment"),
+    [
+        (("--scale", "0"), "--scale must be at least 1 pixel per cell, got 0"),
+        (("--scale", "-3"), "--scale must be at least 1 pixel per cell, got -3"),
+        (
+            ("--scale", "100000"),
+            "a 3x3 map at 100000 pixels a cell is a 90,000,000,000-pixel picture, more than "
+            "the 67,108,864 allowed; --scale 2730 or less fits",
+        ),
+        # About 600,000 values, under the loader's budget: read, then refused in a short line.
+        (("-o", f"resolution_m={flow_aliases(6)}"), "resolution_m must be a positive number"),
+        # Nine levels, 387 million values: refused before anything is built.
+        (("-o", f"resolution_m={flow_aliases(9)}"), "aliases expand to more than 2,000,000"),
+    ],
+    ids=["scale-0", "scale-negative", "scale-huge", "aliased-option", "alias-bomb-option"],
+)
+def test_hostile_show_arguments_are_one_short_line(tmp_path, capsys, extra, fragment):
+    path = tmp_path / "m.npy"
+    np.save(path, np.eye(3, dtype=bool))
+    png = tmp_path / "m.png"
+    argv = ("maps", "show", str(path), "--png", str(png), "-o", "resolution_m=0.1", *extra)
+    if extra[0] == "-o":  # the option replaces the valid resolution
+        argv = ("maps", "show", str(path), "--png", str(png), *extra)
+    status, _, err = run(capsys, *argv)
+    assert status == 2 and not png.exists()
+    assert err.count("\n") == 1 and fragment in err and len(err) < 500
+
+
 def test_bad_map_file_through_the_installed_command(tmp_path):
     bad = tmp_path / "bad.map"
     bad.write_text("type octile\nheight 1\nwidth 2\nmap\n.x\n")
