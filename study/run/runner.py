@@ -28,16 +28,16 @@ from maps.grid import GridMap
 from planners.lookup import planner_spec
 from study.errors import UsageError
 from study.experiment import Experiment
-from study.results import ResultStore, atomic_write_text
+from study.results import MANIFEST, ResultStore, atomic_write_text, read_manifest
 from study.run.engines import UnitFailure
 from study.run.folder_lock import LOCK_NAME, writer_lock
 from study.run.progress import Progress
 from study.run.provenance import provenance
+from study.run.unit import utf8_text
 from study.units import Unit, load_unit_map
 
 logger = logging.getLogger(__name__)
 
-MANIFEST = "manifest.json"
 # Attempts per unit: the first run and one retry.
 ATTEMPTS = 2
 # Seconds a process needs to start, import the project and load the compiled kernels.
@@ -156,11 +156,16 @@ def identity(experiment: Experiment, narrowing: Narrowing) -> dict[str, Any]:
 
 
 def stored_identity(folder: str | os.PathLike) -> dict[str, Any] | None:
-    """The identity recorded in a results folder's manifest (``None`` without one)."""
-    manifest = Path(folder) / MANIFEST
-    if not manifest.exists():
+    """The identity recorded in a results folder's manifest (``None`` without one).
+
+    Raises
+    ------
+    ResultsError
+        The manifest is not a JSON object (:func:`study.results.read_manifest`).
+    """
+    data = read_manifest(folder)
+    if data is None:
         return None
-    data = json.loads(manifest.read_text())
     return {key: data.get(key) for key in IDENTITY_KEYS}
 
 
@@ -229,13 +234,22 @@ def run_study(
     Raises
     ------
     UsageError
-        A non-empty ``out`` without ``resume``, or one holding a different run.
+        A non-empty ``out`` without ``resume``, one holding a different run, or one that
+        cannot be written (its path not UTF-8, under a file, read-only). A refusal leaves
+        ``out`` as it was.
     FolderBusyError
         Another live process is writing ``out`` (:mod:`study.run.folder_lock`).
     ResultsError
-        ``out``'s database and files disagree (:meth:`study.results.ResultStore.recover`).
+        ``out``'s database and files disagree (:meth:`study.results.ResultStore.recover`), or
+        one of them is damaged or cannot be written.
     """
     t0 = time.perf_counter()
+    if utf8_text(os.fspath(out)) != os.fspath(out):
+        # SQLite and Arrow take file names as UTF-8 text.
+        raise UsageError(
+            f"--out {utf8_text(os.fspath(out))}: the path is not UTF-8, which the results' "
+            "files need: choose another --out"
+        )
     store = ResultStore(out)
     wanted = identity(experiment, narrowing)
     units = list(units) if units is not None else plan(experiment, narrowing)

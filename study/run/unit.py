@@ -45,6 +45,7 @@ from __future__ import annotations
 import json
 import logging
 import math
+import re
 import tempfile
 import time
 from collections.abc import Callable
@@ -105,10 +106,10 @@ def _experiment_parameters(unit: Unit) -> dict[str, tuple[str, str]]:
     )
     return {
         # Planner Arena calls the Benchmark's own name "experiment".
-        "study": (TEXT, _property_text(unit.experiment)),
+        "study": (TEXT, log_text(unit.experiment)),
         "unit_key": (TEXT, unit.key()),
-        "map": (TEXT, _property_text(unit.map)),
-        "query_id": (TEXT, _property_text(unit.query_id)),
+        "map": (TEXT, log_text(unit.map)),
+        "query_id": (TEXT, log_text(unit.query_id)),
         "start_x": ("INTEGER", str(unit.start[0])),
         "start_y": ("INTEGER", str(unit.start[1])),
         "goal_x": ("INTEGER", str(unit.goal[0])),
@@ -130,29 +131,69 @@ def _robot_parameters(unit: Unit) -> dict[str, tuple[str, str]]:
     if unit.robot_radius_m is None:
         return {}
     return {
-        "robot": (TEXT, _property_text(unit.robot or "unnamed")),
+        "robot": (TEXT, log_text(unit.robot or "unnamed")),
         "robot_radius_m": ("REAL", repr(float(unit.robot_radius_m))),
         "inflation_radius_m": ("REAL", repr(float(unit.inflation_radius_m))),
         "cost_scaling_factor": ("REAL", repr(float(unit.cost_scaling_factor))),
     }
 
 
-def _property_text(text: str) -> str:
-    """An experiment property's text as the log can carry it: a log value (one line, no ";")
-    without the " = " at which OMPL's converter splits a property (it would keep only the part
-    before the second one), which becomes " - ". The Parquet rows keep the text whole."""
-    return _log_value(text).replace(" = ", " - ")
+# What ends a line where the converter reads the log (Python's universal newlines).
+_LINE_BREAK = re.compile(r"\r\n|\r|\n")
+
+
+def utf8_text(text: str) -> str:
+    r"""``text`` as UTF-8 can carry it (SQLite, Parquet, OMPL's log): the bytes of a file name
+    that are not UTF-8, which Python holds as surrogate escapes, written as ``\xNN``.
+
+    >>> utf8_text(b"room-\xff.map".decode("utf-8", "surrogateescape")), utf8_text("room 1.map")
+    ('room-\\xff.map', 'room 1.map')
+    """
+    try:
+        raw = text.encode("utf-8", "surrogateescape")
+    except UnicodeEncodeError:  # a lone surrogate that stands for no byte
+        return text.encode("utf-8", "backslashreplace").decode("utf-8")
+    return raw.decode("utf-8", "backslashreplace")
+
+
+def log_text(text: str) -> str:
+    r"""A text as OMPL's log can carry it: the one rule for every text written there.
+
+    :func:`utf8_text`; one line, because the converter reads the log line by line (a line
+    break, ``\r`` included, becomes a space); no ";", the run values' separator (it becomes
+    ","); no " = ", at which the converter splits a property and keeps only the part before a
+    second one (it becomes " - "). The Parquet rows keep the text whole (only
+    :func:`utf8_text`).
+
+    >>> log_text("hall = east;\r\nlevel 2")
+    'hall - east, level 2'
+    """
+    one_line = _LINE_BREAK.sub(" ", utf8_text(text).replace(";", ","))
+    return one_line.replace(" = ", " - ")
+
+
+def benchmark_name(unit: Unit) -> str:
+    """The OMPL Benchmark's name of ``unit`` (:attr:`study.units.Unit.benchmark_name`) as its
+    log carries it: :func:`log_text` with every blank as "_", because the converter keeps only
+    the last word of the name's line.
+
+    >>> from study.units import PlannerConfig
+    >>> configs = (PlannerConfig("a", "astar"),)
+    >>> benchmark_name(Unit("e", "my maps/a = b.map", "q", (0, 0), (1, 1), configs, seed=1))
+    'e/my_maps/a_-_b.map/q'
+    """
+    return "".join("_" if char.isspace() else char for char in log_text(unit.benchmark_name))
 
 
 def _log_value(value: Any) -> str:
-    """A run property's text: empty for missing values, never the log's separator."""
+    """A run property's text: empty for missing values, else :func:`log_text`."""
     if value is None or (isinstance(value, float) and not math.isfinite(value)):
         return ""
     if isinstance(value, bool | np.bool_):
         return "1" if value else "0"
     if isinstance(value, float):
         return repr(value)
-    return str(value).replace(";", ",").replace("\n", " ")
+    return log_text(str(value))
 
 
 class _RunCollector:
@@ -406,7 +447,7 @@ def rows_from_experiment(
     base = {
         "experiment": unit.experiment,
         "unit_key": unit.key(),
-        "map": unit.map,
+        "map": utf8_text(unit.map),
         "map_family": map_family(unit.map),
         # What rebuilds the unit's grid for figures (load_unit_map): loader options, resampling.
         "map_options": json.dumps(dict(unit.map_options), sort_keys=True),
@@ -486,7 +527,7 @@ def _paths_with_identity(
     return [
         {
             "unit_key": unit.key(),
-            "map": unit.map,
+            "map": utf8_text(unit.map),
             "query_id": unit.query_id,
             "planner": first[p["planner_config"]]["planner"],
             "status": first[p["planner_config"]]["status"],
@@ -545,7 +586,7 @@ def run_unit(
     ss = make_setup(grid, unit.start, unit.goal, movement=unit.movement)
     si = ss.getSpaceInformation()
     # The Benchmark holds only a C++ reference to ss: without ss alive, benchmark() segfaults.
-    benchmark = ot.Benchmark(ss, unit.benchmark_name)
+    benchmark = ot.Benchmark(ss, benchmark_name(unit))
     try:
         for name, (kind, value) in _experiment_parameters(unit).items():
             benchmark.addExperimentParameter(name, kind, value)
@@ -583,7 +624,7 @@ def run_unit(
         benchmark.benchmark(request)
         _add_convergence(benchmark, collector.values, unit)
         _write_back(benchmark, collector.values)
-        log_text = _log_text(benchmark)
+        log = _log_text(benchmark)
         rows = rows_from_experiment(benchmark, unit, grid)
         paths = _paths_with_identity(collector.paths, unit, rows)
     finally:
@@ -594,4 +635,4 @@ def run_unit(
     for row in rows:
         row.update(unit_warm_up_s=warm_up_s, unit_wall_s=wall_s)
     logger.info("%s: %d runs in %.2f s", unit.benchmark_name, len(rows), wall_s)
-    return UnitOutcome(unit.key(), log_text, rows, paths, warm_up_s, wall_s)
+    return UnitOutcome(unit.key(), log, rows, paths, warm_up_s, wall_s)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+import shutil
 import sqlite3
 import subprocess
 import sys
@@ -15,10 +17,13 @@ import maps
 from planners import PLANNERS, solve
 from planners.baselines import BASELINES
 from planners.ompl import GridPlanner, make_ompl_planner
+from study.cli import main
 from study.columns import TIMING
-from study.results import ResultStore, runs_frame
+from study.experiment import load_experiment
+from study.results import ResultStore, load_results, runs_frame
 from study.run.engines import LocalEngine, UnitFailure, _exit_reason
-from study.run.unit import STATUS_NAMES, run_unit
+from study.run.runner import plan
+from study.run.unit import STATUS_NAMES, benchmark_name, log_text, run_unit, utf8_text
 from study.units import PlannerConfig, Unit
 
 PAPER_MAPS = ["paper-10x10", "paper-20x20", "paper-50x50"]
@@ -294,3 +299,52 @@ def test_a_stochastic_planner_does_not_depend_on_the_other_planners():
         lengths[len(unit.planners)] = [(r["run_seed"], r["length_cells"]) for r in rows]
     assert lengths[1] == lengths[3]
     assert len({seed for seed, _ in lengths[1]}) == 3  # each run its own seed
+
+
+# File names that OMPL's log cannot carry as they are: a line break, " = " (where the converter
+# splits a property), a blank (where it cuts the experiment name) and bytes that are not UTF-8.
+AWKWARD_NAMES = [b"two\nlines.map", b"hall = east.map", b"room 2.map", b"caf\xe9-\xff.map"]
+NAMES_EXPERIMENT = """\
+name: names
+seed: 2
+runs: 1
+time_limit_s: 0.5
+maps: [{folder}/*.map]
+queries:
+  pairs: [{{id: across, start: [0, 0], goal: [7, 7]}}]
+planners:
+  astar: {{planner: astar}}
+"""
+
+
+def test_awkward_map_file_names_run_resume_and_read_back(tmp_path, capsys):
+    source = maps.entry("empty-8-8").path
+    folder = os.fsencode(tmp_path / "grids")
+    os.mkdir(folder)
+    for name in AWKWARD_NAMES:
+        shutil.copyfile(source, os.path.join(folder, name))
+    experiment = tmp_path / "names.yaml"
+    experiment.write_text(NAMES_EXPERIMENT.format(folder=os.fsdecode(folder)))
+    run = ["run", str(experiment), "--out", str(tmp_path / "out"), "--workers", "1"]
+    assert main(run) == 0
+    assert main([*run, "--resume"]) == 0
+    assert "4 units committed" in capsys.readouterr().out
+
+    runs, paths, _ = load_results(tmp_path / "out")
+    files = [os.fsdecode(os.path.join(folder, name)) for name in AWKWARD_NAMES]
+    # the Parquet tables keep each name whole, as UTF-8 can (bytes that are not UTF-8 as \xNN)
+    assert sorted(runs["map"]) == sorted(paths["map"]) == sorted(map(utf8_text, files))
+    assert runs["solved"].all()
+    assert utf8_text(files[3]).endswith("caf\\xe9-\\xff.map")
+    with sqlite3.connect(tmp_path / "out" / "results.db") as con:
+        stored = con.execute("SELECT name, map, unit_key FROM experiments").fetchall()
+    units = {unit.key(): unit for unit in plan(load_experiment(experiment))}
+    # the database: every name whole under the log's one rule, a different name for each map
+    assert sorted(name for name, _, _ in stored) == sorted(
+        benchmark_name(unit) for unit in units.values()
+    )
+    assert len({name for name, _, _ in stored}) == len(AWKWARD_NAMES)
+    assert {key: name for _, name, key in stored} == {
+        key: log_text(unit.map) for key, unit in units.items()
+    }
+    assert "\n" not in "".join(name for name, _, _ in stored)
