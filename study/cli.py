@@ -13,15 +13,19 @@ import importlib
 import logging
 import signal
 import sys
+from collections.abc import Collection
 
-from maps.errors import MapFormatError
-
-# The order in which the sub-commands appear in ``study --help``.
-COMMAND_MODULES = ("maps", "solve", "run", "report", "reproduce", "arena")
+from study.commands import COMMANDS
 
 
-def build_parser() -> tuple[argparse.ArgumentParser, tuple[type[BaseException], ...]]:
-    """The top-level parser and the exception types every command treats as user errors."""
+def build_parser(
+    commands: Collection[str] | None = None,
+) -> tuple[argparse.ArgumentParser, tuple[type[BaseException], ...]]:
+    """The top-level parser and the exception types its commands treat as user errors.
+
+    Only the modules of ``commands`` (default: all) are imported and their parsers built; the
+    others appear in ``--help`` by their summary (:data:`study.commands.COMMANDS`).
+    """
     parser = argparse.ArgumentParser(
         prog="study",
         description=(
@@ -32,17 +36,34 @@ def build_parser() -> tuple[argparse.ArgumentParser, tuple[type[BaseException], 
     )
     parser.add_argument("-v", "--verbose", action="store_true", help="log progress to stderr")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    user_errors: list[type[BaseException]] = [MapFormatError]
-    for name in COMMAND_MODULES:
+    user_errors: list[type[BaseException]] = []
+    for name, summary in COMMANDS.items():
+        if commands is not None and name not in commands:
+            subparsers.add_parser(name, help=summary)
+            continue
         module = importlib.import_module(f"study.commands.{name}")
         module.register(subparsers)
         user_errors.extend(getattr(module, "USER_ERRORS", ()))
+    if commands is None or commands:
+        from maps.errors import MapFormatError  # every command may read a map
+
+        user_errors.append(MapFormatError)
     return parser, tuple(user_errors)
+
+
+def _command_of(argv: list[str]) -> str | None:
+    """The sub-command ``argv`` names (its first word that is not an option), if it is one."""
+    for word in argv:
+        if not word.startswith("-"):
+            return word if word in COMMANDS else None
+    return None
 
 
 def main(argv: list[str] | None = None) -> int:
     """Run the ``study`` command; returns the exit status."""
-    parser, user_errors = build_parser()
+    argv = sys.argv[1:] if argv is None else argv
+    command = _command_of(argv)
+    parser, user_errors = build_parser([command] if command else [])
     args = parser.parse_args(argv)
     logging.basicConfig(
         level=logging.INFO if args.verbose else logging.WARNING,

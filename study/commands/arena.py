@@ -24,6 +24,7 @@ import sqlite3
 import warnings
 from pathlib import Path
 
+from study.commands import COMMANDS
 from study.commands._args import number_type, utf8_path
 from study.errors import UsageError
 from study.results import DATABASE
@@ -39,7 +40,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     """Add ``study arena``."""
     parser = subparsers.add_parser(
         "arena",
-        help="open a results folder's database in Planner Arena (on 127.0.0.1)",
+        help=COMMANDS["arena"],
         description=(
             "Serve Planner Arena on the loopback interface with DATABASE set to "
             "RESULTS_DIR/results.db, and print its URL; Ctrl-C stops it. Planner Arena shows "

@@ -10,9 +10,9 @@ import yaml
 
 import maps
 from maps.yamlfile import BoundedSafeLoader, short_repr
+from study.commands import COMMANDS
 from study.commands._args import key_values
 from study.errors import UsageError
-from study.figures.maps import map_picture
 
 # Drawing takes about ten bytes a pixel (the colours, the grid lines, the image Pillow encodes):
 # 2**26 pixels, 8192 x 8192, is some 650 MiB at most.
@@ -21,9 +21,7 @@ MAX_PICTURE_PIXELS = 2**26
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add ``study maps list`` and ``study maps show``."""
-    parser = subparsers.add_parser(
-        "maps", help="list and draw the shipped maps", description="List and draw maps."
-    )
+    parser = subparsers.add_parser("maps", help=COMMANDS["maps"], description="List and draw maps.")
     commands = parser.add_subparsers(dest="maps_command", metavar="ACTION", required=True)
 
     listing = commands.add_parser(
@@ -113,6 +111,8 @@ def run_show(args: argparse.Namespace) -> int:
         raise UsageError(f"--scale must be at least 1 pixel per cell, got {args.scale}")
     grid = maps.load(args.map, **parse_map_options(args.option))
     _check_picture_size(grid, args.scale)
+    from study.figures.maps import map_picture  # matplotlib, only for a picture
+
     image = map_picture(grid, scale=args.scale)
     try:
         image.save(args.png, format="PNG")

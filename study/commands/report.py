@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from study.commands import COMMANDS
 from study.commands._args import number_type, utf8_path
 from study.errors import UsageError
 from study.report import write_report
@@ -41,7 +42,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     """Add ``study report``."""
     parser = subparsers.add_parser(
         "report",
-        help="write report.md, report.html and figures for a results folder",
+        help=COMMANDS["report"],
         description=(
             "Read a `study run` results folder (runs.parquet, paths.parquet, manifest.json) "
             "and write report.md, a self-contained report.html and figures/ (PNG and PDF): "

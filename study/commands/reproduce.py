@@ -6,6 +6,7 @@ import argparse
 import time
 from pathlib import Path
 
+from study.commands import COMMANDS
 from study.commands._args import positive_int
 from study.commands.report import add_rule_options, rule_from
 from study.errors import UsageError
@@ -25,7 +26,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     """Add ``study reproduce``."""
     parser = subparsers.add_parser(
         "reproduce",
-        help="run the paper experiment and regenerate its Table II, figures and report",
+        help=COMMANDS["reproduce"],
         description=(
             "Run the `paper` experiment (every configuration on the paper's three maps) and "
             "write into DIR: the results (OMPL logs, results.db, runs.parquet), table2.csv, "

@@ -7,6 +7,7 @@ import shlex
 import sys
 from pathlib import Path
 
+from study.commands import COMMANDS
 from study.commands._args import positive_int
 from study.errors import UsageError
 from study.experiment import ExperimentError, load_experiment, shipped_experiments
@@ -20,7 +21,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     shipped = ", ".join(shipped_experiments())
     parser = subparsers.add_parser(
         "run",
-        help="run an experiment (OMPL Benchmarks) into a results folder",
+        help=COMMANDS["run"],
         description=(
             "Run every (map, query) unit of EXPERIMENT as an OMPL Benchmark of all its planner "
             "configurations, and write DIR: logs/ (OMPL logs), results.db (Planner Arena's "

@@ -11,6 +11,7 @@ from pathlib import Path
 import maps
 import planners
 from planners import PlannerConfigError, QueryError, SearchResult
+from study.commands import COMMANDS
 from study.commands._args import key_values
 from study.commands.maps import add_map_options, parse_map_options
 from study.errors import UsageError
@@ -36,7 +37,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     names = ", ".join(planners.PLANNERS)
     parser = subparsers.add_parser(
         "solve",
-        help="plan one path with a grid planner",
+        help=COMMANDS["solve"],
         description=(
             "Plan a path from --start to --goal on MAP with a registered planner "
             f"({names}). Cells are X,Y with X the column and Y the row (row 0 at the top). "
