@@ -19,7 +19,14 @@ MAX_YAML_BYTES = 16 * 2**20
 # hotel's building file, the largest shipped, has about 16,000.
 MAX_YAML_NODES = 2_000_000
 
-_REPR = reprlib.Repr()  # keyword arguments need Python 3.12
+
+class _ShortRepr(reprlib.Repr):
+    def repr_int(self, x: int, level: int) -> str:
+        # repr() of an int of over 4,300 digits raises ValueError: say its size instead.
+        return repr(x) if x.bit_length() <= 64 else f"<int of {x.bit_length():,} bits>"
+
+
+_REPR = _ShortRepr()  # keyword arguments need Python 3.12
 _REPR.maxlevel, _REPR.maxstring, _REPR.maxother = 3, 60, 60
 _REPR.maxdict = _REPR.maxlist = _REPR.maxtuple = _REPR.maxset = 6
 
@@ -27,8 +34,8 @@ _REPR.maxdict = _REPR.maxlist = _REPR.maxtuple = _REPR.maxset = 6
 def short_repr(value: Any, limit: int = 80) -> str:
     """A bounded ``repr`` for error messages: its work and length do not grow with the value.
 
-    >>> short_repr("x" * 1000)[:20], len(short_repr(list(range(10**6))))
-    ("'xxxxxxxxxxxxxxxxxxx", 23)
+    >>> short_repr("x" * 1000)[:20], len(short_repr(list(range(10**6)))), short_repr(7**9000)
+    ("'xxxxxxxxxxxxxxxxxxx", 23, '<int of 25,267 bits>')
     """
     text = _REPR.repr(value).replace("\n", "\\n")
     return text if len(text) <= limit else text[: limit - 3] + "..."

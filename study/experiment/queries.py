@@ -112,7 +112,10 @@ def _random_pairs(
 
 def _stable_int(text: str) -> int:
     """An integer from ``text`` that is the same in every process (unlike ``hash``)."""
-    return int.from_bytes(hashlib.sha256(text.encode()).digest()[:8], "big")
+    # surrogateescape: a map named by a file name that is not UTF-8 keeps its bytes.
+    return int.from_bytes(
+        hashlib.sha256(text.encode("utf-8", "surrogateescape")).digest()[:8], "big"
+    )
 
 
 def map_queries(

@@ -5,12 +5,16 @@ on the command line), refused before anything it sizes is made."""
 from __future__ import annotations
 
 import math
+import os
+import shutil
 
 import pytest
 
+import maps
 import planners.security
 from study import cli
 from study.experiment import load_experiment
+from study.run.runner import plan
 from tests.study.experiment.test_experiment import error_of, experiment_text, write
 
 # What an error message may hold: the first 20 problems, each naming the key, a bounded form
@@ -205,3 +209,19 @@ def test_a_length_beyond_the_map_s_diagonal_is_refused_by_dry_run(
         "length beyond it means nothing on this map\n"
     )
     assert not (tmp_path / "o").exists()
+
+
+def test_random_queries_on_a_map_whose_file_name_is_not_utf8(tmp_path):
+    """The queries' seed is made from the map's name, bytes that are not UTF-8 included (they
+    reach Python as surrogates, which a plain ``encode`` refuses with a traceback)."""
+    folder = os.fsencode(tmp_path / "grids")
+    os.mkdir(folder)
+    shutil.copyfile(maps.entry("empty-8-8").path, os.path.join(folder, b"caf\xe9.map"))
+    path = tmp_path / "names.yaml"
+    path.write_text(
+        f"name: names\nseed: 1\nmaps: ['{os.fsdecode(folder)}/*.map']\n"
+        "queries: {random: {count: 2, min_distance_cells: 2}}\n"
+        "planners: {a: {planner: astar}}\n"
+    )
+    units = plan(load_experiment(path))
+    assert len(units) == 2 and units[0].start != units[1].start
