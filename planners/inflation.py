@@ -30,7 +30,6 @@ from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
-from scipy.ndimage import distance_transform_edt
 
 from maps.grid import GridMap
 from planners.errors import PlannerConfigError
@@ -74,6 +73,9 @@ def inflation_costs(
     occ = np.asarray(occupancy, dtype=bool)
     if not occ.any():
         return np.zeros(occ.shape, dtype=np.uint8)
+    # scipy.ndimage is imported here: a command that inflates no map does not pay for it.
+    from scipy.ndimage import distance_transform_edt
+
     distance = distance_transform_edt(~occ)  # cells, centre to the nearest obstacle centre
     metres = distance * resolution_m
     # Cells within the robot's radius cost 253 below: their exponent, positive, could overflow.

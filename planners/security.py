@@ -24,7 +24,6 @@ import math
 import weakref
 
 import numpy as np
-from scipy import ndimage
 
 from maps.grid import GridMap
 
@@ -131,6 +130,9 @@ def obstacle_influence(
 
 
 def _influence(occupancy: np.ndarray, k: int, outside_blocked: bool) -> np.ndarray:
+    # scipy.ndimage is imported here: a command that weighs no map does not pay for it.
+    from scipy import ndimage
+
     counts = ndimage.convolve(
         occupancy.astype(np.int32),
         comparison_matrix(k).astype(np.int32),

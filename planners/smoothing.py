@@ -29,13 +29,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from planners.clearance import polyline_clearance
 from planners.polyline import resample
 from planners.traversal import colliding_segments
+
+if TYPE_CHECKING:
+    import scipy.interpolate
 
 DEFAULT_STEP_CELLS = 0.1
 
@@ -168,6 +171,9 @@ def _sample_pieces(
         return []
     chord = np.linalg.norm(np.diff(knot_points, axis=0), axis=1)
     s = np.concatenate(([0.0], np.cumsum(chord)))
+    # scipy.interpolate is imported here: only the paper's spline needs it.
+    from scipy.interpolate import CubicSpline
+
     spline = CubicSpline(s, knot_points, axis=0, bc_type="natural") if len(knots) > 2 else None
     pieces = []
     for i in range(len(knots) - 1):
@@ -181,7 +187,7 @@ def _sample_pieces(
     return pieces
 
 
-def _dense(spline: CubicSpline, s0: float, s1: float, step: float) -> np.ndarray:
+def _dense(spline: scipy.interpolate.CubicSpline, s0: float, s1: float, step: float) -> np.ndarray:
     """Sample ``spline`` on ``[s0, s1]`` finely enough that no two points are ``step`` apart."""
     count = max(2, math.ceil((s1 - s0) / step) + 1)
     while True:
