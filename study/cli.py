@@ -74,7 +74,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return int(args.func(args) or 0)
     except user_errors as exc:
-        print(f"study {args.command}: error: {exc}", file=sys.stderr)
+        print(f"study {args.command}: error: {_one_line(str(exc))}", file=sys.stderr)
         return 2
     except BrokenPipeError:
         # `study maps list | head` closes the pipe early; that is not an error.
@@ -86,6 +86,12 @@ def main(argv: list[str] | None = None) -> int:
             file=sys.stderr,
         )
         return 130
+
+
+def _one_line(message: str) -> str:
+    """``message`` on one line: a line break in a value it quotes (a file name may have one)
+    is written as its escape."""
+    return message.replace("\r", "\\r").replace("\n", "\\n")
 
 
 def _show_compile_notices() -> None:
