@@ -10,7 +10,6 @@ pieces does not change.
 
 from __future__ import annotations
 
-import itertools
 import math
 
 import numpy as np
@@ -29,13 +28,20 @@ def resample(points, step: float) -> np.ndarray:
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     if len(pts) < 2:
         return pts.copy()
-    pieces = [pts[:1]]
-    for a, b in itertools.pairwise(pts):
-        # the tolerance keeps a piece of exactly ``step`` (give or take rounding) in one part
-        count = max(1, math.ceil(float(np.hypot(*(b - a))) / step - 1e-9))
-        t = np.linspace(0.0, 1.0, count + 1)[1:, None]
-        pieces.append(a + t * (b - a))
-    return np.concatenate(pieces)
+    delta = np.diff(pts, axis=0)
+    # the tolerance keeps a piece of exactly ``step`` (give or take rounding) in one part
+    parts = np.ceil(np.hypot(delta[:, 0], delta[:, 1]) / step - 1e-9)
+    counts = np.maximum(parts, 1).astype(np.int64)
+    piece = np.repeat(np.arange(len(delta)), counts)
+    ends = np.cumsum(counts)
+    # piece i's points at k / count for k = 1 .. count, the last exactly 1 (as np.linspace)
+    k = np.arange(1, ends[-1] + 1) - np.repeat(ends - counts, counts)
+    t = k * (1.0 / counts)[piece]
+    t[ends - 1] = 1.0
+    out = np.empty((ends[-1] + 1, 2))
+    out[0] = pts[0]
+    out[1:] = pts[:-1][piece] + t[:, None] * delta[piece]
+    return out
 
 
 def menger_curvatures(points) -> np.ndarray:

@@ -21,6 +21,15 @@ What the OMPL 2.0.1 binding requires, and why the code looks as it does:
   runs, so it becomes a ``CRASH`` status and the message is kept in :attr:`GridPlanner.error`;
 * ``solve`` returns an ``ob.PlannerStatus``, never a bool;
 * start and goal come from ``getPlannerInputStates()``.
+
+What a run costs besides the search and the smoothing (``benchmarks/adapter_cost.py`` takes
+a run in OMPL's Benchmark apart): the OMPL path is built straight from the result's cells or
+curve, one state per point, with no intermediate array. Most of the rest is OMPL's: the
+Benchmark hands ``solve`` a termination condition whose helper thread polls the time limit,
+and the condition's last owner waits for that thread to wake up and end as ``solve`` returns,
+inside the run's clock — as it does for every OMPL planner in the same Benchmark, so it is
+left there: keeping the condition past ``solve`` would take that wait out of the grid
+planners' times only.
 """
 
 from __future__ import annotations
@@ -138,7 +147,10 @@ class GridPlanner(ob.Planner):
         result = self.last_result = search.result()
         if not result.solved:
             return ob.PlannerStatus(ob.PlannerStatus.INFEASIBLE)
-        points = result.smoothed if result.smoothed is not None else np.add(result.path, 0.5)
+        if result.smoothed is not None:
+            points = result.smoothed.tolist()
+        else:
+            points = [(x + 0.5, y + 0.5) for x, y in result.path]  # the cells' centres
         path = self._path(start_state, points, goal_state)
         if self.simplifier != "none":
             self._simplify(path)
@@ -166,23 +178,25 @@ class GridPlanner(ob.Planner):
             )
             logger.warning("%s: %s", self.getName(), self.error)
 
-    def _path(self, start_state, points: np.ndarray, goal_state) -> og.PathGeometric:
-        """The OMPL path through ``points``, from the exact start state to the exact goal state.
+    def _path(self, start_state, points: list[tuple[float, float]], goal_state) -> og.PathGeometric:
+        """The OMPL path through ``points`` (``(x, y)`` pairs), from the exact start state to
+        the exact goal state.
 
         The planner's points begin and end at the start and goal cells' centres; a start or goal
         state elsewhere in its cell is joined to the centre by a move inside that (free) cell.
         """
         si = self.getSpaceInformation()
         path = og.PathGeometric(si)
+        append = path.append  # bound once: a few hundred calls on a smoothed curve
         # path.append copies it; never freed by hand: allocState's shared pointer frees it, and a
         # second free corrupts the heap.
         state = si.allocState()
-        first, last = points[0], points[-1]
-        if (start_state[0], start_state[1]) != (first[0], first[1]):
-            path.append(start_state)
-        for x, y in points.tolist():
-            state[0], state[1] = x, y
-            path.append(state)
-        if (goal_state[0], goal_state[1]) != (last[0], last[1]):
-            path.append(goal_state)
+        if (start_state[0], start_state[1]) != tuple(points[0]):
+            append(start_state)
+        for x, y in points:
+            state[0] = x
+            state[1] = y
+            append(state)
+        if (goal_state[0], goal_state[1]) != tuple(points[-1]):
+            append(goal_state)
         return path

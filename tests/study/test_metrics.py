@@ -3,6 +3,7 @@ the same curve described by other vertices must measure the same."""
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -106,6 +107,22 @@ def test_resample_keeps_vertices_and_spacing():
     assert out[0].tolist() == [0, 0] and out[-1].tolist() == [1.0, 0.35]
     assert np.hypot(*np.diff(out, axis=0).T).max() <= 0.1 + 1e-12
     assert any(np.allclose(p, [1.0, 0.0]) for p in out)
+
+
+def test_resample_divides_each_piece_into_equal_parts():
+    """Each piece in ceil(length / step) equal parts (one for a piece of exactly ``step`` or a
+    repeated point), bit for bit as ``np.linspace`` divides it, on seeded random polylines."""
+    rng = np.random.default_rng(7)
+    for _ in range(300):
+        pts = rng.random((int(rng.integers(2, 9)), 2)) * rng.choice([0.1, 1.0, 10.0])
+        pts[rng.integers(1, len(pts))] = pts[0] if rng.random() < 0.3 else pts[-1]
+        step = float(rng.choice([0.1, 0.25, 1.0]))
+        pts = np.round(pts / step) * step if rng.random() < 0.3 else pts  # exact-step pieces
+        expected = [pts[:1]]
+        for a, b in itertools.pairwise(pts):
+            count = max(1, int(np.ceil(np.hypot(*(b - a)) / step - 1e-9)))
+            expected.append(a + np.linspace(0.0, 1.0, count + 1)[1:, None] * (b - a))
+        assert np.array_equal(resample(pts, step), np.concatenate(expected))
 
 
 def test_clearance_leaves_out_the_ends():
