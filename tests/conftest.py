@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 import shutil
 import tempfile
@@ -184,3 +185,19 @@ def study_results(tmp_path_factory: pytest.TempPathFactory) -> Path:
         took[name] = time.perf_counter() - started
     print("study_results:", root, ", ".join(f"{k} {v:.0f} s" for k, v in took.items()))
     return root
+
+
+@pytest.fixture
+def no_large_security_matrix(monkeypatch):
+    """Fail a test at once, before allocating, if a security matrix larger than one for the
+    diagonal of a 10 x 10 map (paper-10x10's) is asked for: a safety distance not checked."""
+    import planners.security
+
+    made = planners.security.comparison_matrix
+    largest = 2 * math.ceil(math.hypot(10, 10)) + 1
+
+    def bounded(k):
+        assert k <= largest, f"a {k} x {k} security matrix was asked for"
+        return made(k)
+
+    monkeypatch.setattr(planners.security, "comparison_matrix", bounded)

@@ -11,7 +11,6 @@ import numpy as np
 import pytest
 
 import planners
-import planners.security
 from maps.grid import GridMap
 from planners import PlannerConfigError
 from study import cli
@@ -24,20 +23,6 @@ DIAGONAL_CELLS = math.hypot(10, 10)
 
 def grid() -> GridMap:
     return GridMap(OCC, resolution_m=0.5, name="ten")
-
-
-@pytest.fixture
-def no_large_security_matrix(monkeypatch):
-    """Fail a test at once, before allocating, if a security matrix larger than one for a
-    10 x 10 map's diagonal is asked for (a safety distance that was not checked)."""
-    made = planners.security.comparison_matrix
-    largest = 2 * math.ceil(DIAGONAL_CELLS) + 1
-
-    def bounded(k):
-        assert k <= largest, f"a {k} x {k} security matrix was asked for"
-        return made(k)
-
-    monkeypatch.setattr(planners.security, "comparison_matrix", bounded)
 
 
 @pytest.mark.parametrize(

@@ -11,7 +11,6 @@ import shutil
 import pytest
 
 import maps
-import planners.security
 from study import cli
 from study.experiment import load_experiment
 from study.run.runner import plan
@@ -30,20 +29,6 @@ def bomb(levels: int, width: int) -> str:
     lines = [f"a0: &a0 [{', '.join(['lol'] * width)}]"]
     lines += [f"a{i}: &a{i} [{', '.join([f'*a{i - 1}'] * 10)}]" for i in range(1, levels)]
     return "\n".join(lines) + "\n"
-
-
-@pytest.fixture
-def no_large_security_matrix(monkeypatch):
-    """Fail a test at once, before allocating, if a security matrix larger than one for
-    paper-10x10's diagonal is asked for (a safety distance that was not checked)."""
-    made = planners.security.comparison_matrix
-    largest = 2 * math.ceil(PAPER_DIAGONAL_CELLS) + 1
-
-    def bounded(k):
-        assert k <= largest, f"a {k} x {k} security matrix was asked for"
-        return made(k)
-
-    monkeypatch.setattr(planners.security, "comparison_matrix", bounded)
 
 
 def run_cli(capsys, *argv):
