@@ -4,52 +4,76 @@ An engine takes units — plain descriptions, never OMPL objects — and yields 
 :class:`~study.units.UnitOutcome` or :class:`UnitFailure` as it finishes, in completion
 order. What runs a unit is always :func:`execute`, so the results do not depend on the engine.
 
-Both engines run every unit in a fresh process of its own, a :class:`UnitProcess` — the local
+Both engines run every unit in a process of its own, a :class:`UnitProcess` — the local
 engine on this machine, the Dask engine inside a task on a worker's machine — and watch it the
-same way. A fresh interpreter per unit sets the unit's seed before any OMPL generator exists
-(a forked child would inherit its parent's OMPL random state). The watcher polls the process
-every :data:`POLL_S` seconds and stops it with ``SIGKILL``
+same way. The process is forked by a :class:`ForkServer`: an interpreter that has imported
+OMPL and the project and loaded the units' kernels once, so that a unit starts in a few
+milliseconds instead of the seconds those take. The server never creates an OMPL generator
+nor seeds one (a forked child inherits its parent's OMPL random state), so each child sets its
+unit's seed before any generator exists, as a fresh interpreter does; the server does not
+compute :func:`study.run.provenance.provenance` either, which each unit records of its own
+time. The local engine keeps one server for each :meth:`LocalEngine.run`, a Dask worker
+process one for all the units it runs. Without a server (``fork_server=False``, a platform
+without ``os.pidfd_open``, or a server that cannot start) a unit runs in a fresh interpreter.
+The watcher polls the process every :data:`POLL_S` seconds and stops it with ``SIGKILL``
 
 * at its deadline (:func:`unit_deadline_s`, or the engine's ``deadline``): a planner that
   never returns, deaf to OMPL's termination condition, holds only its own process;
 * when its resident memory has grown by more than the unit's ``memory_limit_mb`` since it
-  started the unit: OMPL's own ``maxMem`` is only a termination condition, which a planner that
+  started the unit (a forked process from its own start: the pages it shares with its server
+  do not count): OMPL's own ``maxMem`` is only a termination condition, which a planner that
   does not poll it never sees (``tests/study/run/test_dask_faults.py`` shows both).
 
 Either way, and when the process dies (a crash, the kernel's out-of-memory killer), only that
 unit fails: the watcher reports it as a :class:`UnitFailure` naming the reason, the runner
 retries it once, and the worker — local or Dask — goes on with the next unit in a new process.
-A unit process also dies with the process watching it (Linux's parent-death signal), so that
-a killed driver or Dask worker leaves no unit behind.
+A unit process also dies with its parent, the watching process or the fork server (Linux's
+parent-death signal); a fork server ends when the connection to the process that started it
+closes, which the kernel does when that process dies, however it dies. So a killed driver or
+Dask worker leaves no unit behind. A fork server that dies is replaced by a new one at the
+next unit (the log says so); a unit it was running fails as a crash does.
 
 A unit process imports nothing from its working directory — the folder ``study run`` or
 ``dask worker`` was started in — where a stray ``uuid.py`` would run in every unit and a copy
-of ``study/`` would replace the code the manifest names: it starts with ``-P`` (no working
-directory first on ``sys.path``) and takes its parent's import path (:func:`_import_path`)
-before it imports the project. The environment is its parent's, ``PYTHONPATH`` and
-``NUMBA_CACHE_DIR`` included.
+of ``study/`` would replace the code the manifest names: it (or its fork server) starts with
+``-P`` (no working directory first on ``sys.path``) and takes its parent's import path
+(:func:`_import_path`) before it imports the project. The environment is its parent's,
+``PYTHONPATH`` and ``NUMBA_CACHE_DIR`` included.
+
+Why a server of our own over a socket, not ``multiprocessing``'s ``forkserver``: a Dask worker
+is a daemonic ``multiprocessing`` process, which may not start ``multiprocessing`` children;
+the forkserver's own process re-imports the driver's ``__main__`` and takes its whole
+``sys.path``, working directory included; and its children are the forkserver's, so their
+exit status and a kill that cannot reach a reused process id would need the same pidfd and
+reaping protocol as here.
 """
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import logging
 import mmap
 import os
 import pickle
 import signal
+import socket
 import subprocess
 import sys
 import tempfile
+import threading
 import time
+import traceback
 from collections import deque
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
-from multiprocessing.connection import wait
+from multiprocessing.connection import Connection, wait
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 from uuid import uuid4
 
+import planners
+from planners.registry import PLANNERS
 from study.run.unit import run_unit
 from study.units import Unit, UnitOutcome
 
@@ -63,6 +87,14 @@ POLL_S = 0.1
 _UNIT_COMMAND = (
     "import sys; sys.path[:] = sys.argv[2:]; from study.run.engines import _unit_main; _unit_main()"
 )
+# How a fork server starts: the same, with its end of the connection's descriptor first.
+_SERVER_COMMAND = (
+    "import sys; sys.path[:] = sys.argv[2:]; from study.run.engines import _serve; _serve()"
+)
+# Seconds a closed fork server may take to end before it is killed.
+SERVER_CLOSE_S = 10.0
+# Where units can be forked: a pidfd names a process that is not this one's child.
+FORK_SERVER_AVAILABLE = hasattr(os, "pidfd_open") and hasattr(signal, "pidfd_send_signal")
 
 
 @dataclass(frozen=True)
@@ -130,11 +162,19 @@ def _die_with_parent(parent_pid: int) -> None:
 
 
 def _unit_main() -> None:
-    """A unit process's whole life: run the unit of the job file ``sys.argv[1]`` and leave the
-    outcome (or the error) in its result file, having recorded its resident memory first."""
-    with open(sys.argv[1], "rb") as f:
+    """A fresh unit process's whole life: :func:`_run_job` of the job file ``sys.argv[1]``."""
+    _run_job(sys.argv[1], None)
+
+
+def _run_job(job_file: str, parent_pid: int | None) -> NoReturn:
+    """Run the unit of ``job_file`` and leave the outcome (or the error) in its result file,
+    having recorded its resident memory first; then end this process.
+
+    ``parent_pid`` is the process whose death kills this one (default: the job's watcher).
+    """
+    with open(job_file, "rb") as f:
         job = pickle.load(f)
-    _die_with_parent(job["parent_pid"])
+    _die_with_parent(job["parent_pid"] if parent_pid is None else parent_pid)
     # Ctrl-C reaches the whole process group; the watcher stops its unit processes itself.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     unit = pickle.loads(job["unit"])
@@ -162,15 +202,268 @@ def _write_atomically(path: Path, data: bytes) -> None:
 
 def _exit_reason(code: int | None) -> str:
     if code is not None and code < 0:
+        return f"the worker process {_ended(code)}"
+    return f"the worker process {_ended(code)} without a result"
+
+
+def _ended(code: int | None) -> str:
+    """How a process with exit status ``code`` ended (negative: killed by that signal)."""
+    if code is not None and code < 0:
         try:
-            return f"the worker process was killed by {signal.Signals(-code).name}"
+            return f"was killed by {signal.Signals(-code).name}"
         except ValueError:
-            return f"the worker process was killed by signal {-code}"
-    return f"the worker process exited with status {code} without a result"
+            return f"was killed by signal {-code}"
+    return f"exited with status {code}"
+
+
+def _serve() -> None:
+    """A fork server's whole life (see :class:`ForkServer`): answer its connection,
+    descriptor ``sys.argv[1]``, until it closes, then end (its children die with it)."""
+    connection = Connection(int(sys.argv[1]))
+    # Ctrl-C reaches the whole process group; the engine closes its server itself.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    warm: set[str] = set()
+    try:
+        while True:
+            request = connection.recv()
+            if request[0] == "reap":  # ("reap", pid), once the process has ended or is killed
+                _, status = os.waitpid(request[1], 0)
+                connection.send(os.waitstatus_to_exitcode(status))
+                continue
+            # ("warm", grid planners) or ("fork", grid planners, job file)
+            _warm_up([name for name in request[1] if name not in warm])
+            warm.update(request[1])
+            if request[0] == "warm":
+                connection.send(None)
+                continue
+            server_pid = os.getpid()
+            pid = os.fork()
+            if pid == 0:
+                try:
+                    connection.close()
+                    _run_job(request[2], server_pid)
+                except BaseException:  # shown as a fresh interpreter would show it
+                    traceback.print_exc()
+                finally:
+                    os._exit(1)
+            connection.send(pid)
+    except (EOFError, OSError):  # the connection closed: the engine, or its process, is gone
+        pass
+    os._exit(0)  # no finalisation, as a unit process (see _run_job)
+
+
+def _grid_planners(units: Iterable[Unit]) -> list[str]:
+    """The grid planners of ``units``: only names the grid registry knows (any other error is
+    the unit's own to report)."""
+    return sorted({c.planner for unit in units for c in unit.planners if c.planner in PLANNERS})
+
+
+def _warm_up(grid_planners: list[str]) -> None:
+    """Load kernels in a fork server, for its children to inherit them."""
+    if not grid_planners:
+        return
+    try:
+        planners.warm_up(grid_planners)
+    except Exception:  # the unit's own warm-up meets the same error and reports it
+        logger.debug("warm-up of %s failed in the fork server", grid_planners, exc_info=True)
+
+
+class ForkServerLost(RuntimeError):
+    """The fork server ended, or its connection broke, before it answered."""
+
+
+class ForkServer:
+    """A process that has imported OMPL and the project and forks one unit process per unit.
+
+    It starts as a unit process does — ``python -P`` with this process's import path and
+    environment — and loads the kernels of each unit's grid planners before forking the unit,
+    once for all its children. It never creates or seeds an OMPL generator: each child sets
+    its unit's seed first. Each child dies with the server (its parent-death signal); the
+    server ends when its connection closes (:meth:`close`, or this process's death). It keeps
+    each ended child unreaped until :meth:`reap`, so that the child's id names it until its
+    watcher has its exit status.
+
+    Attributes
+    ----------
+    process : subprocess.Popen
+        The server.
+    forked : int
+        How many unit processes it has forked.
+    """
+
+    def __init__(self) -> None:
+        ours, theirs = socket.socketpair()
+        try:
+            self.process = subprocess.Popen(
+                [
+                    sys.executable,
+                    "-P",
+                    "-c",
+                    _SERVER_COMMAND,
+                    str(theirs.fileno()),
+                    *_import_path(),
+                ],
+                stdin=subprocess.DEVNULL,
+                pass_fds=(theirs.fileno(),),
+            )
+        except OSError:
+            ours.close()
+            raise
+        finally:
+            theirs.close()
+        self._connection = Connection(ours.detach())
+        self._lock = threading.Lock()  # one request at a time (a Dask worker may have threads)
+        self.forked = 0
+
+    def fork(self, job_file: Path, unit: Unit) -> _ForkedProcess:
+        """Fork a process that runs ``unit``'s job file (as :func:`_run_job`).
+
+        Raises
+        ------
+        ForkServerLost
+            The server is gone.
+        """
+        pid = self._request(("fork", _grid_planners([unit]), str(job_file)))
+        self.forked += 1
+        return _ForkedProcess(self, pid)
+
+    def warm_up(self, grid_planners: list[str]) -> None:
+        """Have the server load the kernels of ``grid_planners`` now, rather than before the
+        first unit that needs them (which waits for it).
+
+        Raises
+        ------
+        ForkServerLost
+            The server is gone.
+        """
+        self._request(("warm", grid_planners))
+
+    def reap(self, pid: int) -> int:
+        """The exit status of the ended process ``pid`` (negative: killed by that signal)."""
+        return self._request(("reap", pid))
+
+    def alive(self) -> bool:
+        """Whether the server still runs."""
+        return self.process.poll() is None
+
+    def close(self) -> None:
+        """End the server (and any unit process it still has), and wait for it."""
+        self._connection.close()
+        try:
+            self.process.wait(timeout=SERVER_CLOSE_S)
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            self.process.wait()
+
+    def _request(self, message: tuple) -> Any:
+        with self._lock:
+            try:
+                self._connection.send(message)
+                return self._connection.recv()
+            except (EOFError, OSError) as exc:
+                raise ForkServerLost(
+                    f"the fork server (pid {self.process.pid}) is gone: {type(exc).__name__}: {exc}"
+                ) from exc
+
+
+class _ForkedProcess:
+    """A unit process forked by a :class:`ForkServer`, with the part of ``subprocess.Popen``'s
+    interface :class:`UnitProcess` uses. It is held through a pidfd, readable once the
+    process has ended, which names the process until the server has reaped it."""
+
+    def __init__(self, server: ForkServer, pid: int) -> None:
+        self.pid = pid
+        self.returncode: int | None = None
+        self.server_lost = False
+        self._server = server
+        self.sentinel = os.pidfd_open(pid)
+
+    def poll(self) -> int | None:
+        if self.returncode is None and wait([self.sentinel], timeout=0):
+            self._reap()
+        return self.returncode
+
+    def kill(self) -> None:
+        if self.returncode is None:
+            with contextlib.suppress(ProcessLookupError):
+                signal.pidfd_send_signal(self.sentinel, signal.SIGKILL)
+
+    def wait(self) -> int:
+        if self.returncode is None:
+            wait([self.sentinel])
+            self._reap()
+        return self.returncode
+
+    def _reap(self) -> None:
+        try:
+            self.returncode = self._server.reap(self.pid)
+        except ForkServerLost:
+            # Its parent-death signal has killed it with the server.
+            self.server_lost = True
+            self.returncode = -signal.SIGKILL
+
+
+class _UnitStarter:
+    """Starts units in processes forked by a :class:`ForkServer` (started at the first unit,
+    started again when it has died), or in fresh interpreters when ``fork_server`` is false,
+    unavailable here, or the server cannot start.
+
+    A server loads the kernels of ``warm`` as it starts: a request to the server waits for
+    it, and a local engine's watching of its running units waits with it.
+    """
+
+    def __init__(self, fork_server: bool = True, warm: list[str] | None = None) -> None:
+        self._use_server = fork_server and FORK_SERVER_AVAILABLE
+        self._warm = warm or []
+        self._server: ForkServer | None = None
+        self._lock = threading.Lock()
+
+    def start(self, unit: Unit, scratch: Path, deadline_s: float) -> UnitProcess:
+        """A :class:`UnitProcess` running ``unit``."""
+        server = self._live_server()
+        if server is not None:
+            try:
+                return UnitProcess(unit, scratch, deadline_s, server=server)
+            except ForkServerLost as exc:  # the next unit starts a new server
+                logger.warning(
+                    "unit %s starts in a fresh interpreter: %s", unit.benchmark_name, exc
+                )
+        return UnitProcess(unit, scratch, deadline_s)
+
+    def close(self) -> None:
+        """End the fork server, if one runs."""
+        with self._lock:
+            if self._server is not None:
+                self._server.close()
+                self._server = None
+
+    def _live_server(self) -> ForkServer | None:
+        with self._lock:
+            if not self._use_server:
+                return None
+            if self._server is not None and not self._server.alive():
+                logger.warning(
+                    "the fork server (pid %d) %s; starting a new one",
+                    self._server.process.pid,
+                    _ended(self._server.process.returncode),
+                )
+                self._server.close()
+                self._server = None
+            if self._server is None:
+                try:
+                    self._server = ForkServer()
+                    self._server.warm_up(self._warm)  # its first answer: it has started
+                except (OSError, ForkServerLost) as exc:  # do not pay for another one
+                    logger.warning("no fork server (%s): units start in fresh interpreters", exc)
+                    self._use_server = False
+                    if self._server is not None:
+                        self._server.close()
+                        self._server = None
+            return self._server
 
 
 class UnitProcess:
-    """One unit running in a fresh interpreter, watched for its deadline and its memory.
+    """One unit running in a process of its own, watched for its deadline and its memory.
 
     Parameters
     ----------
@@ -180,15 +473,24 @@ class UnitProcess:
         A private folder for the job and result files.
     deadline_s : float
         Seconds from now after which the process is stopped.
+    server : ForkServer, optional
+        The server that forks the process (default: a fresh interpreter).
 
     Attributes
     ----------
     sentinel : int
         A file descriptor that becomes readable when the process ends
         (for :func:`multiprocessing.connection.wait`).
+
+    Raises
+    ------
+    ForkServerLost
+        ``server`` is gone (no process was started).
     """
 
-    def __init__(self, unit: Unit, scratch: Path, deadline_s: float) -> None:
+    def __init__(
+        self, unit: Unit, scratch: Path, deadline_s: float, server: ForkServer | None = None
+    ) -> None:
         self.unit = unit
         self.deadline_s = deadline_s
         stem = scratch / f"{unit.key()}-{uuid4().hex}"
@@ -200,6 +502,11 @@ class UnitProcess:
             "result": str(self._result),
         }
         self._job.write_bytes(pickle.dumps(job, protocol=pickle.HIGHEST_PROTOCOL))
+        if server is not None:
+            self.process: subprocess.Popen | _ForkedProcess = server.fork(self._job, unit)
+            self.sentinel = self.process.sentinel
+            self._deadline = time.monotonic() + deadline_s
+            return
         # The child holds the write end of a pipe until it ends: the read end is the sentinel.
         self.sentinel, alive = os.pipe()
         try:
@@ -257,6 +564,8 @@ class UnitProcess:
         if self._result.exists():
             with open(self._result, "rb") as f:
                 return pickle.load(f)
+        if getattr(self.process, "server_lost", False):
+            return self._failed("its fork server died, and the unit process with it")
         return self._failed(_exit_reason(code))
 
     def _failed(self, reason: str) -> UnitFailure:
@@ -264,17 +573,30 @@ class UnitProcess:
         return UnitFailure(self.unit.key(), reason)
 
 
+# This process's fork server for run_in_process (a Dask worker's, for all its units).
+_PROCESS_STARTER = _UnitStarter()
+# The same without a server: every unit in a fresh interpreter.
+_FRESH_STARTER = _UnitStarter(fork_server=False)
+
+
 def run_in_process(
-    unit: Unit, deadline_s: float, *, cancelled: Callable[[], bool] = lambda: False
+    unit: Unit,
+    deadline_s: float,
+    *,
+    cancelled: Callable[[], bool] = lambda: False,
+    fork_server: bool = True,
 ) -> UnitOutcome | UnitFailure:
     """Run ``unit`` in a watched process of its own and wait for it (the Dask engine's task).
 
     The caller — a Dask worker's thread — never runs OMPL itself, so a hung or runaway unit
     cannot hang it or take it down: the unit's process is stopped and the failure returned.
-    ``cancelled`` is asked at every poll; once it says so, the process is stopped too.
+    ``cancelled`` is asked at every poll; once it says so, the process is stopped too. With
+    ``fork_server``, the process is forked by this process's :class:`ForkServer`, which serves
+    every later call too; else it is a fresh interpreter.
     """
+    starter = _PROCESS_STARTER if fork_server else _FRESH_STARTER
     with tempfile.TemporaryDirectory(prefix="study-unit-") as scratch:
-        job = UnitProcess(unit, Path(scratch), deadline_s)
+        job = starter.start(unit, Path(scratch), deadline_s)
         try:
             while (outcome := job.check()) is None:
                 if cancelled():
@@ -285,7 +607,9 @@ def run_in_process(
             job.stop()
 
 
-def _dask_task(unit: Unit, deadline_s: float) -> UnitOutcome | UnitFailure:
+def _dask_task(
+    unit: Unit, deadline_s: float, fork_server: bool = True
+) -> UnitOutcome | UnitFailure:
     """What a Dask worker runs for a unit: :func:`run_in_process`, stopped when the task is
     cancelled — its driver cancelled it, died or lost the scheduler — so that the unit does
     not hold the worker until its end."""
@@ -298,7 +622,7 @@ def _dask_task(unit: Unit, deadline_s: float) -> UnitOutcome | UnitFailure:
         task = worker.state.tasks.get(key)
         return task is None or task.state == "cancelled"
 
-    return run_in_process(unit, deadline_s, cancelled=cancelled)
+    return run_in_process(unit, deadline_s, cancelled=cancelled, fork_server=fork_server)
 
 
 class LocalEngine:
@@ -311,17 +635,25 @@ class LocalEngine:
     deadline : callable
         Seconds a unit may take (default :func:`unit_deadline_s`); a unit process past it is
         stopped and its unit reported as a failure — a hung planner must not stall a study.
+    fork_server : bool
+        Fork the unit processes from a :class:`ForkServer`, one for each :meth:`run` (default);
+        else start each in a fresh interpreter.
     """
 
     def __init__(
-        self, workers: int | None = None, *, deadline: Callable[[Unit], float] = unit_deadline_s
+        self,
+        workers: int | None = None,
+        *,
+        deadline: Callable[[Unit], float] = unit_deadline_s,
+        fork_server: bool = True,
     ) -> None:
         self.workers = max(1, int(workers or os.cpu_count() or 1))
         self._deadline = deadline
+        self._fork_server = fork_server
 
     def describe(self) -> str:
         """What the manifest records about the engine."""
-        return f"local, {self.workers} worker process(es), one fresh process per unit"
+        return f"local, {self.workers} worker process(es), {_processes(self._fork_server)}"
 
     def close(self) -> None:
         """Nothing to release: every unit process ends with its unit."""
@@ -329,16 +661,19 @@ class LocalEngine:
     def run(self, units: Iterable[Unit]) -> Iterator[tuple[Unit, UnitOutcome | UnitFailure]]:
         """Run ``units``; yield ``(unit, outcome or failure)`` as each one finishes.
 
-        Closing the iterator early (or an interrupt in the driver) stops the unit processes.
+        Closing the iterator early (or an interrupt in the driver) stops the unit processes
+        and the fork server.
         """
         pending = deque(units)
         running: list[UnitProcess] = []
+        # Every kernel of the run, before any unit runs.
+        starter = _UnitStarter(self._fork_server, warm=_grid_planners(pending))
         with tempfile.TemporaryDirectory(prefix="study-units-") as scratch:
             try:
                 while pending or running:
                     while pending and len(running) < self.workers:
                         unit = pending.popleft()
-                        running.append(UnitProcess(unit, Path(scratch), self._deadline(unit)))
+                        running.append(starter.start(unit, Path(scratch), self._deadline(unit)))
                     wait([job.sentinel for job in running], timeout=POLL_S)
                     for job in list(running):
                         outcome = job.check()
@@ -348,6 +683,14 @@ class LocalEngine:
             finally:
                 for job in running:
                     job.stop()
+                starter.close()
+
+
+def _processes(fork_server: bool) -> str:
+    """How an engine starts its unit processes, for its description."""
+    if fork_server and FORK_SERVER_AVAILABLE:
+        return "one process per unit, forked from a fork server"
+    return "one fresh process per unit"
 
 
 class EngineError(RuntimeError):
@@ -431,10 +774,11 @@ class DaskEngine:
     The driver sends each unit (plain data) and receives its outcome; workers need only this
     project installed. Start workers with one thread each (``--nthreads 1``): OMPL's Benchmark
     holds the GIL, so threads in one worker would only slow each other's timed runs. Each task
-    runs its unit in a fresh watched process (:func:`run_in_process`), as the local engine
-    does: the same deadline, the same memory limit, the same seeding, and a Dask worker that a
-    hung or runaway unit can neither hang nor take down. A cancelled task (the driver stopped,
-    died or lost the scheduler) stops its unit's process.
+    runs its unit in a watched process of its own (:func:`run_in_process`), forked by the
+    worker process's :class:`ForkServer`, as the local engine does: the same deadline, the same
+    memory limit, the same seeding, and a Dask worker that a hung or runaway unit can neither
+    hang nor take down. A cancelled task (the driver stopped, died or lost the scheduler) stops
+    its unit's process.
 
     Parameters
     ----------
@@ -447,6 +791,9 @@ class DaskEngine:
     deadline : callable
         Seconds a unit may take (default :func:`unit_deadline_s`), computed here and sent with
         the unit.
+    fork_server : bool
+        Fork the unit processes from a fork server in each worker process (default); else
+        start each in a fresh interpreter.
     """
 
     def __init__(
@@ -455,6 +802,7 @@ class DaskEngine:
         *,
         connect_timeout_s: float = 20.0,
         deadline: Callable[[Unit], float] = unit_deadline_s,
+        fork_server: bool = True,
     ) -> None:
         from distributed import Client
 
@@ -466,11 +814,14 @@ class DaskEngine:
             raise EngineError(f"cannot reach the Dask scheduler at {address}: {exc}") from exc
         self._address = getattr(address, "scheduler_address", address)
         self._deadline = deadline
+        self._fork_server = fork_server
 
     def describe(self) -> str:
         """What the manifest records about the engine."""
         workers = len(self._client.scheduler_info().get("workers", {}))
-        return f"dask, scheduler {self._address}, {workers} worker(s), one fresh process per unit"
+        return (
+            f"dask, scheduler {self._address}, {workers} worker(s), {_processes(self._fork_server)}"
+        )
 
     def run(self, units: Iterable[Unit]) -> Iterator[tuple[Unit, UnitOutcome | UnitFailure]]:
         """Run ``units`` on the cluster; yield ``(unit, outcome or failure)`` as each finishes.
@@ -489,6 +840,7 @@ class DaskEngine:
                 _dask_task,
                 unit,
                 self._deadline(unit),
+                self._fork_server,
                 pure=False,
                 key=f"unit-{unit.key()}-{uuid4().hex}",
             ): unit

@@ -188,17 +188,43 @@ def cluster(folder: Path, **options) -> Iterator[Cluster]:
             started.stop()
 
 
-def unit_processes(parents: set[int]) -> list[int]:
-    """Process ids of unit processes still alive under ``parents`` (Linux ``/proc``)."""
-    found = []
+def live_processes() -> dict[int, tuple[int, bytes]]:
+    """Every process that has not ended (zombies left out): its parent's id and command line."""
+    found = {}
     for entry in Path("/proc").iterdir():
         if entry.name.isdigit():
-            with contextlib.suppress(OSError):
+            with contextlib.suppress(OSError, AttributeError):
                 status = (entry / "status").read_text()
+                if re.search(r"^State:\s+Z", status, re.M):
+                    continue
                 ppid = int(re.search(r"^PPid:\s+(\d+)", status, re.M).group(1))
-                if ppid in parents and b"_unit_main" in (entry / "cmdline").read_bytes():
-                    found.append(int(entry.name))
+                found[int(entry.name)] = (ppid, (entry / "cmdline").read_bytes())
     return found
+
+
+def fork_servers(
+    parents: set[int], processes: dict[int, tuple[int, bytes]] | None = None
+) -> list[int]:
+    """Process ids of the fork servers started by ``parents`` (among ``processes``, default
+    :func:`live_processes`)."""
+    processes = live_processes() if processes is None else processes
+    return [
+        pid
+        for pid, (ppid, cmdline) in processes.items()
+        if ppid in parents and b"_serve()" in cmdline
+    ]
+
+
+def unit_processes(parents: set[int]) -> list[int]:
+    """Process ids of unit processes still running for ``parents``: the fresh interpreters they
+    started, and the processes their fork servers forked (Linux ``/proc``)."""
+    processes = live_processes()
+    servers = set(fork_servers(parents, processes))
+    return [
+        pid
+        for pid, (ppid, cmdline) in processes.items()
+        if ppid in servers or (ppid in parents and b"_unit_main" in cmdline)
+    ]
 
 
 @pytest.fixture(scope="module")
@@ -384,7 +410,10 @@ def test_hung_and_hogging_units_fail_alone_on_the_local_engine(faults_local, fau
     assert summary.units_committed == 1
     table = pd.read_parquet(store.root / "runs.parquet")
     assert list(table["planner_config"]) == ["astar", "hang", "hog"]
-    assert not unit_processes({os.getpid()})
+    manifest = json.loads((store.root / "manifest.json").read_text())
+    assert manifest["engine"].endswith("one process per unit, forked from a fork server")
+    # The hung and hogging processes were stopped; the server ended with the run.
+    assert not unit_processes({os.getpid()}) and not fork_servers({os.getpid()})
 
 
 def test_hung_and_hogging_units_fail_alone_on_dask(
@@ -406,6 +435,9 @@ def test_hung_and_hogging_units_fail_alone_on_dask(
     # The hung unit's process was stopped, the hog's did not take its worker down.
     assert shared_cluster.worker_pids() == workers
     assert not unit_processes(set(workers.values()))
+    # A worker process forks all its units from one server, which it keeps.
+    owners = [live_processes()[pid][0] for pid in fork_servers(set(workers.values()))]
+    assert owners and len(owners) == len(set(owners))
 
 
 def test_a_hung_unit_on_a_dask_worker_is_stopped_at_its_deadline_or_when_cancelled(
