@@ -40,8 +40,9 @@ logger = logging.getLogger(__name__)
 
 # Attempts per unit: the first run and one retry.
 ATTEMPTS = 2
-# Seconds a process needs to start, import the project and load the compiled kernels.
-UNIT_START_S = 2.0
+# Seconds a unit's process needs to start: forked from the fork server, which has imported the
+# project and loaded the kernels (benchmarks.unit_start: 0.11-0.26 s a unit on 2 cores).
+UNIT_START_S = 0.2
 
 
 class Engine(Protocol):
