@@ -165,6 +165,20 @@ _ALL = (
         timing=True,
     ),
     Column(
+        "overhead_time_s",
+        dtype="float",
+        group="grid",
+        unit="s",
+        label="time besides search and smoothing (s)",
+        description="OMPL's time of the run less the search inside it and the smoothing (s): "
+        "what else its clock holds for a grid planner — the adapter's set-up, result and OMPL "
+        "path, and OMPL's own per-run cost (its termination condition's thread, which every "
+        "planner of the Benchmark pays)",
+        better="lower",
+        log_name="overhead time",
+        timing=True,
+    ),
+    Column(
         "expanded_nodes",
         dtype="int",
         group="grid",

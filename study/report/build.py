@@ -31,7 +31,7 @@ from study.paper.figures import PAPER_FIGURES
 from study.paper.tables import ablation_table, table2, table2_markdown
 from study.report import human
 from study.report.document import Document
-from study.report.notmeasured import checker_handicap, not_measured
+from study.report.notmeasured import checker_handicap, grid_time_parts, not_measured
 from study.report.robot import recommendation, robot_frame, robot_of, robot_table
 from study.report.smoothers import smoother_frame, smoother_groups, smoother_table, smoother_words
 from study.report.tables import (
@@ -546,6 +546,9 @@ def build_report(
             "their time limit reached:"
         )
         doc.table(anytime)
+    parts = grid_time_parts(runs)
+    if parts:
+        doc.paragraph(parts)
     handicap = checker_handicap(runs)
     if handicap:
         doc.paragraph(handicap)

@@ -52,6 +52,28 @@ def checker_handicap(runs: pd.DataFrame) -> str | None:
     )
 
 
+def grid_time_parts(runs: pd.DataFrame) -> str | None:
+    """What a grid planner's time to solution holds, in medians over its runs: the search
+    inside the run, the smoothing and the rest (``overhead_time_s``); ``None`` without it."""
+    if "overhead_time_s" not in runs:
+        return None
+    rows = runs[runs["overhead_time_s"].notna()]
+    if rows.empty:
+        return None
+    overhead = rows.groupby("planner_config")["overhead_time_s"].median()
+    return (
+        "A grid planner's time to solution is its search inside the run, its smoothing and the "
+        "rest — the adapter's set-up, its result and OMPL path, and what OMPL's Benchmark adds "
+        "to every planner's run (its termination condition's thread) — each its own column "
+        "(`search_time_in_run_s`, `smoothing_time_s`, `overhead_time_s`): here a median "
+        f"{human.duration(rows['search_time_in_run_s'].median())} of search, "
+        f"{human.duration(rows['smoothing_time_s'].median())} of smoothing and "
+        f"{human.duration(rows['overhead_time_s'].median())} of the rest per run (the rest "
+        f"{human.duration(overhead.min())} to {human.duration(overhead.max())} by "
+        "configuration)."
+    )
+
+
 def _machine_bullet(runs: pd.DataFrame, manifest: dict) -> str:
     first = runs.iloc[0]
     hosts = sorted(set(runs["host"])) if "host" in runs else []

@@ -241,7 +241,7 @@ class _RunCollector:
         try:
             values.update(self._work_values(float(run["time REAL"])))
             if isinstance(planner, GridPlanner):
-                values.update(self._grid_values(planner, index))
+                values.update(self._grid_values(planner, index, float(run["time REAL"])))
             pdef = planner.getProblemDefinition()
             path = self._ss.getSolutionPath() if pdef.hasExactSolution() else None
             if name not in self.values:
@@ -269,7 +269,7 @@ class _RunCollector:
             "valid segment fraction": counts.valid_motion_fraction,
         }
 
-    def _grid_values(self, planner: GridPlanner, index: int) -> dict[str, Any]:
+    def _grid_values(self, planner: GridPlanner, index: int, run_time_s: float) -> dict[str, Any]:
         out: dict[str, Any] = {"error": planner.error}
         times = self._search_times.get(planner.getName())
         if times is not None:
@@ -282,11 +282,13 @@ class _RunCollector:
             )
         result = planner.last_result
         if result is not None:
+            # From the cell path to the run's path: the smoother, then OMPL's simplifier.
+            smoothing_s = result.smoothing_time_s + planner.simplify_time_s
             out.update(
                 {
                     "search time in run": result.time_s,
-                    # From the cell path to the run's path: the smoother, then OMPL's simplifier.
-                    "smoothing time": result.smoothing_time_s + planner.simplify_time_s,
+                    "smoothing time": smoothing_s,
+                    "overhead time": run_time_s - result.time_s - smoothing_s,
                     "expanded nodes": result.expansions,
                     "generated nodes": result.generated,
                     "smoothing repairs": result.smoothing_repairs,

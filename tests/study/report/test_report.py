@@ -16,7 +16,7 @@ from study.figures.style import configurations, lineup
 from study.paper import IMPROVED, TABLE_II, TRADITIONAL
 from study.paper.claims import paper_claims
 from study.paper.tables import table2, table2_markdown
-from study.report import build_report, write_report
+from study.report import build_report, human, write_report
 from study.report.document import Document
 from study.results import load_results
 from study.stats import Rule
@@ -107,6 +107,22 @@ def test_budget_bound_times_say_so_and_get_no_verdict(study_results):
     assert not (against.loc[~bound, "verdict"] == "budget-bound").any()
     pairs = pd.read_csv(out / "tables" / "pairs-ompl_time_s.csv")
     assert not (pairs["planner_a"].isin(anytime) | pairs["planner_b"].isin(anytime)).any()
+
+
+def test_the_time_section_says_what_a_grid_planners_time_holds(study_results):
+    out = study_results / "paper"
+    runs = pd.read_parquet(out / "runs.parquet")
+    grid = runs[runs["overhead_time_s"].notna()]
+    assert not grid.empty
+    parts = grid["search_time_in_run_s"] + grid["smoothing_time_s"] + grid["overhead_time_s"]
+    np.testing.assert_allclose(parts, grid["ompl_time_s"], atol=1e-9)
+    section = (out / "report.md").read_text().split("## Time to solution")[1].split("\n## ")[0]
+    overhead = grid.groupby("planner_config")["overhead_time_s"].median()
+    expected = (
+        f"{human.duration(grid['overhead_time_s'].median())} of the rest per run (the rest "
+        f"{human.duration(overhead.min())} to {human.duration(overhead.max())} by configuration)"
+    )
+    assert expected in " ".join(section.split())
 
 
 @needs_chromium

@@ -77,6 +77,12 @@ def test_grid_planners_in_benchmark_match_the_core(paper_store):
                 "floor_search_time_s",
             ):
                 assert (rows[column] > 0).all(), column
+            # OMPL's clock is the search in the run, the smoothing and the rest, each its column
+            parts = rows["search_time_in_run_s"] + rows["smoothing_time_s"]
+            assert rows["overhead_time_s"].to_numpy() == pytest.approx(
+                (rows["ompl_time_s"] - parts).to_numpy(), abs=1e-9
+            )
+            assert (rows["overhead_time_s"] > 0).all()
             if core.smoothed is None:
                 assert rows["length_cells"].to_numpy() == pytest.approx(core.length_cells)
             else:
