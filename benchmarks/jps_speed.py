@@ -254,8 +254,8 @@ def time_queries(
 
 @numba.njit
 def _kernel_runs(
-    runs, fresh, free, row_ev, col_ev, step_ev, table, wp, start, goal, model, scan, hmode, bias,
-    st, came, nodes, keys, gs, touched, n_touched, path, counters, no_other, prune,
+    runs, fresh, free, events, table, wp, start, goal, model, hmode, bias, st, came, nodes, keys,
+    gs, touched, n_touched, path, counters, no_other, prune,
 ):  # fmt: skip
     """``runs`` searches of one query by the JPS kernel, the state reset before each (the
     counters to ``fresh``, a new engine's)."""
@@ -263,8 +263,8 @@ def _kernel_runs(
         _reset(st, came, touched, n_touched)
         counters[:] = fresh
         _jps_kernel(
-            free, row_ev, col_ev, step_ev, table, wp, start, goal, model, scan, hmode, bias, st,
-            came, nodes, keys, gs, touched, n_touched, path, counters, 2**62, no_other, prune,
+            free, events, table, wp, start, goal, model, hmode, bias, st, came, nodes, keys, gs,
+            touched, n_touched, path, counters, 2**62, no_other, prune,
         )  # fmt: skip
 
 
@@ -278,8 +278,8 @@ def kernel_alone_s(grid: GridMap, query: Query, scan: str) -> tuple[float, float
     engine = JPSEngine(make_problem(grid, *query, "8"), scan=scan)
     p, tab, side = engine.problem, engine.tables, engine.side
     args = (
-        new_counters(0), p.free, tab.row_ev, tab.col_ev, tab.step_ev, tab.table, p.padded_width,
-        p.start, p.goal, p.moves.code, tab.scan, p.moves.heuristic, p.priority_bias, side.state,
+        new_counters(0), p.free, tab.events, tab.table, p.padded_width, p.start, p.goal,
+        p.moves.code, p.moves.heuristic, p.priority_bias, side.state,
         side.came, side.nodes, side.keys, side.gs, side.touched, side.n_touched, side.path,
         engine.counters, NO_OTHER, engine.prune,
     )  # fmt: skip

@@ -25,8 +25,9 @@ Three interchangeable ways to find the same jump points (the rules are in :mod:`
 * ``"plus"`` — JPS+ (Harabor & Grastien 2014): a scan is one look-up in the per-map table of
   :mod:`planners.jps_plus`, plus a test for the target; see :func:`jump_plus`.
 
-:func:`branch_scan` is a stepping scan for intermediate pruning (:mod:`planners.jps`), by
-any of the three.
+:func:`jump` and :func:`branch_scan` (a stepping scan for intermediate pruning, see
+:mod:`planners.jps`) are the searches' entry points; the kind of scan is given by the tables
+passed to them (see :func:`straight`), so that each kind's kernels are compiled apart.
 """
 
 from __future__ import annotations
@@ -39,9 +40,6 @@ from planners._grid_tables import bit_lines, cached
 from planners._heap import ONE
 from planners._jit import jit
 from planners.movement import MODEL_4, MODEL_8, MODEL_8_CUT
-
-SCAN_CELL, SCAN_BLOCK, SCAN_PLUS = 0, 1, 2
-SCAN_CODES = {"cell": SCAN_CELL, "block": SCAN_BLOCK, "plus": SCAN_PLUS}
 
 _SPARE = 64  # planners._grid_tables.SPARE_BITS: bit position of cell 0 in a packed line
 _LOW6 = np.uint64(63)
@@ -325,19 +323,33 @@ def _scan_events(events, d, line, x, step, target_at):
 
 
 @jit_inline
-def _straight(free, row_ev, col_ev, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty):
-    """A straight scan from ``c = (x, y)``, by cells or by blocks."""
-    if scan == SCAN_CELL:
-        return _straight_cells(free, wp, model, c, ddx, ddy, target, _NO_LIMIT)
+def _straight_block(free, events, wp, model, c, x, y, ddx, ddy, target, tx, ty):
+    """A straight scan from ``c = (x, y)`` by blocks (``events``: the scan tables)."""
     # Most scans near walls stop within a few cells: those are cheaper cell by cell, whose
     # cells are in cache already, than by a word of the event lines.
     k = _straight_cells(free, wp, model, c, ddx, ddy, target, CELL_PREFIX)
     if k >= 0:
         return k
+    row_ev, col_ev, _ = events
     if ddy == 0:
-        k = _scan_events(row_ev, (1 - ddx) >> 1, y, x, ddx, tx if ty == y else -1)
+        lines, d, line, at, step, target_at = (
+            row_ev,
+            (1 - ddx) >> 1,
+            y,
+            x,
+            ddx,
+            tx if ty == y else -1,
+        )
     else:
-        k = _scan_events(col_ev, (1 - ddy) >> 1, x, y, ddy, ty if tx == x else -1)
+        lines, d, line, at, step, target_at = (
+            col_ev,
+            (1 - ddy) >> 1,
+            x,
+            y,
+            ddy,
+            ty if tx == x else -1,
+        )
+    k = _scan_events(lines, d, line, at, step, target_at)
     # The scan stopped at a blocked cell (a dead end) or at a jump point.
     return k if free[c + np.uint64(k) * offset(ddx, ddy, wp)] else 0
 
@@ -370,7 +382,7 @@ def _stepping_cells(free, wp, model, c, ddx, ddy, target):
 
 
 @jit_inline
-def _stepping_block(free, row_ev, col_ev, step_ev, wp, model, c, x, y, ddx, ddy, target, tx, ty):
+def _stepping_block(free, events, wp, model, c, x, y, ddx, ddy, target, tx, ty):
     """:func:`_stepping_cells` by blocks: the first event along the scan's line of
     :func:`stepping_lines` is where the cell scan would stop (or meet its dead end) if there
     were no target, two reads for any length. The target can stop it only at the one cell in
@@ -378,6 +390,7 @@ def _stepping_block(free, row_ev, col_ev, step_ev, wp, model, c, x, y, ddx, ddy,
     scanned for it directly."""
     if _stepping_dead(free, wp, model, c + offset(ddx, ddy, wp), ddx, ddy):
         return 0  # most scans in clutter: decided from cells already in cache
+    step_ev = events[2]
     plane, line = _stepping_line(model, step_ev.shape[1] - wp, x, y, ddx, ddy)
     k = _scan_events(step_ev, plane, line, y, ddy, -1)
     dead = _stepping_dead(free, wp, model, c + np.uint64(k) * offset(ddx, ddy, wp), ddx, ddy)
@@ -399,23 +412,9 @@ def _stepping_block(free, row_ev, col_ev, step_ev, wp, model, c, x, y, ddx, ddy,
             bdx, bdy = 0, ddy
         n = c + np.uint64(m) * offset(ddx, ddy, wp)
         nx, ny = x + m * ddx, y + m * ddy
-        if _straight(
-            free, row_ev, col_ev, wp, model, SCAN_BLOCK, n, nx, ny, bdx, bdy, target, tx, ty
-        ):
+        if _straight_block(free, events, wp, model, n, nx, ny, bdx, bdy, target, tx, ty):
             return m
     return 0 if dead else k
-
-
-@jit_inline
-def _stepping_scan(
-    free, row_ev, col_ev, step_ev, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty
-):
-    """A stepping scan (:func:`is_stepping`) from ``c = (x, y)``, by cells or by blocks."""
-    if scan == SCAN_CELL:
-        return _stepping_cells(free, wp, model, c, ddx, ddy, target)
-    return _stepping_block(
-        free, row_ev, col_ev, step_ev, wp, model, c, x, y, ddx, ddy, target, tx, ty
-    )
 
 
 @jit_inline
@@ -464,27 +463,46 @@ def branches(ddx, ddy):
     return 1, 0, -1, 0
 
 
-@jit_inline
-def jump(free, row_ev, col_ev, step_ev, table, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty):
+# The scan kind is given by which tables a search passes, so that numba compiles each kind's
+# kernels apart: ``table`` (JPS+) or ``events`` (block scans: ``(row_ev, col_ev, step_ev)``)
+# not None; both None for the cell scans. Numba drops the branches on a None argument before
+# it types a function, so each compiled entry point below holds one kind's scans only (one
+# kind's bodies inlined into it, not every kind's into every call site).
+@jit
+def straight(free, events, table, wp, model, c, x, y, ddx, ddy, target, tx, ty):
+    """Steps from ``c = (x, y)`` along the straight ``(ddx, ddy)`` to the next jump point, or 0
+    if none, by the scan kind of the tables given."""
+    if table is not None:
+        return jump_plus(model, x, y, ddx, ddy, tx, ty, table[c, direction_code(ddx, ddy)])
+    if events is not None:
+        return _straight_block(free, events, wp, model, c, x, y, ddx, ddy, target, tx, ty)
+    return _straight_cells(free, wp, model, c, ddx, ddy, target, _NO_LIMIT)
+
+
+@jit
+def stepping(free, events, table, wp, model, c, x, y, ddx, ddy, target, tx, ty):
+    """:func:`straight` for a stepping direction (:func:`is_stepping`)."""
+    if table is not None:
+        return jump_plus(model, x, y, ddx, ddy, tx, ty, table[c, direction_code(ddx, ddy)])
+    if events is not None:
+        return _stepping_block(free, events, wp, model, c, x, y, ddx, ddy, target, tx, ty)
+    return _stepping_cells(free, wp, model, c, ddx, ddy, target)
+
+
+@jit
+def jump(free, events, table, wp, model, c, x, y, ddx, ddy, target, tx, ty):
     """Steps from ``c = (x, y)`` along ``(ddx, ddy)`` to the next jump point, or 0 if none."""
-    if scan == SCAN_PLUS:
-        dist = table[c, direction_code(ddx, ddy)]
-        return jump_plus(model, x, y, ddx, ddy, tx, ty, dist)
     if is_stepping(model, ddx, ddy):
-        return _stepping_scan(
-            free, row_ev, col_ev, step_ev, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty
-        )
-    return _straight(free, row_ev, col_ev, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty)
+        return stepping(free, events, table, wp, model, c, x, y, ddx, ddy, target, tx, ty)
+    return straight(free, events, table, wp, model, c, x, y, ddx, ddy, target, tx, ty)
 
 
 # Outcomes of :func:`branch_scan`.
 BRANCHED, DEAD_END, JUMP_HERE = 0, 1, 2
 
 
-@jit_inline
-def branch_scan(
-    free, row_ev, col_ev, step_ev, table, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty
-):
+@jit
+def branch_scan(free, events, table, wp, model, c, x, y, ddx, ddy, target, tx, ty):
     """A stepping scan (:func:`is_stepping`) with intermediate pruning (Harabor & Grastien
     2014): from ``c = (x, y)`` to the next cell from which a branch finds something.
 
@@ -492,20 +510,12 @@ def branch_scan(
     found jump points ``ka`` and ``kb`` steps further (0: none) — ``BRANCHED``, the scan goes
     on from there — or that cell is itself a jump point (the target, or a forced diagonal
     with corner cutting) — ``JUMP_HERE`` — or the scan met a dead end (``DEAD_END``; ``k``
-    meaningless). ``BRANCHED`` with ``ka = kb = 0`` happens with ``"plus"`` only, at the cell
-    in the target's row or column whose straight scan does not reach it.
+    meaningless). ``BRANCHED`` with ``ka = kb = 0`` happens with JPS+ only, at the cell in the
+    target's row or column whose straight scan does not reach it.
     """
-    a_dx, a_dy, b_dx, b_dy = branches(ddx, ddy)
-    if scan == SCAN_PLUS:
-        k = jump_plus(model, x, y, ddx, ddy, tx, ty, table[c, direction_code(ddx, ddy)])
-        if k == 0:
-            return 0, 0, 0, DEAD_END
-    else:
-        k = _stepping_scan(
-            free, row_ev, col_ev, step_ev, wp, model, scan, c, x, y, ddx, ddy, target, tx, ty
-        )
-        if k == 0:
-            return 0, 0, 0, DEAD_END
+    k = stepping(free, events, table, wp, model, c, x, y, ddx, ddy, target, tx, ty)
+    if k == 0:
+        return 0, 0, 0, DEAD_END
     n = c + np.uint64(k) * offset(ddx, ddy, wp)
     nx, ny = x + k * ddx, y + k * ddy
     if n == target:
@@ -514,10 +524,7 @@ def branch_scan(
         free, n, offset(ddx, 0, wp), offset(0, ddy, wp)
     ):
         return k, 0, 0, JUMP_HERE
-    ka = jump(
-        free, row_ev, col_ev, step_ev, table, wp, model, scan, n, nx, ny, a_dx, a_dy, target, tx, ty
-    )
-    kb = jump(
-        free, row_ev, col_ev, step_ev, table, wp, model, scan, n, nx, ny, b_dx, b_dy, target, tx, ty
-    )
+    a_dx, a_dy, b_dx, b_dy = branches(ddx, ddy)
+    ka = straight(free, events, table, wp, model, n, nx, ny, a_dx, a_dy, target, tx, ty)
+    kb = straight(free, events, table, wp, model, n, nx, ny, b_dx, b_dy, target, tx, ty)
     return k, ka, kb, BRANCHED

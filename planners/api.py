@@ -496,22 +496,26 @@ def warm_up(planners: Iterable[str] | None = None) -> float:
 
 
 def _ensure_compiled(name: str) -> None:
-    """Run a planner on a tiny grid in every movement model, path reconstruction included, so
-    that every kernel it uses is compiled (or loaded from the cache) before any clock starts."""
+    """Run a planner on a tiny grid in every movement model and scan kind, path reconstruction
+    included, so that every kernel it uses is compiled (or loaded from the cache) before any
+    clock starts (each JPS scan kind has kernels of its own)."""
     if name in _warm:
         return
     spec = registry.PLANNERS[name]
+    scans = next((p.choices for p in spec.params if p.name == "scan"), None)
+    variants = [{}] if scans is None else [{"scan": scan} for scan in scans]
     grid = np.zeros((3, 3), dtype=bool)
     for movement in MOVEMENTS:
         problem = make_problem(grid, (0, 0), (2, 2), movement)
-        engine = spec.make_engine(problem, spec.resolve({"movement": movement}))
-        engine.advance(_UNLIMITED)
-        cells, jumps, _ = engine.route()
-        geometry(cells, problem.padded_width)
-        if jumps is not None:
-            cells_of(jumps, problem.padded_width)
-        cells_of(engine.expanded(), problem.padded_width)
-        del engine  # returns its arrays to the pool, which resets them (compiled too)
+        for variant in variants:
+            engine = spec.make_engine(problem, spec.resolve({"movement": movement, **variant}))
+            engine.advance(_UNLIMITED)
+            cells, jumps, _ = engine.route()
+            geometry(cells, problem.padded_width)
+            if jumps is not None:
+                cells_of(jumps, problem.padded_width)
+            cells_of(engine.expanded(), problem.padded_width)
+            del engine  # returns its arrays to the pool, which resets them (compiled too)
     _warm.add(name)
 
 

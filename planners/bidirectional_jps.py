@@ -54,7 +54,7 @@ from planners.problem import GridProblem
 # Kept in step with planners.bidirectional._bidirectional_kernel (see there).
 @jit
 def _bidirectional_jps_kernel(
-    free, row_ev, col_ev, step_ev, table, wp, start, goal, model, scan, hmode, bias, first_meeting,
+    free, events, table, wp, start, goal, model, hmode, bias, first_meeting,
     st_f, came_f, nodes_f, keys_f, gs_f, touched_f, nt_f,
     st_b, came_b, nodes_b, keys_b, gs_b, touched_b, nt_b,
     counters, mu_box, jumps, cells, budget,
@@ -90,14 +90,14 @@ def _bidirectional_jps_kernel(
         if turn == 0:
             u, size_f = pop(nodes_f, keys_f, gs_f, st_f, size_f)
             size_f, gen, cand, node, hit = jps_expand(
-                free, row_ev, col_ev, step_ev, table, wp, model, scan, hmode, tx, ty, goal_u, bias,
+                free, events, table, wp, model, hmode, tx, ty, goal_u, bias,
                 st_f, came_f, nodes_f, keys_f, gs_f, touched_f, nt_f, size_f, u, st_b,
                 first_meeting, False,
             )  # fmt: skip
         else:
             u, size_b = pop(nodes_b, keys_b, gs_b, st_b, size_b)
             size_b, gen, cand, node, hit = jps_expand(
-                free, row_ev, col_ev, step_ev, table, wp, model, scan, hmode, sx, sy, start_u, bias,
+                free, events, table, wp, model, hmode, sx, sy, start_u, bias,
                 st_b, came_b, nodes_b, keys_b, gs_b, touched_b, nt_b, size_b, u, st_f,
                 first_meeting, False,
             )  # fmt: skip
@@ -144,8 +144,8 @@ class BidirectionalJPSEngine:
         """Run up to ``budget`` expansions (both directions); returns the status."""
         p, f, b, tab = self.problem, self.forward, self.backward, self.tables
         status, self._n_jumps, self._n_cells = _bidirectional_jps_kernel(
-            p.free, tab.row_ev, tab.col_ev, tab.step_ev, tab.table, p.padded_width, p.start, p.goal,
-            p.moves.code, tab.scan, p.moves.heuristic, p.priority_bias, self._first_meeting,
+            p.free, tab.events, tab.table, p.padded_width, p.start, p.goal, p.moves.code,
+            p.moves.heuristic, p.priority_bias, self._first_meeting,
             f.state, f.came, f.nodes, f.keys, f.gs, f.touched, f.n_touched,
             b.state, b.came, b.nodes, b.keys, b.gs, b.touched, b.n_touched,
             self.counters, self.mu, f.path, b.path, budget,

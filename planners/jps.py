@@ -50,7 +50,7 @@ changes).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -60,9 +60,6 @@ from planners._jit import jit
 from planners._jps_scans import (
     DEAD_END,
     JUMP_HERE,
-    SCAN_BLOCK,
-    SCAN_CODES,
-    SCAN_PLUS,
     branch_scan,
     branches,
     direction_code,
@@ -165,7 +162,7 @@ def _relax(
 
 @jit_inline
 def _expand_pruned(
-    free, row_ev, col_ev, step_ev, table, wp, model, scan, hmode, tx, ty, target, bias, st, came,
+    free, events, table, wp, model, hmode, tx, ty, target, bias, st, came,
     nodes, keys, gs, touched, n_touched, size, u, ux, uy, ddx, ddy,
 ):  # fmt: skip
     """The jump points of a stepping scan from ``u`` with intermediate pruning: the scan goes
@@ -178,9 +175,8 @@ def _expand_pruned(
     generated = 0
     while True:
         k, ka, kb, outcome = branch_scan(
-            free, row_ev, col_ev, step_ev, table, wp, model, scan, c, cx, cy, ddx, ddy, target,
-            tx, ty,
-        )  # fmt: skip
+            free, events, table, wp, model, c, cx, cy, ddx, ddy, target, tx, ty
+        )
         if outcome == DEAD_END:
             return size, generated
         c += np.uint64(k) * offset(ddx, ddy, wp)
@@ -205,7 +201,7 @@ def _expand_pruned(
 
 @jit
 def jps_expand(
-    free, row_ev, col_ev, step_ev, table, wp, model, scan, hmode, tx, ty, target, bias, st, came,
+    free, events, table, wp, model, hmode, tx, ty, target, bias, st, came,
     nodes, keys, gs, touched, n_touched, size, u, other, first_meeting, prune,
 ):  # fmt: skip
     """Jump from ``u`` along each successor direction and relax the jump points found.
@@ -232,15 +228,12 @@ def jps_expand(
         ddx, ddy = code % 3 - 1, code // 3 - 1
         if prune and is_stepping(model, ddx, ddy):
             size, gen = _expand_pruned(
-                free, row_ev, col_ev, step_ev, table, wp, model, scan, hmode, tx, ty, target, bias,
-                st, came, nodes, keys, gs, touched, n_touched, size, u, ux, uy, ddx, ddy,
+                free, events, table, wp, model, hmode, tx, ty, target, bias, st, came, nodes,
+                keys, gs, touched, n_touched, size, u, ux, uy, ddx, ddy,
             )  # fmt: skip
             generated += gen
             continue
-        k = jump(
-            free, row_ev, col_ev, step_ev, table, wp, model, scan, u, ux, uy, ddx, ddy, target, tx,
-            ty,
-        )  # fmt: skip
+        k = jump(free, events, table, wp, model, u, ux, uy, ddx, ddy, target, tx, ty)
         if k == 0:
             continue
         j = u + offset(k * ddx, k * ddy, wp)
@@ -271,7 +264,7 @@ def jps_expand(
 # Kept in step with planners.astar._astar_kernel (see there).
 @jit
 def _jps_kernel(
-    free, row_ev, col_ev, step_ev, table, wp, start, goal, model, scan, hmode, bias, st, came,
+    free, events, table, wp, start, goal, model, hmode, bias, st, came,
     nodes, keys, gs, touched, n_touched, path, counters, budget, no_other, prune,
 ):  # fmt: skip
     """Run up to ``budget`` expansions; returns ``(status, path cells, turning points, cost)``,
@@ -299,8 +292,8 @@ def _jps_kernel(
             status = FOUND
             break
         size, gen, _, _, _ = jps_expand(
-            free, row_ev, col_ev, step_ev, table, wp, model, scan, hmode, tx, ty, target, bias, st,
-            came, nodes, keys, gs, touched, n_touched, size, u, no_other, False, prune,
+            free, events, table, wp, model, hmode, tx, ty, target, bias, st, came, nodes, keys,
+            gs, touched, n_touched, size, u, no_other, False, prune,
         )  # fmt: skip
         generated += gen
     counters[SIZE_F] = size
@@ -393,39 +386,32 @@ def reject_enter_cost(problem: GridProblem, planner: str = "JPS") -> None:
         )
 
 
-# Stand-ins for the tables a scan does not read (read-only, as the real ones: one compilation).
-_NO_EVENTS = np.zeros((2, 0, 0), dtype=np.uint64)
-_NO_TABLE = np.zeros((0, 9), dtype=np.int16)  # the usual JPS+ table's type
-_NO_EVENTS.setflags(write=False)
-_NO_TABLE.setflags(write=False)
-
-
 @dataclass(frozen=True, eq=False)
 class ScanTables:
-    """What the scans of one search read besides ``free``: a scan code and its per-map tables."""
+    """What the scans of one search read besides ``free``, and so which kind of scan it runs
+    (see :func:`planners._jps_scans.straight`): the block scans' event words ``(row_ev, col_ev,
+    step_ev)``, or the JPS+ ``table``; neither for the cell scans."""
 
-    scan: int
-    row_ev: np.ndarray = field(default_factory=lambda: _NO_EVENTS)
-    col_ev: np.ndarray = field(default_factory=lambda: _NO_EVENTS)
-    step_ev: np.ndarray = field(default_factory=lambda: _NO_EVENTS)
-    table: np.ndarray = field(default_factory=lambda: _NO_TABLE)
+    events: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+    table: np.ndarray | None = None
 
 
 def scan_tables(problem: GridProblem, scan: str) -> ScanTables:
     """The tables of ``scan`` (``"cell"``, ``"block"`` or ``"plus"``) for ``problem``'s map,
     made on first use and cached with the map (see :mod:`planners._grid_tables`)."""
-    code = SCAN_CODES[scan]
     free, wp, model = problem.free, problem.padded_width, problem.moves.code
 
     def make() -> ScanTables:
-        if code == SCAN_BLOCK:
-            return ScanTables(code, *event_lines(free, wp, model), stepping_lines(free, wp, model))
-        if code == SCAN_PLUS:
-            return ScanTables(code, table=jump_table(free, wp, model))
-        return ScanTables(code)
+        if scan == "block":
+            return ScanTables(
+                events=(*event_lines(free, wp, model), stepping_lines(free, wp, model))
+            )
+        if scan == "plus":
+            return ScanTables(table=jump_table(free, wp, model))
+        return ScanTables()
 
     # One look-up per search, not one per table: it is part of every query's set-up.
-    return cached(free, f"scan-{code}-{wp}-{model}", make)  # type: ignore[return-value]
+    return cached(free, f"scan-{scan}-{wp}-{model}", make)  # type: ignore[return-value]
 
 
 class JPSEngine:
@@ -451,8 +437,8 @@ class JPSEngine:
         """Run up to ``budget`` expansions (jump points taken off the open list)."""
         p, side, tab = self.problem, self.side, self.tables
         status, self._n_cells, self._n_turns, self._cost = _jps_kernel(
-            p.free, tab.row_ev, tab.col_ev, tab.step_ev, tab.table, p.padded_width, p.start,
-            p.goal, p.moves.code, tab.scan, p.moves.heuristic, p.priority_bias, side.state,
+            p.free, tab.events, tab.table, p.padded_width, p.start, p.goal, p.moves.code,
+            p.moves.heuristic, p.priority_bias, side.state,
             side.came, side.nodes, side.keys, side.gs, side.touched, side.n_touched, side.path,
             self.counters, budget, NO_OTHER, self.prune,
         )  # fmt: skip

@@ -10,14 +10,7 @@ import maps
 import planners
 from planners import MOVEMENTS, PlannerConfigError
 from planners._grid_tables import SPARE_BITS, bit_lines
-from planners._jps_scans import (
-    SCAN_BLOCK,
-    SCAN_CELL,
-    direction_code,
-    event_lines,
-    jump,
-    stepping_lines,
-)
+from planners._jps_scans import direction_code, event_lines, jump, stepping_lines
 from planners.jps_plus import jump_table
 from planners.movement import MODEL_4, model_code
 from planners.problem import make_problem
@@ -61,14 +54,10 @@ def test_jps_plus_table_is_the_online_scan(movement, seed):
     table = jump_table(problem.free, wp, model)
     free = problem.free
     no_target = np.uint64(free.size + wp)  # a cell no scan reaches
-    empty = np.zeros((2, 0, 0), dtype=np.uint64)  # the block scans' words, unused here
     for c in np.flatnonzero(free):
         y, x = divmod(int(c), wp)
         for dx, dy in _EIGHT if model != MODEL_4 else [d for d in _EIGHT if 0 in d]:
-            k = jump(
-                free, empty, empty, empty, table, wp, model, SCAN_CELL, np.uint64(c), x, y, dx,
-                dy, no_target, -1, -1,
-            )  # fmt: skip
+            k = jump(free, None, None, wp, model, np.uint64(c), x, y, dx, dy, no_target, -1, -1)
             entry = int(table[c, direction_code(dx, dy)])
             if k:
                 assert entry == k, (x, y, dx, dy)
@@ -110,21 +99,19 @@ def test_block_stepping_scans_are_the_cell_scans(movement, seed):
     rng = np.random.default_rng(seed)
     problem = make_problem(occ, (0, 0), (0, 0), movement)
     free, wp, model = problem.free, problem.padded_width, model_code(movement)
-    row_ev, col_ev = event_lines(free, wp, model)
-    step_ev = stepping_lines(free, wp, model)
-    no_table = np.zeros((0, 9), dtype=np.int16)
+    events = (*event_lines(free, wp, model), stepping_lines(free, wp, model))
     cells = np.flatnonzero(free)
     targets = [0, *rng.choice(cells, size=min(6, cells.size), replace=False)]  # 0: blocked
     steps = [(0, 1), (0, -1)] if model == MODEL_4 else [d for d in _EIGHT if all(d)]
-    tables = (free, row_ev, col_ev, step_ev, no_table, wp, model)
     for target in targets:
         ty, tx = divmod(int(target), wp)
         goal = (np.uint64(target), tx, ty)
         for c in rng.choice(cells, size=min(3000, cells.size), replace=False):
             y, x = divmod(int(c), wp)
             for dx, dy in steps:
-                cell = jump(*tables, SCAN_CELL, np.uint64(c), x, y, dx, dy, *goal)
-                block = jump(*tables, SCAN_BLOCK, np.uint64(c), x, y, dx, dy, *goal)
+                at = (wp, model, np.uint64(c), x, y, dx, dy, *goal)
+                cell = jump(free, None, None, *at)
+                block = jump(free, events, None, *at)
                 assert cell == block, (x, y, dx, dy, tx, ty)
 
 
