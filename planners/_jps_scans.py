@@ -466,8 +466,10 @@ def branches(ddx, ddy):
 # The scan kind is given by which tables a search passes, so that numba compiles each kind's
 # kernels apart: ``table`` (JPS+) or ``events`` (block scans: ``(row_ev, col_ev, step_ev)``)
 # not None; both None for the cell scans. Numba drops the branches on a None argument before
-# it types a function, so each compiled entry point below holds one kind's scans only (one
-# kind's bodies inlined into it, not every kind's into every call site).
+# it types a function — also in bodies inlined into it, whose arguments are then its own — so
+# each compiled function holds one kind's scans only. The scans are calls (``jump``, only a
+# choice between two, is inlined): inlining their bodies at every call site took minutes to
+# compile.
 @jit
 def straight(free, events, table, wp, model, c, x, y, ddx, ddy, target, tx, ty):
     """Steps from ``c = (x, y)`` along the straight ``(ddx, ddy)`` to the next jump point, or 0
@@ -489,7 +491,7 @@ def stepping(free, events, table, wp, model, c, x, y, ddx, ddy, target, tx, ty):
     return _stepping_cells(free, wp, model, c, ddx, ddy, target)
 
 
-@jit
+@jit_inline
 def jump(free, events, table, wp, model, c, x, y, ddx, ddy, target, tx, ty):
     """Steps from ``c = (x, y)`` along ``(ddx, ddy)`` to the next jump point, or 0 if none."""
     if is_stepping(model, ddx, ddy):
