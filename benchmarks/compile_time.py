@@ -6,8 +6,8 @@ folder, so that numba compiles everything it needs and loads nothing:
 * one process per planner of the registry (or of ``--planners``): the seconds of
   ``planners.api._ensure_compiled(name)`` (the planner's own kernels, on a tiny grid in every
   movement model, as ``warm_up`` does it), then the seconds the rest of
-  ``planners.warm_up([name])`` adds (the smoothers, for a planner that smooths), and the
-  process's peak resident memory (``ru_maxrss``) after each of the two;
+  ``planners.warm_up([name])`` adds (the smoothers, for a planner that smooths; not with
+  ``--kernels-only``), and the process's peak resident memory (``ru_maxrss``) after each;
 * one process for the smoothers alone (``planners.api._ensure_smoother_compiled`` in both corner
   rules, as ``warm_up`` calls it);
 * one process for the whole ``planners.warm_up()`` (every planner and the smoothers);
@@ -16,7 +16,7 @@ folder, so that numba compiles everything it needs and loads nothing:
   not included.
 
 A process's own peak RSS is read at the point named (``resource.getrusage(RUSAGE_SELF)``), so
-it includes the interpreter, numpy and numba themselves (about 150 MB).
+it includes the interpreter, numpy and numba themselves.
 
 ``--root DIR`` measures the ``planners`` package of another checkout (for instance the code
 before a change: ``git archive <commit> planners maps | tar -x -C DIR``); ``--keep-caches DIR``
@@ -45,7 +45,8 @@ t0 = time.perf_counter()
 api._ensure_compiled(name)
 kernels_s = time.perf_counter() - t0
 kernels_rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-api.warm_up([name])
+if sys.argv[2] == "warm_up":
+    api.warm_up([name])
 total_s = time.perf_counter() - t0
 total_rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 print(json.dumps([kernels_s, kernels_rss, total_s, total_rss]))
@@ -121,6 +122,11 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--no-smoothers", action="store_true", help="skip the smoothers' run")
     parser.add_argument("--keep-caches", help="folder to keep each process's numba cache in")
     parser.add_argument("--no-first-solve", action="store_true", help="skip the first solve")
+    parser.add_argument(
+        "--kernels-only",
+        action="store_true",
+        help="a planner's process stops after its own kernels (no smoothers)",
+    )
     args = parser.parse_args(argv)
 
     if args.planners:
@@ -141,7 +147,8 @@ def main(argv: list[str] | None = None) -> None:
                 env={**os.environ, "PYTHONPATH": os.path.abspath(args.root)},
             ).stdout
         )
-    jobs = [(name, _PLANNER_SCRIPT, [name]) for name in names]
+    rest = "kernels" if args.kernels_only else "warm_up"
+    jobs = [(name, _PLANNER_SCRIPT, [name, rest]) for name in names]
     if not args.no_smoothers:
         jobs.append(("smoothers", _SMOOTHERS_SCRIPT, []))
     if not args.no_whole:
@@ -158,9 +165,11 @@ def main(argv: list[str] | None = None) -> None:
         (kernels_s, kernels_kb, total_s, total_kb), wall = run_cold(
             script, extra, args.root, args.keep_caches
         )
+        rest_cells = (
+            "— | —" if extra[1:] == ["kernels"] else f"{total_s:.1f} | {total_kb / 1024:.0f}"
+        )
         print(
-            f"| {label} | {kernels_s:.1f} | {kernels_kb / 1024:.0f} | {total_s:.1f} | "
-            f"{total_kb / 1024:.0f} | {wall:.1f} |",
+            f"| {label} | {kernels_s:.1f} | {kernels_kb / 1024:.0f} | {rest_cells} | {wall:.1f} |",
             flush=True,
         )
 

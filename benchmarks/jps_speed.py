@@ -38,6 +38,12 @@ runs, inside the loop), so that no Python call, no dispatch and no cache left co
 planner is in the time — what a C++ library's own benchmark of a search measures. The
 baseline's kernel is not timed so (its arguments differ from version to version).
 
+``--versus NAMES`` (with ``--baseline``) also times these registry planners of ours and of the
+baseline, with their default parameters, in the same rotation, and prints per map and planner
+the ratio of the baseline's time to ours (``jps`` is always timed so); their costs and
+expansions must be the baseline's. ``--baseline-cache DIR`` gives the baseline's processes a
+numba cache to keep (by default a temporary one: the baseline compiles its kernels each run).
+
 The fixed cost of a ``planners.solve`` call is measured on a tiny map beside pyastar2d's call.
 
 Run with ``python -m benchmarks.jps_speed`` from the repository root.
@@ -63,6 +69,7 @@ from scipy import ndimage
 import maps
 import planners
 from maps.grid import GridMap
+from planners import registry
 from planners._jps_scans import event_lines, stepping_lines
 from planners._state import NO_OTHER, _reset, new_counters
 from planners.jps import JPSEngine, _jps_kernel
@@ -149,15 +156,16 @@ def _any_free_pair(grid: GridMap) -> Query:
 
 
 class BaselineJPS:
-    """The ``jps`` of the ``planners`` package in ``directory``, in a subprocess that solves
-    one query per request: ``(time_s, whole call in s, cost)``."""
+    """The planners of the ``planners`` package in ``directory``, in a subprocess that solves
+    one query per request: ``(time_s, whole call in s, cost, expansions)``; its numba cache in
+    ``cache`` (kept) or a temporary folder."""
 
-    def __init__(self, directory: str) -> None:
+    def __init__(self, directory: str, cache: str | None = None) -> None:
         self._cache = tempfile.TemporaryDirectory()
         env = {
             **os.environ,
             "PYTHONPATH": os.path.abspath(directory),
-            "NUMBA_CACHE_DIR": self._cache.name,
+            "NUMBA_CACHE_DIR": cache or self._cache.name,
         }
         self._process = subprocess.Popen(
             [sys.executable, "-c", _BASELINE_SERVER],
@@ -168,10 +176,12 @@ class BaselineJPS:
             env=env,
         )
 
-    def solve(self, name: str, start: tuple[int, int], goal: tuple[int, int]) -> list[float]:
-        """Solve one query on map ``name``."""
+    def solve(
+        self, name: str, start: tuple[int, int], goal: tuple[int, int], planner: str = "jps"
+    ) -> list[float]:
+        """Solve one query on map ``name`` with ``planner``."""
         assert self._process.stdin is not None and self._process.stdout is not None
-        self._process.stdin.write(json.dumps([name, start, goal]) + "\n")
+        self._process.stdin.write(json.dumps([planner, name, start, goal]) + "\n")
         self._process.stdin.flush()
         return json.loads(self._process.stdout.readline())
 
@@ -188,18 +198,19 @@ import gc, json, sys, time
 import maps, planners
 grids = {}
 for line in sys.stdin:
-    name, s, g = json.loads(line)
+    planner, name, s, g = json.loads(line)
     if name not in grids:  # one GridMap per map, as ours: its padded grid is made once
         grids[name] = maps.load(name)
     grid = grids[name]
     gc.disable()
     t0 = time.perf_counter()
-    r = planners.solve("jps", grid, tuple(s), tuple(g))
+    r = planners.solve(planner, grid, tuple(s), tuple(g))
     wall = time.perf_counter() - t0
     gc.enable()
-    print(json.dumps([r.time_s, wall, r.cost]), flush=True)
+    print(json.dumps([r.time_s, wall, r.cost, r.expansions]), flush=True)
 """
-BASE_LABEL = "baseline jps"
+BASE_PREFIX = "baseline "  # the label of a baseline planner's runs: prefix + name
+BASE_LABEL = BASE_PREFIX + "jps"
 
 
 def run_order(n_configs: int, repeat: int, query: int, in_a_row: bool) -> list[int]:
@@ -214,17 +225,25 @@ def run_order(n_configs: int, repeat: int, query: int, in_a_row: bool) -> list[i
 
 def time_queries(
     name: str, grid: GridMap, queries: Sequence[Query], repeat: int, base: BaselineJPS | None,
-    in_a_row: bool = False,
+    in_a_row: bool = False, versus: Sequence[str] = (),
 ) -> dict[str, list]:  # fmt: skip
     """Per configuration: ``(best time_s, expansions, cost, best whole call)`` of every query,
-    the runs in :func:`run_order`; with ``base``, the baseline's ``jps`` takes its turn too
-    (expansions not known: -1)."""
+    the runs in :func:`run_order`; with ``base``, the baseline's ``jps`` and each planner of
+    ``versus`` (ours and the baseline's, labelled by :data:`BASE_PREFIX`) take their turns too."""
     configs: list[tuple[str, str, dict]] = list(CONFIGS)
     if base is not None:
-        configs.append((BASE_LABEL, "", {}))
-        base.solve(name, *queries[0])  # its compilation and tables, before any clock
-    for _, planner, params in CONFIGS:  # the per-map tables, before any clock
-        planners.solve(planner, grid, *queries[0], **params)
+        configs.append((BASE_LABEL, "jps", {}))
+        labels = {label for label, _, _ in configs}
+        for planner in versus:
+            if planner != "jps":
+                ours = [] if planner in labels else [(planner, planner, {})]
+                configs += [*ours, (BASE_PREFIX + planner, planner, {})]
+        for label, planner, _ in configs:  # their compilation and tables, before any clock
+            if label.startswith(BASE_PREFIX):
+                base.solve(name, *queries[0], planner)
+    for label, planner, params in configs:  # the per-map tables, before any clock
+        if not label.startswith(BASE_PREFIX):
+            planners.solve(planner, grid, *queries[0], **params)
     out: dict[str, list] = {label: [] for label, _, _ in configs}
     for q, (s, g) in enumerate(queries):
         best = dict.fromkeys(out, float("inf"))
@@ -232,9 +251,10 @@ def time_queries(
         last: dict[str, tuple[int, float]] = {}
         for k in run_order(len(configs), repeat, q, in_a_row):
             label, planner, params = configs[k]
-            if label == BASE_LABEL:
-                time_s, call_s, cost = base.solve(name, s, g)  # type: ignore[union-attr]
-                last[label] = (-1, cost)
+            if label.startswith(BASE_PREFIX):
+                assert base is not None
+                time_s, call_s, cost, expansions = base.solve(name, s, g, planner)
+                last[label] = (expansions, cost)
             else:
                 gc.disable()
                 try:
@@ -333,10 +353,17 @@ print(json.dumps(out))
 """
 
 
-def baseline_astar(directory: str, queries: dict[str, list[Query]]) -> dict[str, list]:
-    """``[expansions, cost]`` of the ``astar`` of the ``planners`` package in ``directory``."""
-    with tempfile.TemporaryDirectory() as cache:
-        env = {**os.environ, "PYTHONPATH": os.path.abspath(directory), "NUMBA_CACHE_DIR": cache}
+def baseline_astar(
+    directory: str, queries: dict[str, list[Query]], cache: str | None = None
+) -> dict[str, list]:
+    """``[expansions, cost]`` of the ``astar`` of the ``planners`` package in ``directory``
+    (its numba cache in ``cache``, kept, or a temporary folder)."""
+    with tempfile.TemporaryDirectory() as temporary:
+        env = {
+            **os.environ,
+            "PYTHONPATH": os.path.abspath(directory),
+            "NUMBA_CACHE_DIR": cache or temporary,
+        }
         done = subprocess.run(
             [sys.executable, "-c", _BASELINE_SCRIPT],
             input=json.dumps(queries),
@@ -388,7 +415,11 @@ def report(name: str, grid: GridMap, results: dict[str, list], build: tuple[floa
            base: list | None, floor: list[int] | None) -> tuple[str, dict[str, float]]:  # fmt: skip
     """One table row for a map, and the figures the targets are checked on."""
     t = {label: [r[0] for r in rows] for label, rows in results.items()}
-    costs = np.array([[r[2] for r in rows] for rows in results.values()])
+    # The --versus planners search other graphs or costs: checked against their baselines.
+    costs = np.array(
+        [[r[2] for r in results[label]] for label in [*(c[0] for c in CONFIGS), BASE_LABEL]
+         if label in results]
+    )  # fmt: skip
     agree = bool(np.all(np.abs(costs - costs[-1]) <= COST_TOLERANCE * (1 + costs[-1])))
     astar_exp = statistics.median(r[1] for r in results["astar"])
     figures = {
@@ -425,6 +456,33 @@ def report(name: str, grid: GridMap, results: dict[str, list], build: tuple[floa
         f"{'yes' if agree else 'NO'} |"
     )
     return row, figures
+
+
+def versus_table(times: dict[str, dict[str, list]], versus: Sequence[str]) -> list[str]:
+    """Per map and ``--versus`` planner: our median ``time_s`` and the baseline's, their ratio
+    by ``time_s`` and by whole call, and whether every query's cost and expansions are the
+    baseline's (``jps``: ours with block scans)."""
+    lines = [
+        "| map | planner | ours ms | baseline ms | baseline / ours (time_s) | "
+        "baseline / ours (whole call) | same costs and expansions |",
+        "|---|---|---:|---:|---:|---:|---|",
+    ]
+    for name, results in times.items():
+        for planner in versus:
+            ours = results["jps block" if planner == "jps" else planner]
+            base = results[BASE_PREFIX + planner]
+            same = all(
+                abs(o[2] - b[2]) <= COST_TOLERANCE * (1 + b[2]) and o[1] == b[1]
+                for o, b in zip(ours, base, strict=True)
+            )
+            lines.append(
+                f"| {name} | {planner} | {statistics.median(r[0] for r in ours) * 1e3:.4f} | "
+                f"{statistics.median(r[0] for r in base) * 1e3:.4f} | "
+                f"{_ratio([r[0] for r in base], [r[0] for r in ours]):.3f} | "
+                f"{_ratio([r[3] for r in base], [r[3] for r in ours]):.3f} | "
+                f"{'yes' if same else 'NO'} |"
+            )
+    return lines
 
 
 def targets(figures: dict[str, dict[str, float]]) -> list[str]:
@@ -476,6 +534,12 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--repeat", type=positive_int, default=3, help="timed runs per query")
     parser.add_argument("--seed", type=int, default=17, help="seed of the random queries")
     parser.add_argument("--baseline", help="directory with an older planners package (A* only)")
+    parser.add_argument(
+        "--versus",
+        default="jps",
+        help="with --baseline: comma-separated planners timed against the baseline's",
+    )
+    parser.add_argument("--baseline-cache", help="a numba cache folder for the baseline to keep")
     parser.add_argument("--calls", type=positive_int, default=2000, help="tiny-map calls")
     parser.add_argument(
         "--in-a-row",
@@ -493,17 +557,20 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the benchmark and print its report (markdown)."""
     args = build_parser().parse_args(argv)
-    compile_s = planners.warm_up(["jps", "jps-plus", "astar"])
+    versus = [registry.get(n).name for n in args.versus.split(",")] if args.baseline else []
+    compile_s = planners.warm_up(list(dict.fromkeys(["jps", "jps-plus", "astar", *versus])))
     grids = {name: maps.load(name) for name in args.maps}
     queries = {n: long_queries(n, g, args.queries, args.seed) for n, g in grids.items()}
-    base = baseline_astar(args.baseline, queries) if args.baseline else {}
-    server = BaselineJPS(args.baseline) if args.baseline else None
+    base = baseline_astar(args.baseline, queries, args.baseline_cache) if args.baseline else {}
+    server = BaselineJPS(args.baseline, args.baseline_cache) if args.baseline else None
     rows, figures, times = [], {}, {}
     try:
         for name, grid in grids.items():
             print(f"timing {name} ...", file=sys.stderr, flush=True)
             build = table_build_ms(grid)
-            results = time_queries(name, grid, queries[name], args.repeat, server, args.in_a_row)
+            results = time_queries(
+                name, grid, queries[name], args.repeat, server, args.in_a_row, versus
+            )
             times[name] = results
             floor = (
                 [must_expand(grid, s, g) for s, g in queries[name]] if name in FLOOR_MAPS else None
@@ -529,6 +596,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     print()
     print("\n".join(targets(figures)))
     print()
+    if versus:
+        print("Ours against the baseline, planner by planner (default parameters):")
+        print()
+        print("\n".join(versus_table(times, versus)))
+        print()
     if args.kernel_alone:
         print(
             "The kernel alone: per query the best of 3 batches of searches in one compiled loop "
