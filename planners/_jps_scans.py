@@ -49,8 +49,9 @@ _NO_LIMIT = 2**62
 _DIAGONALS = ((1, 1), (-1, -1), (-1, 1), (1, -1))
 CELL_PREFIX = 1  # cells a block scan tests one by one before it reads words
 
-# planners._jit.jit, inlined by numba itself: LLVM left the scans as calls, each passing its
-# arrays (a dozen words apiece); inlined, jps ran ~1.45x faster on rmf-hotel-L1.
+# planners._jit.jit, inlined by numba itself: for the small helpers and for one scan kind's
+# bodies inside that kind's entry point (see straight), where each is inlined once or twice;
+# inlined at every call site of every kind, the JPS kernels took minutes to compile.
 jit_inline = nb.njit(cache=True, _nrt=False, inline="always")
 
 
