@@ -508,8 +508,9 @@ def _warm_up(names: list[str]) -> None:
 
 
 def _ensure_compiled(name: str) -> None:
-    """Run a planner on a tiny grid in every movement model, path reconstruction included, so
-    that every kernel it uses is compiled (or loaded from the cache) before any clock starts."""
+    """Run a planner on a tiny grid in every movement model and scan kind, path reconstruction
+    included, so that every kernel it uses is compiled (or loaded from the cache) before any
+    clock starts (each JPS scan kind has kernels of its own)."""
     if name in _warm:
         return
     spec = registry.PLANNERS[name]
@@ -520,16 +521,20 @@ def _ensure_compiled(name: str) -> None:
 
 
 def _run_each_movement(spec: registry.PlannerSpec, grid: np.ndarray) -> None:
+    """Every movement model and every scan choice (each JPS scan kind has kernels of its own)."""
+    scans = next((p.choices for p in spec.params if p.name == "scan"), None)
+    variants = [{}] if scans is None else [{"scan": scan} for scan in scans]
     for movement in MOVEMENTS:
         problem = make_problem(grid, (0, 0), (2, 2), movement)
-        engine = spec.make_engine(problem, spec.resolve({"movement": movement}))
-        engine.advance(_UNLIMITED)
-        cells, jumps, _ = engine.route()
-        geometry(cells, problem.padded_width)
-        if jumps is not None:
-            cells_of(jumps, problem.padded_width)
-        cells_of(engine.expanded(), problem.padded_width)
-        del engine  # returns its arrays to the pool, which resets them (compiled too)
+        for variant in variants:
+            engine = spec.make_engine(problem, spec.resolve({"movement": movement, **variant}))
+            engine.advance(_UNLIMITED)
+            cells, jumps, _ = engine.route()
+            geometry(cells, problem.padded_width)
+            if jumps is not None:
+                cells_of(jumps, problem.padded_width)
+            cells_of(engine.expanded(), problem.padded_width)
+            del engine  # returns its arrays to the pool, which resets them (compiled too)
 
 
 def _ensure_smoother_compiled(args: dict[str, Any]) -> None:
@@ -558,7 +563,7 @@ def _compile_notice(what: str) -> Iterator[None]:
         compile_notices.info,
         (
             "compiling %s: numba does this once for this version of the code and caches "
-            "them (minutes on a cold cache; later runs load them in seconds)",
+            "them (a minute or so on a cold cache; later runs load them in seconds)",
             what,
         ),
     )

@@ -28,7 +28,7 @@ def test_a_slow_compilation_is_announced_once(capsys, monkeypatch):
     assert status == 0
     assert err.splitlines() == [
         "study: compiling the astar kernels: numba does this once for this version of the code "
-        "and caches them (minutes on a cold cache; later runs load them in seconds)"
+        "and caches them (a minute or so on a cold cache; later runs load them in seconds)"
     ]
 
 
