@@ -281,7 +281,7 @@ def test_kill_second_writer_and_resume_keep_every_unit_once(reference, experimen
         deadline = time.monotonic() + 240
         while len(killed.committed_keys()) < 2 and time.monotonic() < deadline:
             assert first.poll() is None, "the run ended before it could be killed"
-            time.sleep(0.05)
+            time.sleep(0.01)  # units fork in a tenth of a second: stop it soon after
         # Stopped, the first writer is alive and holds the folder however long the second
         # takes to start: a second writer, with or without --resume, is refused and names it.
         os.killpg(first.pid, signal.SIGSTOP)
