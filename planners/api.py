@@ -148,16 +148,18 @@ class Search:
         if max_expansions < 1:
             raise PlannerConfigError(f"max_expansions must be at least 1, got {max_expansions}")
         if not self.done:
-            t0 = time.perf_counter()
             budget = int(max_expansions)
             while budget > 0:
                 before = int(self._engine.counters[EXPANSIONS])
+                # Only the expansions are timed: a fall-back's set-up (its grid, arrays and
+                # engine) and the listing of the failed attempt's cells are not search.
+                t0 = time.perf_counter()
                 self._status = int(self._engine.advance(budget))
+                self._time_s += time.perf_counter() - t0
                 budget -= int(self._engine.counters[EXPANSIONS]) - before
                 if self._status != NO_PATH or len(self._attempts) == 1:
                     break
                 self._fall_back()  # the rest of the budget goes to the second attempt
-            self._time_s += time.perf_counter() - t0
             self._result = None
         return self.done
 

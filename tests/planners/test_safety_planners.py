@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import time
 
 import numpy as np
 import pytest
@@ -13,7 +14,7 @@ from hypothesis import strategies as st
 
 import maps
 from maps import GridMap
-from planners import PLANNERS, PlannerConfigError, solve, validate_path
+from planners import PLANNERS, PlannerConfigError, Search, solve, validate_path
 from planners.traversal import colliding_segments
 from study.metrics import path_metrics
 from tests.planners.reference import distances
@@ -251,3 +252,23 @@ def test_the_penalty_is_made_once_per_map():
     assert a.priority_bias is b.priority_bias
     other = safety_costs(grid, PLANNERS["safe-astar"].resolve({"d": 2.0}))
     assert other.priority_bias is not first.priority_bias
+
+
+def test_reject_rule_times_only_the_searches_not_the_fall_backs_set_up(monkeypatch):
+    # The fall-back's set-up (its grid, per-cell arrays and engine, the failed attempt's cells
+    # listed for figures) is not search: a set-up made slow on purpose stays out of the clock.
+    occ = np.ones((3, 6), bool)
+    occ[1, :] = False
+    slow_set_up = 0.2
+    fall_back = Search._fall_back
+
+    def slow_fall_back(self):
+        time.sleep(slow_set_up)
+        fall_back(self)
+
+    monkeypatch.setattr(Search, "_fall_back", slow_fall_back)
+    search = Search("safe-astar", occ, (0, 1), (5, 1), safety_rule="reject")
+    search.step(10_000)
+    result = search.result()
+    assert result.solved and result.safety_fallback
+    assert search.search_time_s() < slow_set_up / 2
