@@ -61,7 +61,7 @@ def run(repeat: int) -> list[dict]:
         grid = maps.load(paper.map_name)
         (query,) = maps.entry(paper.map_name).queries()
         searches = time_searches(
-            CONFIGS, grid, query.start, query.goal, runs=repeat, time_limit_s=math.inf
+            CONFIGS, grid, query.start, query.goal, runs=repeat, time_limit_s=math.inf, seed=1
         )
         smooth_times: dict[str, list[float]] = {name: [] for name in CONFIGS}
         results = {}

@@ -1,14 +1,32 @@
-"""Each claim of the paper about its method against traditional A*, checked on every query
-with a verdict: the direction from one paired test, the size against the paper's number."""
+"""Each claim of the paper about its method against traditional A*, decided as the paper
+states it, on every query of each of its maps.
+
+A claim is one of three kinds, and each kind is tested for what it asserts:
+
+* **absolute** ("the path keeps the safety distance", "finds an optimum path"): a property
+  of each path. On each map, on how many queries the path has it (with a Clopper–Pearson
+  interval); the map "holds" where the share is at least :data:`NEARLY_EVERY`, "does not
+  hold" where the interval's upper end is below it, and is inconclusive otherwise.
+* **quantitative** ("reduced by 67 %", "by about one grid cell"): two verdicts, direction and
+  size. The direction comes from one paired test against A* (Wilcoxon on the per-query
+  log-ratios, Holm across the maps, beyond the practical threshold). The size is decided on
+  the interval of the change over the map's queries: "reached" where the whole interval is
+  at least the claimed size, "not reached" where the interval excludes it, "undecided" where
+  it holds the claimed size.
+* **directional** ("smoother", "longer"): the direction alone.
+
+A claim holds when it holds on every map; "holds in part" names the maps where it does.
+"""
 
 from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
+from scipy import stats as scipy_stats
 
 from study import stats
 from study.paper import (
@@ -20,19 +38,115 @@ from study.paper import (
     TRADITIONAL,
     UNSMOOTHED,
 )
+from study.report import human
 from study.stats import Rule
+
+# An absolute claim holds on a map when its paths have the property on at least this share of
+# the map's queries ("nearly every query": one miss in twenty is allowed, two in twenty-one
+# are not).
+NEARLY_EVERY = 0.95
+# "About one grid cell" is reached by a change of at least half a cell (what rounds to one).
+ABOUT_ONE_CELL = 0.5
+# Within this (cells) a clearance counts as at the safety distance, whatever rounding says.
+CLEARANCE_EPS = 1e-9
+
+HOLDS, NOT_HOLDS, UNDECIDED = "holds", "does not hold", "inconclusive"
+REACHED, NOT_REACHED, SIZE_UNDECIDED = "reached", "not reached", "undecided"
 
 
 @dataclass(frozen=True)
 class ClaimCheck:
-    """One of the paper's claims, what we measured, and the verdict: ``metric`` of
-    ``candidate`` against traditional A* is what it was decided on."""
+    """One of the paper's claims, what we measured, and the verdict.
+
+    Attributes
+    ----------
+    claim : str
+        The claim as the paper makes it, with its source.
+    measured : list of str
+        One line per map: the numbers it was decided on and the map's verdict.
+    verdict : str
+        The headline verdict; a reason, where there is one, follows ``": "``.
+    metric : str
+        The runs-table column the claim was decided on.
+    candidate : str
+        The configuration compared with traditional A*.
+    kind : str
+        ``"absolute"``, ``"quantitative"`` or ``"directional"``.
+    cells : dict
+        Map → what was measured there, in a few words (the claims table's cells): the share
+        of queries with the property, or the change from A* with its 95 % interval.
+    """
 
     claim: str
     measured: list[str]
     verdict: str
     metric: str = ""
     candidate: str = IMPROVED
+    kind: str = "directional"
+    cells: dict[str, str] = field(default_factory=dict)
+
+
+def across_maps(maps: Sequence[str], states: Sequence[str]) -> str:
+    """A claim's verdict from its maps' ones (``"holds"``, ``"does not hold"`` or
+    ``"inconclusive"`` each): it holds where it holds on every map, holds in part where on
+    some, does not hold where on none and every map decided.
+
+    >>> across_maps(["a", "b"], ["holds", "holds"])
+    'holds'
+    >>> across_maps(["a", "b", "c"], ["holds", "does not hold", "inconclusive"])
+    'holds in part (on a; not on b; undecided on c)'
+    >>> across_maps(["a", "b"], ["does not hold", "inconclusive"])
+    'inconclusive: too few queries to decide on b'
+    """
+    held = [m for m, s in zip(maps, states, strict=True) if s == HOLDS]
+    failed = [m for m, s in zip(maps, states, strict=True) if s == NOT_HOLDS]
+    open_ = [m for m, s in zip(maps, states, strict=True) if s == UNDECIDED]
+    if len(held) == len(maps):
+        return HOLDS
+    if not held:
+        if open_:
+            return f"{UNDECIDED}: too few queries to decide on {', '.join(open_)}"
+        return NOT_HOLDS
+    parts = [f"on {', '.join(held)}"]
+    if failed:
+        parts.append(f"not on {', '.join(failed)}")
+    if open_:
+        parts.append(f"undecided on {', '.join(open_)}")
+    return f"holds in part ({'; '.join(parts)})"
+
+
+def sizes_across_maps(maps: Sequence[str], sizes: Sequence[str]) -> str:
+    """The size half of a quantitative claim's verdict, from its maps' ones.
+
+    >>> sizes_across_maps(["a", "b", "c"], ["not reached"] * 3)
+    'not in size (reached on 0 of 3 maps)'
+    >>> sizes_across_maps(["a", "b"], ["reached", "undecided"])
+    'size undecided (reached on 1 of 2 maps; undecided on b)'
+    """
+    reached = sum(s == REACHED for s in sizes)
+    tally = f"reached on {reached} of {len(maps)} maps"
+    if reached == len(maps):
+        return f"in size ({tally})"
+    open_ = [m for m, s in zip(maps, sizes, strict=True) if s == SIZE_UNDECIDED]
+    if open_:
+        return f"size undecided ({tally}; undecided on {', '.join(open_)})"
+    return f"not in size ({tally})"
+
+
+def _direction_state(found: str, want: str) -> str:
+    if found == "inconclusive":
+        return UNDECIDED
+    return HOLDS if found == want else NOT_HOLDS
+
+
+def _size_state(low: float, high: float, claimed: float) -> str:
+    """Reached where the interval ``[low, high]`` of the change is at least ``claimed``; not
+    reached where it lies wholly below (both in the claim's direction, larger is more)."""
+    if low >= claimed:
+        return REACHED
+    if high < claimed:
+        return NOT_REACHED
+    return SIZE_UNDECIDED
 
 
 def _pair(runs: pd.DataFrame, metric: str, map_name: str, lower_is_better: bool) -> pd.Series:
@@ -46,77 +160,205 @@ def _pair(runs: pd.DataFrame, metric: str, map_name: str, lower_is_better: bool)
     return comparison.pairs.iloc[0]
 
 
-def _verdict(hits: Sequence[bool], decidable: Sequence[bool] = ()) -> str:
-    if all(hits):
-        return "holds"
-    if not all(decidable):
-        return "inconclusive: too few queries for the test to reach α on some map"
-    return "holds in part" if any(hits) else "does not hold"
+def _direction(
+    runs: pd.DataFrame, metric: str, want: str, lower_is_better: bool, rule: Rule
+) -> tuple[list[pd.Series], np.ndarray, list[str], list[str]]:
+    """Per paper map: the pair of A* and the hybrid, its Holm p over the maps, its verdict
+    and the map's direction state."""
+    maps = [paper.map_name for paper in TABLE_II]
+    rows = [_pair(runs, metric, m, lower_is_better) for m in maps]
+    p_maps = stats.holm([row["p_raw"] for row in rows])
+    found = [
+        stats.verdict(
+            p_maps[i],
+            row["ratio"],
+            alpha=rule.alpha,
+            threshold=rule.threshold,
+            lower_is_better=lower_is_better,
+            decidable=stats.decidable(int(row["n_nonzero"]), len(maps), rule.alpha),
+        )
+        for i, row in enumerate(rows)
+    ]
+    return rows, p_maps, found, [_direction_state(f, want) for f in found]
 
 
-def _difference_claim(
+def _median_line(metric: str, map_name: str, row: pd.Series) -> str:
+    return (
+        f"{map_name}: A* {human.metric_value(metric, row['median_a'])}, hybrid "
+        f"{human.metric_value(metric, row['median_b'])} (medians over queries, n = {row['n']})"
+    )
+
+
+def _change_cell(runs: pd.DataFrame, metric: str, map_name: str) -> str:
+    """The change from A* to the hybrid on one map: the Hodges–Lehmann estimate of the
+    per-query ratio as a percentage, its 95 % interval and the queries."""
+    red = stats.reduction(runs, metric, TRADITIONAL, IMPROVED, map=map_name)
+    return (
+        f"{human.percent(-red.percent)} ({human.percent(-red.high)} to "
+        f"{human.percent(-red.low)}), n = {red.n}"
+    )
+
+
+def _test_words(p: float, row: pd.Series, found: str) -> str:
+    return (
+        f"p = {p:.2g} (Holm over the three maps), paired dominance "
+        f"{row['effect_size']:+.2f}: {found}"
+    )
+
+
+def _directional_claim(
     runs: pd.DataFrame,
     claim: str,
     metric: str,
     *,
     want: str,
     lower_is_better: bool = True,
-    claimed_pct: Sequence[int] | None = None,
-    claimed_difference: float | None = None,
     rule: Rule = Rule(),
 ) -> ClaimCheck:
-    """Check a claimed difference on each paper map: its direction (paired Wilcoxon on the
-    log-ratios, Holm across the maps, beyond the practical threshold; "inconclusive" where the
-    map's queries cannot reach α) and, where the paper gives one, its size, like with like:
-    the paper's percentage, measured on its one query, against ours on that query (reached
-    when ours is at least the claimed reduction, within the practical threshold); the
-    interval over every query of the map is reported beside it as the different quantity it
-    is. A claimed difference in the metric's units is reached by the median per-query
-    difference."""
+    """A claimed direction of change against A* on each paper map (one paired test)."""
     maps = [paper.map_name for paper in TABLE_II]
-    rows = [_pair(runs, metric, m, lower_is_better) for m in maps]
-    p_maps = stats.holm([row["p_raw"] for row in rows])
-    measured, hits, sized, decidable = [], [], [], []
+    rows, p_maps, found, states = _direction(runs, metric, want, lower_is_better, rule)
+    measured = [
+        f"{_median_line(metric, m, row)}; {_test_words(p_maps[i], row, found[i])}"
+        for i, (m, row) in enumerate(zip(maps, rows, strict=True))
+    ]
+    cells = {m: _change_cell(runs, metric, m) for m in maps}
+    verdict = across_maps(maps, states)
+    return ClaimCheck(claim, measured, verdict, metric, kind="directional", cells=cells)
+
+
+def _reduction_claim(
+    runs: pd.DataFrame,
+    claim: str,
+    metric: str,
+    claimed_pct: Sequence[int],
+    rule: Rule = Rule(),
+) -> ClaimCheck:
+    """A claimed percentage reduction against A* per paper map: its direction (one paired
+    test) and its size, reached where the whole interval of the reduction over the map's
+    queries is at least the claimed one (less the practical threshold's share of it)."""
+    maps = [paper.map_name for paper in TABLE_II]
+    rows, p_maps, found, states = _direction(runs, metric, "better", True, rule)
+    measured, sizes = [], []
     for i, (map_name, row) in enumerate(zip(maps, rows, strict=True)):
-        can_decide = stats.decidable(int(row["n_nonzero"]), len(maps), rule.alpha)
-        found = stats.verdict(
-            p_maps[i],
-            row["ratio"],
-            alpha=rule.alpha,
-            threshold=rule.threshold,
-            lower_is_better=lower_is_better,
-            decidable=can_decide,
-        )
         red = stats.reduction(runs, metric, TRADITIONAL, IMPROVED, map=map_name)
-        text = (
-            f"{map_name}: A* {row['median_a']:.4g}, hybrid {row['median_b']:.4g} (median per "
-            f"query, n = {row['n']}); over all its queries a reduction of {red.percent:.0f} % "
-            f"(95 % CI {red.low:.0f} to {red.high:.0f})"
-        )
-        if claimed_pct is not None:
-            ours = _paper_query_reduction(runs, metric, map_name)
-            claimed_ratio = 1.0 - claimed_pct[i] / 100.0
-            reached = (1.0 - ours / 100.0) <= claimed_ratio * (1.0 + rule.threshold)
-            sized.append(bool(reached))
-            text += (
-                f"; on the paper's query {ours:.0f} %, the paper's {claimed_pct[i]} % "
-                f"({'reached' if reached else 'not reached'})"
-            )
-        if claimed_difference is not None:
-            difference = _median_difference(runs, metric, map_name)
-            sized.append(difference >= claimed_difference / 2)
-            text += f"; median difference {difference:+.2f}"
+        # the claimed ratio widened by the practical threshold, as a reduction in percent
+        needed = 100.0 * (1.0 - (1.0 - claimed_pct[i] / 100.0) * (1.0 + rule.threshold))
+        size = _size_state(red.low, red.high, needed)
+        sizes.append(size)
+        ours = _paper_query_reduction(runs, metric, map_name)
         measured.append(
-            f"{text}; p = {p_maps[i]:.2g} (Holm over the three maps), paired dominance "
-            f"{row['effect_size']:+.2f}: {found}"
+            f"{_median_line(metric, map_name, row)}; a reduction of "
+            f"{human.percent(red.percent)} over its queries (Hodges–Lehmann estimate of the "
+            f"per-query ratio, 95 % CI {human.percent(red.low)} to {human.percent(red.high)}; "
+            f"{human.percent(ours)} on the paper's query), the paper's {claimed_pct[i]} %: "
+            f"size {size}; {_test_words(p_maps[i], row, found[i])}"
         )
-        hits.append(found == want)
-        decidable.append(can_decide)
-    verdict = _verdict(hits, decidable)
-    if verdict == "holds" and not all(sized):
-        off = ", ".join(m for m, ok in zip(maps, sized, strict=True) if not ok)
-        verdict = f"holds in direction; not in size on {off}"
-    return ClaimCheck(claim, measured, verdict, metric)
+    cells = {m: _change_cell(runs, metric, m) for m in maps}
+    verdict = _two_verdicts(across_maps(maps, states), sizes_across_maps(maps, sizes))
+    return ClaimCheck(claim, measured, verdict, metric, kind="quantitative", cells=cells)
+
+
+def _two_verdicts(direction: str, size: str) -> str:
+    """A quantitative claim's headline: its direction's verdict and its size's, with the
+    direction's reason (after ``": "``) last."""
+    head, _, reason = direction.partition(": ")
+    return f"{head} in direction, {size}" + (f": {reason}" if reason else "")
+
+
+def _difference_size_claim(
+    runs: pd.DataFrame,
+    claim: str,
+    metric: str,
+    claimed: float,
+    rule: Rule = Rule(),
+) -> ClaimCheck:
+    """A claimed increase of ``metric`` by about ``claimed`` (its units) per paper map: its
+    direction (one paired test) and its size, from the Hodges–Lehmann estimate of the
+    per-query differences (hybrid − A*) and its interval."""
+    maps = [paper.map_name for paper in TABLE_II]
+    rows, p_maps, found, states = _direction(runs, metric, "better", False, rule)
+    measured, sizes, cells = [], [], {}
+    for i, (map_name, row) in enumerate(zip(maps, rows, strict=True)):
+        both = _per_query_pairs(runs, metric, map_name, IMPROVED)
+        differences = (both[IMPROVED] - both[TRADITIONAL]).to_numpy()
+        estimate, low, high = stats.hodges_lehmann(differences)
+        size = _size_state(low, high, claimed) if differences.size else SIZE_UNDECIDED
+        sizes.append(size)
+        gains = differences.max() if differences.size else math.nan
+        cells[map_name] = f"{estimate:+.2f} ({low:+.2f} to {high:+.2f}), n = {differences.size}"
+        measured.append(
+            f"{_median_line(metric, map_name, row)}; a change of {estimate:+.2f} (Hodges–"
+            f"Lehmann estimate of the per-query differences, 95 % CI {low:+.2f} to "
+            f"{high:+.2f}; largest gain {gains:+.2f}), at least {claimed:g} needed: size "
+            f"{size}; {_test_words(p_maps[i], row, found[i])}"
+        )
+    verdict = _two_verdicts(across_maps(maps, states), sizes_across_maps(maps, sizes))
+    return ClaimCheck(claim, measured, verdict, metric, kind="quantitative", cells=cells)
+
+
+def share_state(k: int, n: int) -> tuple[str, float, float]:
+    """An absolute claim's state on a map whose paths have the property on ``k`` of ``n``
+    queries, and the Clopper–Pearson 95 % interval of that share.
+
+    >>> share_state(21, 21)[0], share_state(0, 21)[0], share_state(19, 21)[0]
+    ('holds', 'does not hold', 'inconclusive')
+    """
+    if n == 0:
+        return UNDECIDED, math.nan, math.nan
+    ci = scipy_stats.binomtest(k, n).proportion_ci(confidence_level=0.95, method="exact")
+    if k / n >= NEARLY_EVERY:
+        state = HOLDS
+    elif ci.high < NEARLY_EVERY:
+        state = NOT_HOLDS
+    else:
+        state = UNDECIDED
+    return state, float(ci.low), float(ci.high)
+
+
+def _absolute_claim(
+    claim: str,
+    metric: str,
+    candidate: str,
+    property_words: str,
+    per_map: Sequence[tuple[str, np.ndarray, np.ndarray]],
+) -> ClaimCheck:
+    """An absolute claim from, per map, whether each query's path of ``candidate`` (and of
+    A*, for comparison) has the property."""
+    maps, states, measured, cells = [], [], [], {}
+    for map_name, has, astar_has in per_map:
+        k, n = int(has.sum()), has.size
+        state, low, high = share_state(k, n)
+        maps.append(map_name)
+        states.append(state)
+        share = human.percent(100 * k / n) if n else human.NO_VALUE
+        cells[map_name] = f"{k} of {n} queries ({share})"
+        measured.append(
+            f"{map_name}: the path of `{candidate}` {property_words} on {k} of {n} queries "
+            f"({share}, 95 % CI {human.percent(100 * low)} to {human.percent(100 * high)}; "
+            f"A*'s on {int(astar_has.sum())} of {astar_has.size}): {state}"
+        )
+    verdict = across_maps(maps, states)
+    return ClaimCheck(claim, measured, verdict, metric, candidate, "absolute", cells)
+
+
+def _keeps_safety_distance(runs: pd.DataFrame) -> list[tuple[str, np.ndarray, np.ndarray]]:
+    """Per paper map, whether each query's path keeps the unit's safety distance: its least
+    clearance (exact, the start and goal cells left out) is at least that distance."""
+    out = []
+    for paper in TABLE_II:
+        on_map = runs[runs["map"] == paper.map_name]
+        clearance = _per_query_pairs(runs, "min_clearance_cells", paper.map_name, IMPROVED)
+        distance = on_map.groupby("query_id")["safety_distance_cells"].max()
+        needed = distance.reindex(clearance.index).to_numpy(dtype=float) - CLEARANCE_EPS
+        out.append(
+            (
+                paper.map_name,
+                clearance[IMPROVED].to_numpy() >= needed,
+                clearance[TRADITIONAL].to_numpy() >= needed,
+            )
+        )
+    return out
 
 
 def _paper_query_reduction(runs: pd.DataFrame, metric: str, map_name: str) -> float:
@@ -135,60 +377,53 @@ def _per_query_pairs(runs: pd.DataFrame, metric: str, map_name: str, other: str)
     return wide[[TRADITIONAL, other]].dropna()
 
 
-def _median_difference(runs: pd.DataFrame, metric: str, map_name: str) -> float:
-    """The median over queries of the hybrid's value minus A*'s (per-query medians)."""
-    both = _per_query_pairs(runs, metric, map_name, IMPROVED)
-    return float((both[IMPROVED] - both[TRADITIONAL]).median()) if len(both) else math.nan
-
-
 def paper_claims(runs: pd.DataFrame, rule: Rule = Rule()) -> list[ClaimCheck]:
-    """The paper's claims about its method against traditional A*, checked on every query."""
+    """The paper's claims about its method against traditional A*, each decided as it is
+    stated (module docstring), on every query of the paper's maps."""
     checks = [
-        _difference_claim(
+        _reduction_claim(
             runs,
             "Search time is reduced by 67 %, 77 % and 95 % on the 10×10, 20×20 and 50×50 maps "
             "(abstract, Table II).",
             "search_time_s",
-            want="better",
-            claimed_pct=CLAIMED_TIME_REDUCTION_PCT,
-            rule=rule,
+            CLAIMED_TIME_REDUCTION_PCT,
+            rule,
         ),
-        _difference_claim(
+        _reduction_claim(
             runs,
             "The number of search nodes is reduced by 80 %, 76 % and 95 % (abstract, Table II).",
             "expanded_nodes",
-            want="better",
-            claimed_pct=CLAIMED_NODE_REDUCTION_PCT,
-            rule=rule,
+            CLAIMED_NODE_REDUCTION_PCT,
+            rule,
         ),
-        _difference_claim(
+        _difference_size_claim(
             runs,
             "The distance between the robot and the obstacles is increased, by about one grid "
-            "cell (abstract, §III.B): the minimum clearance of the path.",
+            "cell (abstract, §III.B): the minimum clearance of the path, at least half a cell "
+            "more than A*'s.",
             "min_clearance_cells",
-            want="better",
-            lower_is_better=False,
-            claimed_difference=1.0,
-            rule=rule,
+            ABOUT_ONE_CELL,
+            rule,
         ),
-        _difference_claim(
-            runs,
-            "The path keeps the safety distance (one cell) from obstacles: the share of the "
-            "path's length inside it.",
-            "unsafe_fraction",
-            want="better",
-            rule=rule,
+        _absolute_claim(
+            "The path keeps the safety distance from obstacles (§II.C, §III.B): its least "
+            "clearance, the start and goal cells left out, is at least the safety distance "
+            f"(one cell), on at least {NEARLY_EVERY * 100:.0f} % of each map's queries.",
+            "min_clearance_cells",
+            IMPROVED,
+            "keeps the safety distance",
+            _keeps_safety_distance(runs),
         ),
-        _difference_claim(
+        _directional_claim(
             runs,
             "The path is smoother (§III.B, conclusion): the total turning along the path (the "
             "sum of absolute heading changes, the same for a curve whatever its vertices; the "
-            "maximum curvature, per one-cell stretch, is in the report's tables).",
+            "maximum curvature is in the report's tables).",
             "total_turning_rad",
             want="better",
             rule=rule,
         ),
-        _difference_claim(
+        _directional_claim(
             runs,
             "The path is longer than traditional A*'s (Table II, §III.B).",
             "length_cells",
@@ -199,22 +434,20 @@ def paper_claims(runs: pd.DataFrame, rule: Rule = Rule()) -> list[ClaimCheck]:
     # Optimality is a property of the search's cell path; the spline changes the length by
     # itself, so the unsmoothed configuration answers where the experiment has it.
     searched = UNSMOOTHED if UNSMOOTHED in set(runs["planner_config"]) else IMPROVED
-    measured, hits = [], []
+    optimal = []
     for paper in TABLE_II:
         both = _per_query_pairs(runs, "length_cells", paper.map_name, searched)
-        optimal = np.isclose(both[searched], both[TRADITIONAL], rtol=1e-9, atol=1e-9)
-        measured.append(
-            f"{paper.map_name}: the cell path of `{searched}` is as short as A*'s (the "
-            f"optimum) on {int(optimal.sum())} of {len(both)} queries"
-        )
-        hits.append(bool(optimal.all()) and len(both) > 0)
+        shortest = np.isclose(both[searched], both[TRADITIONAL], rtol=1e-9, atol=1e-9)
+        optimal.append((paper.map_name, shortest, np.ones(len(both), bool)))
     checks.append(
-        ClaimCheck(
-            "The method finds an optimum path while ensuring safety (§III.B).",
-            measured,
-            _verdict(hits),
+        _absolute_claim(
+            "The method finds an optimum path while ensuring safety (§III.B): its cell path "
+            f"is as short as A*'s (the optimum) on at least {NEARLY_EVERY * 100:.0f} % of each "
+            "map's queries.",
             "length_cells",
             searched,
+            "is as short as A*'s",
+            optimal,
         )
     )
     return checks

@@ -179,8 +179,9 @@ def table2_markdown(table: pd.DataFrame) -> pd.DataFrame:
 
 
 def ablation_table(runs: pd.DataFrame) -> pd.DataFrame:
-    """Each component's contribution, and each other reading's effect: the median per-query
-    ratio of the ablation (or reading) to the full method."""
+    """Each component's contribution, and each other reading's effect: the ratio of the
+    ablation (or reading) to the full method, the Hodges–Lehmann estimate of the per-query
+    log-ratios of `study.stats.compare`."""
     rows = []
     present = set(runs["planner_config"])
     for map_name in sorted(set(runs["map"]) & {p.map_name for p in TABLE_II}):

@@ -26,7 +26,7 @@ from study.figures.convergence import convergence_curves
 from study.figures.pareto import QUALITY_METRICS, TIME_METRIC, pareto_points
 from study.figures.style import budget_bound, configurations, planner_styles
 from study.paper import IMPROVED, TABLE_II, TRADITIONAL
-from study.paper.claims import paper_claims
+from study.paper.claims import NEARLY_EVERY, paper_claims
 from study.paper.figures import PAPER_FIGURES
 from study.paper.tables import ablation_table, table2, table2_markdown
 from study.report import human
@@ -85,22 +85,16 @@ def _short(claim: str) -> str:
 
 def claims_table(runs: pd.DataFrame, rule: Rule = Rule()) -> tuple[pd.DataFrame, list]:
     """One line per claim of :func:`study.paper.claims.paper_claims`: its verdict, the claim,
-    the change of the metric it was decided on from A* to the paper's method on each paper
-    map (the median per-query ratio as a percentage, with its 95 % interval and the number
-    of queries), and what it was measured on; and the checks themselves."""
+    what was measured on each paper map (the share of queries with the property for an
+    absolute claim; otherwise the change from A* to the paper's method with its 95 %
+    interval and the number of queries) and what it was measured on; and the checks."""
     checks = paper_claims(runs, rule)
     rows = []
     for check in checks:
         # The verdict's reason ("inconclusive: too few queries …") is said below the table.
         row = {"verdict": check.verdict.partition(": ")[0], "claim": _short(check.claim)}
         for paper in TABLE_II:
-            r = stats.reduction(
-                runs, check.metric, TRADITIONAL, check.candidate, map=paper.map_name
-            )
-            row[f"change on {paper.map_name} (95 % CI)"] = (
-                f"{human.percent(-r.percent)} ({human.percent(-r.high)} to "
-                f"{human.percent(-r.low)}), n = {r.n}"
-            )
+            row[paper.map_name] = check.cells.get(paper.map_name, human.NO_VALUE)
         row["measured on"] = f"{label(check.metric)} of `{check.candidate}` against `{TRADITIONAL}`"
         rows.append(row)
     return pd.DataFrame(rows), checks
@@ -222,7 +216,8 @@ def _ablation_section(doc: Document, runs: pd.DataFrame, paths: pd.DataFrame) ->
         return
     doc.heading("Ablation: each component's contribution")
     doc.paragraph(
-        "The median per-query ratio of the method without one component to the full method "
+        "The Hodges–Lehmann estimate of the per-query ratio of the method without one "
+        "component to the full method "
         "(above 1: the component reduces the metric), and of the method under another reading "
         "of a rule the paper leaves open."
     )
@@ -470,9 +465,15 @@ def build_report(
         claims, checks = claims_table(runs, rule)
         doc.heading("The paper's claims")
         doc.paragraph(
-            "The change from traditional A* to the paper's method on the paper's maps as "
-            "reconstructed here: median per-query ratio as a percentage, 95 % interval (a "
-            "range with too few queries for one). How each was decided: the appendix."
+            "Each claim decided as it is stated, on every query of the paper's maps as "
+            "reconstructed here. An absolute claim (a property of each path) holds on a map "
+            f"where its paths have it on at least {NEARLY_EVERY * 100:.0f} % of the queries: "
+            "its cells say on how many. A quantitative claim has two verdicts, its direction "
+            "(one paired test against A*) and its size (reached where the 95 % interval of the "
+            "change lies wholly at the claimed size or beyond, not reached where it lies wholly "
+            "short of it); its cells give the change: the Hodges–Lehmann estimate of the "
+            "per-query ratio as a percentage (of the per-query differences, in cells, for the "
+            "clearance) with its 95 % interval. How each was decided: the appendix."
         )
         doc.table(claims)
         reasons = sorted({c.verdict for c in checks if ": " in c.verdict})

@@ -10,7 +10,8 @@ nothing between two clocks but searches and their set-up (problem and tables):
    sample; its time is kept (the first configuration's is the query's cold run, caches empty of
    it; a later one's follows the configurations before it);
 2. ``runs`` rounds follow, each timing every configuration's search once, in an order of its
-   own (a seeded shuffle), so that a drift in the machine's load falls on all configurations
+   own (a shuffle seeded by the unit, so that the orders differ from unit to unit as well as
+   from round to round), so that a drift in the machine's load falls on all configurations
    alike and none always follows the same one; run ``i`` of a configuration gets round ``i``'s
    time. Each timed search directly follows an untimed run of the same search. Both matter:
    in the paper experiment's ablation table (``make reproduce`` at commits 4b6616f and
@@ -110,8 +111,10 @@ def _rounds(
     goal: Cell,
     runs: int,
     limit: float,
+    order: random.Random,
 ) -> tuple[dict[str, float], dict[str, list[float]]]:
-    """Warm-up times and ``runs`` round-robin rounds of timed searches, per configuration.
+    """Warm-up times and ``runs`` round-robin rounds of timed searches, per configuration,
+    each round in an order drawn from ``order``.
 
     A configuration whose warm-up search fails gets NaN times: its Benchmark runs fail the same
     way and say why.
@@ -125,10 +128,11 @@ def _rounds(
             warm_up[name] = math.nan
     times: dict[str, list[float]] = {name: [] for name in configs}
     names = list(configs)
-    for round_index in range(runs):
-        # Each round in another order (seeded: the same every time), so that no configuration
-        # always follows the same one.
-        for name in random.Random(round_index).sample(names, len(names)):
+    for _ in range(runs):
+        # Each round in another order, so that no configuration always follows the same one:
+        # not within a unit, and not across the units (with one round, a fixed order would
+        # put the same configuration after the same other one on every query).
+        for name in order.sample(names, len(names)):
             planner, params = configs[name]
             if math.isnan(warm_up[name]):
                 times[name].append(math.nan)
@@ -148,6 +152,7 @@ def time_searches(
     *,
     runs: int,
     time_limit_s: float,
+    seed: int,
 ) -> dict[str, SearchTimes]:
     """Time every grid configuration's search of one query, as the module docstring says.
 
@@ -163,6 +168,8 @@ def time_searches(
         Timed searches per configuration.
     time_limit_s : float
         A search stops at this time, as the Benchmark's run would.
+    seed : int
+        Seeds the rounds' orders (the unit's own seed, say).
 
     Returns
     -------
@@ -173,18 +180,19 @@ def time_searches(
     --------
     >>> grid = GridMap(np.zeros((8, 8), bool))
     >>> times = time_searches({"a": ("astar", {})}, grid, (0, 0), (7, 7), runs=2,
-    ...                       time_limit_s=1.0)
+    ...                       time_limit_s=1.0, seed=1)
     >>> len(times["a"].runs), len(times["a"].floor), times["a"].warm_up_s > 0
     (2, 2, True)
     """
     if not configs:
         return {}
-    warm_up, times = _rounds(configs, grid, start, goal, runs, time_limit_s)
+    order = random.Random(seed)
+    warm_up, times = _rounds(configs, grid, start, goal, runs, time_limit_s, order)
     goal_of_floor = floor_goal(grid, start)
     if goal_of_floor is None:
         floors: dict[str, Sequence[float]] = {name: [math.nan] * runs for name in configs}
     else:
-        floors = _rounds(configs, grid, start, goal_of_floor, runs, time_limit_s)[1]
+        floors = _rounds(configs, grid, start, goal_of_floor, runs, time_limit_s, order)[1]
     return {
         name: SearchTimes(tuple(times[name]), warm_up[name], tuple(floors[name]))
         for name in configs

@@ -609,6 +609,7 @@ def run_unit(
             unit.goal,
             runs=unit.runs,
             time_limit_s=unit.time_limit_s,
+            seed=derive_seed(unit.seed, "search timing"),
         )
         del made
         collector = _RunCollector(unit, grid, ss, search_times)

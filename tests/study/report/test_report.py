@@ -13,16 +13,15 @@ from planners.lookup import planner_spec
 from study.cli import build_parser, main
 from study.commands.report import rule_from
 from study.figures.style import configurations, lineup
-from study.paper import IMPROVED, TABLE_II, TRADITIONAL
-from study.paper.claims import paper_claims
+from study.paper import IMPROVED, TRADITIONAL
 from study.paper.tables import table2, table2_markdown
 from study.report import build_report, human, write_report
 from study.report.document import Document
 from study.results import load_results
 from study.stats import Rule
 from tests.browser import Browser, needs_chromium
+from tests.study.report.planted import PAPER_MAPS, planted
 
-PAPER_MAPS = [row.map_name for row in TABLE_II]
 PAPER_FIGURES = ["fig1", "fig2", "fig3", "fig4", "fig7", "fig8", "fig9"]
 
 
@@ -196,62 +195,6 @@ def test_building_and_benchmark_reports(study_results, tmp_path):
         assert (tmp_path / "indoor" / "figures" / f"paths-{map_name}.png").exists()
 
 
-def planted(n_queries: int = 12) -> pd.DataFrame:
-    """A* and the hybrid on the paper maps, with the hybrid's advantages planted."""
-    rng = np.random.default_rng(3)
-    rows = []
-    for map_name in PAPER_MAPS:
-        for q in range(n_queries):
-            base = {
-                "search_time_s": rng.uniform(1e-4, 2e-4),
-                "smoothing_time_s": rng.uniform(1e-3, 2e-3),
-                "expanded_nodes": rng.uniform(50, 500),
-                "min_clearance_cells": rng.uniform(0.5, 1.0),
-                "unsafe_fraction": rng.uniform(0.3, 0.6),
-                "total_turning_rad": rng.uniform(3, 6),
-                "length_cells": rng.uniform(10, 50),
-            }
-            factor = {
-                "search_time_s": 0.5,
-                "smoothing_time_s": 1.0,
-                "expanded_nodes": 0.2,
-                "min_clearance_cells": 3.0,
-                "unsafe_fraction": 0.4,
-                "total_turning_rad": 0.6,
-                "length_cells": 1.1,
-            }
-            for config, scale in ((TRADITIONAL, False), (IMPROVED, True)):
-                values = {k: v * (factor[k] if scale else 1.0) for k, v in base.items()}
-                rows.append(
-                    {
-                        "map": map_name,
-                        "query_id": "paper" if q == 0 else f"q{q}",
-                        "planner_config": config,
-                        "run": 0,
-                        "solved": True,
-                        **values,
-                    }
-                )
-    return pd.DataFrame(rows)
-
-
-def test_claims_hold_on_planted_differences_and_are_inconclusive_on_few_queries():
-    checks = paper_claims(planted())
-    verdicts = [c.verdict for c in checks]
-    # time, nodes, clearance, safety, turning, length: every direction holds; on the paper's
-    # query the planted 50 % time reduction reaches none of the claimed 67 / 77 / 95 %, the
-    # planted 80 % node reduction the claimed 80 % and 76 % but not 95 %
-    assert verdicts[0] == "holds in direction; not in size on " + ", ".join(PAPER_MAPS)
-    assert verdicts[1] == "holds in direction; not in size on paper-50x50"
-    assert verdicts[2:6] == ["holds"] * 4
-    assert verdicts[6] == "does not hold"  # the hybrid's paths are not the shortest
-    assert all(len(c.measured) == 3 for c in checks)
-    # nine queries a map, Holm over three maps: p cannot go below 3 · 2 / 2**9 > 0.01
-    few = paper_claims(planted(n_queries=9))
-    assert few[0].verdict.startswith("inconclusive") and few[1].verdict.startswith("inconclusive")
-    assert "inconclusive" in few[0].measured[0]
-
-
 def test_table2_reads_the_paper_query_only():
     runs = planted().assign(query_id="paper")
     runs = pd.concat([runs, planted().assign(expanded_nodes=1e6)], ignore_index=True)
@@ -288,13 +231,6 @@ def test_report_errors_are_one_line(tmp_path, capsys):
     assert err.count("\n") == 1 and "a `study run` folder?" in err
     assert main(["reproduce", "--reuse", "--out", str(tmp_path / "none")]) == 2
     assert "no results to reuse" in capsys.readouterr().err
-
-
-def test_the_rule_decides_what_counts():
-    strict = paper_claims(planted(), Rule(alpha=0.01, threshold=1.5))
-    # a 50 % time reduction is a ratio of 0.5, not beyond 1 / 2.5: no longer a difference
-    assert strict[0].verdict == "does not hold"
-    assert strict[1].verdict.startswith("holds in direction")  # nodes: a ratio of 0.2
 
 
 def test_report_options_are_checked(study_results, tmp_path, capsys):

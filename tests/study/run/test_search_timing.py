@@ -41,7 +41,7 @@ def test_every_configuration_gets_one_time_per_run_and_a_floor():
         "h": ("improved-hybrid-astar", {"smooth": False}),
         "h-spline": ("improved-hybrid-astar", {"smoother": "paper"}),
     }
-    times = time_searches(configs, grid, query.start, query.goal, runs=4, time_limit_s=1.0)
+    times = time_searches(configs, grid, query.start, query.goal, runs=4, time_limit_s=1.0, seed=1)
     assert set(times) == set(configs)
     for t in times.values():
         assert len(t.runs) == len(t.floor) == 4
@@ -59,7 +59,7 @@ def test_rounds_pair_each_timed_search_with_its_own_and_change_the_order(monkeyp
     names = [f"c{i}" for i in range(6)]
     configs = {n: (n, {}) for n in names}
     grid = GridMap(np.zeros((1, 1), bool))  # no 4-neighbour: no floor rounds
-    times = time_searches(configs, grid, (0, 0), (0, 0), runs=4, time_limit_s=1.0)
+    times = time_searches(configs, grid, (0, 0), (0, 0), runs=4, time_limit_s=1.0, seed=1)
     assert order[:6] == names  # the warm-ups, in the given order
     rounds = [order[6 + 12 * r : 6 + 12 * (r + 1)] for r in range(4)]
     for searches in rounds:
@@ -70,14 +70,34 @@ def test_rounds_pair_each_timed_search_with_its_own_and_change_the_order(monkeyp
     # ... and the same orders every time (seeded).
     again = []
     monkeypatch.setattr(search_timing, "_timed_search", lambda p, *a: again.append(p) or 1.0)
-    time_searches(configs, grid, (0, 0), (0, 0), runs=4, time_limit_s=1.0)
+    time_searches(configs, grid, (0, 0), (0, 0), runs=4, time_limit_s=1.0, seed=1)
     assert again == order
     assert all(math.isnan(v) for t in times.values() for v in t.floor)
 
 
+def test_each_unit_orders_its_rounds_by_its_own_seed(monkeypatch):
+    # With one round, a fixed order would time the same configuration right after A* on every
+    # query of the study; seeded per unit, the follower varies from unit to unit.
+    order = []
+    monkeypatch.setattr(search_timing, "_timed_search", lambda p, *a: order.append(p) or 1.0)
+    names = [f"c{i}" for i in range(6)]
+    configs = {n: (n, {}) for n in names}
+    grid = GridMap(np.zeros((1, 1), bool))
+    followers = set()
+    for seed in range(20):
+        order.clear()
+        time_searches(configs, grid, (0, 0), (0, 0), runs=1, time_limit_s=1.0, seed=seed)
+        timed = order[6::2]  # after the warm-ups: (untimed, timed) pairs
+        if timed.index("c0") + 1 < len(timed):
+            followers.add(timed[timed.index("c0") + 1])
+    assert len(followers) >= 3
+
+
 def test_no_configuration_no_times():
     assert (
-        time_searches({}, GridMap(np.zeros((2, 2), bool)), (0, 0), (1, 1), runs=3, time_limit_s=1.0)
+        time_searches(
+            {}, GridMap(np.zeros((2, 2), bool)), (0, 0), (1, 1), runs=3, time_limit_s=1.0, seed=1
+        )
         == {}
     )
 
@@ -85,7 +105,7 @@ def test_no_configuration_no_times():
 def test_a_configuration_that_fails_is_not_timed_and_the_others_are():
     grid = GridMap(np.zeros((6, 6), bool))
     configs = {"bad": ("astar", {"movement": "7"}), "good": ("astar", {})}
-    times = time_searches(configs, grid, (0, 0), (5, 5), runs=2, time_limit_s=1.0)
+    times = time_searches(configs, grid, (0, 0), (5, 5), runs=2, time_limit_s=1.0, seed=1)
     assert all(math.isnan(v) for v in (*times["bad"].runs, times["bad"].warm_up_s))
     assert all(v > 0 for v in times["good"].runs)
 
@@ -100,7 +120,9 @@ def test_a_search_stops_at_the_first_slice_past_the_time_limit(monkeypatch):
 
     monkeypatch.setattr(Search, "step", counted)
     grid = GridMap(np.zeros((300, 300), bool))  # Dijkstra needs far more than one slice here
-    time_searches({"d": ("dijkstra", {})}, grid, (0, 0), (299, 299), runs=2, time_limit_s=0.0)
+    time_searches(
+        {"d": ("dijkstra", {})}, grid, (0, 0), (299, 299), runs=2, time_limit_s=0.0, seed=1
+    )
     # Warm-up and two (untimed, timed) pairs of the query, one slice each; the floor query's
     # searches end in their first.
     assert steps == [search_timing.SLICE_EXPANSIONS] * 10
@@ -125,5 +147,6 @@ def test_no_collection_runs_inside_the_clock(monkeypatch):
         (4, 4),
         runs=1,
         time_limit_s=1.0,
+        seed=1,
     )
     assert seen and not any(seen) and gc.isenabled()
