@@ -75,6 +75,9 @@ class ClaimCheck:
     cells : dict
         Map → what was measured there, in a few words (the claims table's cells): the share
         of queries with the property, or the change from A* with its 95 % interval.
+    found : dict
+        Map → the paired test's verdict of the candidate against A* ("better", "worse", "no
+        difference" or "inconclusive"); empty for an absolute claim.
     """
 
     claim: str
@@ -84,6 +87,7 @@ class ClaimCheck:
     candidate: str = IMPROVED
     kind: str = "directional"
     cells: dict[str, str] = field(default_factory=dict)
+    found: dict[str, str] = field(default_factory=dict)
 
 
 def across_maps(maps: Sequence[str], states: Sequence[str]) -> str:
@@ -224,7 +228,8 @@ def _directional_claim(
     ]
     cells = {m: _change_cell(runs, metric, m) for m in maps}
     verdict = across_maps(maps, states)
-    return ClaimCheck(claim, measured, verdict, metric, kind="directional", cells=cells)
+    tests = dict(zip(maps, found, strict=True))
+    return ClaimCheck(claim, measured, verdict, metric, kind="directional", cells=cells, found=tests)
 
 
 def _reduction_claim(
@@ -256,7 +261,10 @@ def _reduction_claim(
         )
     cells = {m: _change_cell(runs, metric, m) for m in maps}
     verdict = _two_verdicts(across_maps(maps, states), sizes_across_maps(maps, sizes))
-    return ClaimCheck(claim, measured, verdict, metric, kind="quantitative", cells=cells)
+    tests = dict(zip(maps, found, strict=True))
+    return ClaimCheck(
+        claim, measured, verdict, metric, kind="quantitative", cells=cells, found=tests
+    )
 
 
 def _two_verdicts(direction: str, size: str) -> str:
@@ -294,7 +302,10 @@ def _difference_size_claim(
             f"{size}; {_test_words(p_maps[i], row, found[i])}"
         )
     verdict = _two_verdicts(across_maps(maps, states), sizes_across_maps(maps, sizes))
-    return ClaimCheck(claim, measured, verdict, metric, kind="quantitative", cells=cells)
+    tests = dict(zip(maps, found, strict=True))
+    return ClaimCheck(
+        claim, measured, verdict, metric, kind="quantitative", cells=cells, found=tests
+    )
 
 
 def share_state(k: int, n: int) -> tuple[str, float, float]:
