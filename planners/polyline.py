@@ -3,9 +3,9 @@
 Two kinds of resampling: :func:`resample` keeps every vertex and divides each piece (what a
 smoother needs, whose vertices matter), :func:`uniform_samples` forgets the vertices and spaces
 the samples equally along the whole path (what a measurement needs, so that the same curve
-given with other vertices measures the same). :func:`turns` and :func:`window_curvature` read
-the heading changes of the polyline itself, which inserting or removing points on its straight
-pieces does not change.
+given with other vertices measures the same). :func:`turns` and :func:`bends` read the
+heading changes of the polyline itself, which inserting or removing points on its straight pieces
+does not change.
 """
 
 from __future__ import annotations
@@ -113,6 +113,21 @@ def uniform_samples(points, step: float) -> np.ndarray:
     return pts[piece] + t * (pts[piece + 1] - pts[piece])
 
 
+def _wrap(angle):
+    """Angles wrapped to [-π, π)."""
+    return (angle + np.pi) % (2 * np.pi) - np.pi
+
+
+def _pieces(pts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Which pieces have a positive length, those pieces' lengths and headings, and which
+    consecutive pairs of them meet at a corner (a heading change above :data:`TURN_EPS`)."""
+    steps = np.diff(pts, axis=0)
+    lengths = np.hypot(steps[:, 0], steps[:, 1])
+    moving = lengths > 0
+    heading = np.arctan2(steps[moving, 1], steps[moving, 0])
+    return moving, lengths[moving], heading, np.abs(_wrap(np.diff(heading))) > TURN_EPS
+
+
 def turns(points) -> tuple[np.ndarray, np.ndarray]:
     """The heading change at each corner of a polyline and where along it the corner lies.
 
@@ -138,55 +153,44 @@ def turns(points) -> tuple[np.ndarray, np.ndarray]:
     ([1.5708], [2.0])
     """
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    steps = np.diff(pts, axis=0)
-    lengths = np.hypot(steps[:, 0], steps[:, 1])
-    steps, lengths = steps[lengths > 0], lengths[lengths > 0]
-    if len(steps) < 2:
-        return np.zeros(0), np.zeros(0)
-    heading = np.arctan2(steps[:, 1], steps[:, 0])
-    change = np.abs((np.diff(heading) + np.pi) % (2 * np.pi) - np.pi)
-    corner = change > TURN_EPS
+    _, lengths, heading, corner = _pieces(pts)
+    change = np.abs(_wrap(np.diff(heading)))
     return change[corner], np.cumsum(lengths)[:-1][corner]
 
 
-def window_curvature(points, window: float) -> float:
-    """The largest heading change along any stretch of the path shorter than ``window``,
-    divided by ``window``: the polyline's greatest mean curvature at that scale, in 1/cell.
+def bends(points) -> tuple[np.ndarray, np.ndarray]:
+    """The polyline reduced to its ends and its corners (those of :func:`turns`), and the signed
+    heading change at each corner.
 
-    A polyline turns only at its vertices, so the heading change on a stretch is the sum of the
-    corners in it. Corners exactly ``window`` apart (within :data:`ARC_EPS`) fall in different
-    stretches. The value is a property of the curve: adding points on its straight pieces does
-    not change it. A lone corner of angle φ gives φ / window whatever the lengths of its legs;
-    a circle of radius R sampled every δ gives between 1/R and (1 + δ / window)/R.
+    The changes are taken on the reduced polyline, so points on its straight pieces (dropped)
+    cannot change them, not even by rounding.
 
     Parameters
     ----------
     points : array_like of float, shape (N, 2)
         The polyline's vertices.
-    window : float
-        The stretch's length in cells, ``> 0``.
 
     Returns
     -------
-    float
-        0 for a straight path.
+    vertices : numpy.ndarray of float, shape (M + 2, 2)
+        The first point, the M corners in order, the last point (one point if N ≤ 1).
+    turn : numpy.ndarray of float, shape (M,)
+        The heading change at each corner, in radians, positive to the left (counterclockwise).
 
     Examples
     --------
-    >>> round(window_curvature([(0, 0), (5, 0), (5, 5)], 1.0), 4)  # a right angle: π/2
-    1.5708
-    >>> round(window_curvature([(0, 0), (1, 0), (1, 1), (2, 1)], 1.0), 4)  # corners 1 apart
-    1.5708
-    >>> round(window_curvature([(0, 0), (1, 0), (1, 1), (2, 1)], 1.5), 4)  # both: π / 1.5
-    2.0944
+    >>> vertices, turn = bends([(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (2.0, 0.0), (2.0, -1.0)])
+    >>> vertices.tolist(), turn.round(4).tolist()
+    ([[0.0, 0.0], [2.0, 0.0], [2.0, -1.0]], [-1.5708])
     """
-    angles, at = turns(points)
-    if not len(angles):
-        return 0.0
-    total = np.concatenate([[0.0], np.cumsum(angles)])
-    # the stretch starting at corner i holds corners i .. last[i] - 1
-    last = np.searchsorted(at, at + (window - ARC_EPS), side="left")
-    return float((total[last] - total[:-1]).max()) / window
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    if len(pts) < 2:
+        return pts.copy(), np.zeros(0)
+    moving, _, _, corner = _pieces(pts)
+    # the corner between two moving pieces is the start of the second
+    vertices = np.concatenate([pts[:1], pts[:-1][moving][1:][corner], pts[-1:]])
+    steps = np.diff(vertices, axis=0)
+    return vertices, _wrap(np.diff(np.arctan2(steps[:, 1], steps[:, 0])))
 
 
 def polyline_length(points) -> float:

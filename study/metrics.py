@@ -29,13 +29,15 @@ zig-zags, smoothed arcs and random polylines densified at random). Definitions:
   :data:`planners.polyline.TURN_EPS` (points on a straight piece and repeated points are none;
   :func:`planners.polyline.turns`);
   **total turning** — the sum of the absolute heading changes there, in radians.
-* **maximum curvature** — the largest heading change along any stretch of the path one cell
-  long (``CURVATURE_WINDOW_CELLS``, its far end left out), divided by that length, in 1/cell
-  (:func:`planners.polyline.window_curvature`). A polyline turns only at its corners, so a lone
-  corner of angle φ reads φ per cell however long its legs are: a grid path's 45° and 90°
-  corners (they are at least a cell apart) read π/4 ≈ 0.785 and π/2 ≈ 1.571, an OMPL path's
-  corners alike, and a smooth curve of radius R sampled every δ reads between 1/R and
-  (1 + δ)/R per cell.
+* **maximum curvature** — the largest curvature along the path, in 1/cell
+  (:func:`max_curvature`), read at the vertices where its heading changes. Where consecutive
+  such vertices sample an arc (they turn the same way and the circle through each and its
+  neighbours puts them at most ``MAX_ARC_GAP_RAD`` = 30° of it apart), each reads the curvature
+  of that circle, so an arc of radius R reads 1/R however densely, coarsely or irregularly its
+  vertices sample it; any other vertex is a corner and reads ``2 sin(φ/2) / SAMPLE_STEP_CELLS``
+  for its turn φ, the circle through it and the points a sample step along its legs: a grid
+  path's 45° and 90° corners read 7.65 and 14.14, more than any arc of radius 0.25 cell or more
+  (at most 4).
 * **safety cost** — the paper's penalty ``m · d`` summed over the map cells the path passes
   after its start cell, each once (:func:`study.path_cells.passed_map_cells`: the exact cells
   whose square it crosses over a positive length; a diagonal through a grid vertex does not
@@ -47,18 +49,22 @@ zig-zags, smoothed arcs and random polylines densified at random). Definitions:
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
 
 from maps.grid import GridMap
 from planners.clearance import clearances, polyline_clearance
-from planners.polyline import ARC_EPS, turns, uniform_samples, window_curvature
+from planners.polyline import ARC_EPS, bends, menger_curvatures, turns, uniform_samples
 from planners.security import PAPER_SAFETY_FACTOR, obstacle_influence
 from study.path_cells import passed_map_cells, unsafe_path_cells
 
 SAMPLE_STEP_CELLS = 0.1
-CURVATURE_WINDOW_CELLS = 1.0
+# Consecutive vertices sample an arc if the circle through them puts them at most this far apart
+# on it (radians): 12 vertices to a full circle or more. A vertex's two gaps add up to twice its
+# turn, so a vertex turning by more than this is a corner: it reads 2 sin 15° / 0.1 = 5.18 or more.
+MAX_ARC_GAP_RAD = math.pi / 6
 # How far apart (absolute, in each metric's unit) the float metrics of one curve described by
 # different vertices may be: rounding of the arc lengths, nothing geometric.
 METRIC_TOLERANCE = 1e-9
@@ -99,6 +105,108 @@ def _outside_squares(samples: np.ndarray, cells: np.ndarray) -> np.ndarray:
     hi = cells[:, None, :] + 1.0 + BORDER_EPS
     inside = np.all((samples[None] >= lo) & (samples[None] <= hi), axis=2)
     return ~inside.any(axis=0)
+
+
+def max_curvature(points) -> float:
+    """The largest curvature along a polyline, in 1/cell: 1/R on an arc of radius R sampled at
+    any spacing, more than 5 at a corner turning by more than 30°.
+
+    A polyline is straight between its vertices and turns at them, so its curvature is 0 or
+    infinite: a finite reading must decide what each vertex stands for. Only the vertices where
+    the heading changes count (:func:`planners.polyline.bends`: points on straight pieces and
+    repeated points are dropped, so the reading is a property of the curve), each with its two
+    neighbours among them and the path's ends. On the circle through a vertex and its two
+    neighbours, each neighbour lies some angle of arc away (the two angles add up to twice the
+    vertex's turn); where both are at most :data:`MAX_ARC_GAP_RAD` (30°), the vertex
+    *resolves* an arc. Two consecutive vertices that both resolve an arc and turn the same way
+    are **samples of an arc**, and each reads the curvature of its circle
+    (:func:`planners.polyline.menger_curvatures`). Any other vertex is a **corner**, where the
+    path turns at a point, and reads ``2 sin(φ / 2) / h`` for its turn φ and the sample step
+    ``h`` = :data:`SAMPLE_STEP_CELLS`: the curvature of the circle through the corner and the
+    two points a step along its legs, whatever their lengths.
+
+    Why: three points of a circle define it, so the circle through consecutive vertices is the
+    arc they sample at every spacing, regular or not; a reading per length of path does not
+    have that property. The heading change along a one-cell stretch, per cell, never exceeds
+    the turn of an arc shorter than a cell, so a 90° arc of radius 0.5 reads π/2, as much as a
+    sharp right angle; a circle through points a fixed arc length apart
+    reads an arc's chords rather than the arc, so its value moves with the vertex spacing, and
+    a coarsely sampled arc reads as corners. Corners, which have no radius, are read at the
+    step on which every other metric samples the path, which puts them above any arc of radius
+    0.25 cell or more.
+
+    Parameters
+    ----------
+    points : array_like of float, shape (N, 2)
+        The polyline's vertices in cell units, N ≥ 1.
+
+    Returns
+    -------
+    float
+        The largest reading over the vertices; 0 for a straight path or a single point.
+
+    Raises
+    ------
+    ValueError
+        If ``points`` holds no point.
+
+    Notes
+    -----
+    *Arcs.* A polyline whose vertices lie on a circle of radius R reads 1/R at each of them,
+    at any spacing, uniform or not, provided no two consecutive vertices are more than 30° of
+    the circle apart and at least two vertices lie strictly inside the arc: 12 vertices to a
+    full circle, 4 to a quarter (a vertex every 0.52 R or closer). The reading is exact but
+    for the rounding of the vertices' coordinates, which the circle through three close points
+    magnifies about R X / δ² times (X the coordinates' size, δ the spacing): within a relative
+    1e-9 for vertices 0.01 cell to 0.52 R apart on radii of 0.25 to 10 cells a few cells from
+    the origin (tested), 1e-8 at 0.002 cell on a radius of 10. Where an arc meets a
+    tangent straight, the vertex there reads less than 1/R (its circle passes through a point
+    of the straight, outside the arc), so an arc between straights reads 1/R too, and a path
+    of arcs its tightest radius. A polygon whose sides touch the arc instead, each turning by
+    Δφ, reads cos(Δφ / 2) / R, its vertices' circle. Arcs of radius 0.25 cell or more read at
+    most 4.
+
+    *Corners.* A vertex turning by more than 30° cannot resolve an arc, so it reads at least
+    2 sin 15° / 0.1 = 5.18, more than any such arc: a grid path's 45° and 90° corners read
+    7.65 and 14.14, a reversal 20 (the most a corner reads). A vertex turning by less is a
+    corner where nothing shows an arc: a lone kink between straights, the single inner vertex
+    of an arc sampled with three points, or a vertex with a neighbour more than 30° of their
+    circle away (a corner cut by two close vertices between long legs); it reads more than 4
+    where it turns by more than 2 arcsin(2h) ≈ 23.1°, less below (a 10° kink reads 1.74).
+
+    *Limits.* An arc sampled more coarsely than 30° reads as corners. Consecutive vertices that
+    resolve an arc are read as one however far apart: two 20° kinks 5 cells apart, between
+    5-cell straights, read as the circle through them (about 0.07). A corner cut into two close
+    vertices of about half its turn each reads as those: a 45° corner so cut reads 3.90. A
+    smooth curve that is not a circle reads the circles through consecutive vertices, which
+    tend to its own curvature as the spacing shrinks.
+
+    Examples
+    --------
+    >>> round(max_curvature([(0, 0), (5, 0), (5, 5)]), 4)  # a right angle: 2 sin 45° / 0.1
+    14.1421
+    >>> quarter = np.linspace(0.0, np.pi / 2, 5)  # a vertex every 22.5° on a radius of 0.5
+    >>> round(max_curvature(0.5 * np.stack([np.cos(quarter), np.sin(quarter)], axis=1)), 12)
+    2.0
+    >>> max_curvature([(0, 0), (1, 0), (3, 0)])
+    0.0
+    """
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    if len(pts) == 0:
+        raise ValueError("a path needs at least one point")
+    vertices, turn = bends(pts)
+    if not len(turn):
+        return 0.0
+    circle = menger_curvatures(vertices)
+    legs = np.hypot(*np.diff(vertices, axis=0).T)
+    # on a circle of curvature κ a chord of length l spans 2 arcsin(l κ / 2) of arc
+    resolves = np.maximum(legs[:-1], legs[1:]) * circle <= 2.0 * math.sin(MAX_ARC_GAP_RAD / 2)
+    same_arc = resolves[:-1] & resolves[1:] & (np.sign(turn[:-1]) == np.sign(turn[1:]))
+    on_arc = np.zeros(len(turn), dtype=bool)
+    on_arc[:-1] |= same_arc
+    on_arc[1:] |= same_arc
+    corner = 2.0 * np.sin(0.5 * np.abs(turn)) / SAMPLE_STEP_CELLS
+    return float(np.where(on_arc, circle, corner).max())
 
 
 def path_metrics(
@@ -166,7 +274,7 @@ def path_metrics(
         samples=len(clear),
         turning_points=len(angles),
         total_turning_rad=float(angles.sum()),
-        max_curvature=window_curvature(pts, CURVATURE_WINDOW_CELLS),
+        max_curvature=max_curvature(pts),
         safety_cost=safety_cost,
         unsafe_cells=len(unsafe),
     )

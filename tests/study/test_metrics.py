@@ -14,10 +14,15 @@ from hypothesis import strategies as st
 from maps import GridMap
 from planners import solve
 from planners.clearance import clearances
-from planners.polyline import resample, uniform_samples, window_curvature
+from planners.polyline import resample, uniform_samples
 from planners.security import obstacle_influence
 from planners.smoothing import smooth_cells
 from study.metrics import METRIC_TOLERANCE, SAMPLE_STEP_CELLS, PathMetrics, path_metrics
+
+
+# what a corner of turn φ reads: the circle through it and the points a sample step along its legs
+def corner_reading(turn):
+    return 2 * math.sin(turn / 2) / SAMPLE_STEP_CELLS
 
 
 def brute_clearance(occ, p):
@@ -64,30 +69,20 @@ def test_corner_turning_and_curvature():
     m = path_metrics(grid, [(0.5, 0.5), (1.5, 0.5), (1.5, 1.5), (2.5, 2.5)])
     assert m.turning_points == 2
     assert m.total_turning_rad == pytest.approx(math.pi / 2 + math.pi / 4)
-    # a right angle, then 1 cell on a 45° corner: one cell apart, so in separate stretches
-    assert m.max_curvature == pytest.approx(math.pi / 2)
+    # a right angle, then a 45° corner: both corners, the right angle the sharper
+    assert m.max_curvature == pytest.approx(corner_reading(math.pi / 2))
 
 
-@pytest.mark.parametrize("leg", [1.0, math.sqrt(2), 7.3])
-def test_a_grid_corner_reads_its_angle_per_cell_whatever_its_legs(leg):
-    """The module docstring's values: 45° and 90° corners read π/4 and π/2 per cell."""
+@pytest.mark.parametrize("leg", [0.05, 1.0, math.sqrt(2), 7.3])
+def test_a_corner_reads_its_turn_at_the_sample_step_whatever_its_legs(leg):
+    """The module docstring's values: 45° and 90° corners read 7.65 and 14.14, above 4."""
     grid = GridMap(np.zeros((20, 20), bool))
     corner = np.array([10.5, 10.5])
-    for turn in (math.pi / 4, math.pi / 2, 3 * math.pi / 4):
+    for turn, reads in ((math.pi / 4, 7.6537), (math.pi / 2, 14.1421), (3 * math.pi / 4, 18.4776)):
         out = corner + leg * np.array([math.cos(turn), math.sin(turn)])
         m = path_metrics(grid, [corner - (leg, 0.0), corner, out])
-        assert m.max_curvature == pytest.approx(turn)
+        assert m.max_curvature == pytest.approx(reads, abs=1e-4)
         assert m.total_turning_rad == pytest.approx(turn)
-
-
-@pytest.mark.parametrize("delta", [0.01, 0.05, 0.1, 0.3])
-def test_a_sampled_circle_reads_its_curvature(delta):
-    """Radius R sampled every δ: between 1/R and (1 + δ)/R per cell, as documented."""
-    radius = 2.5
-    angle = np.arange(0.0, 1.5 * math.pi, delta / radius)
-    pts = radius * np.stack([np.cos(angle), np.sin(angle)], axis=1)
-    k = window_curvature(pts, 1.0)
-    assert 1 / radius <= k <= (1 + delta) / radius + 1e-9
 
 
 def test_uniform_samples_forget_the_vertices():
@@ -187,13 +182,13 @@ ROOM = GridMap(np.pad(np.zeros((14, 14), bool), 1, constant_values=True))
 
 
 def test_an_l_shape_as_three_vertices_or_as_cell_centres():
-    """The issue's example: 0.236 against 1.414 before; now both π/2."""
+    """The issue's example: 0.236 against 1.414 before; now both the right angle's reading."""
     corner = [(1, 1), (7, 1), (7, 7)]
     cells = [(x, 1) for x in range(1, 8)] + [(7, y) for y in range(2, 8)]
     sparse = path_metrics(ROOM, cell_centres(corner))
     dense = path_metrics(ROOM, cell_centres(cells))
     assert_same_metrics(sparse, dense)
-    assert dense.max_curvature == pytest.approx(math.pi / 2)
+    assert dense.max_curvature == pytest.approx(corner_reading(math.pi / 2))
 
 
 ZIGZAGS = {
@@ -215,8 +210,9 @@ def test_zig_zags_at_any_density(name, seed, extra):
     assert_same_metrics(base, path_metrics(ROOM, densify(pts, np.random.default_rng(seed), extra)))
 
 
-def test_the_staircase_reads_one_right_angle_per_cell():
-    assert path_metrics(ROOM, ZIGZAGS["staircase"]).max_curvature == pytest.approx(math.pi / 2)
+def test_the_staircase_reads_its_right_angles():
+    reading = path_metrics(ROOM, ZIGZAGS["staircase"]).max_curvature
+    assert reading == pytest.approx(corner_reading(math.pi / 2))
 
 
 def random_map(rng):
