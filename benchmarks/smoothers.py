@@ -18,8 +18,10 @@ Each path is smoothed by
 
 Every curve is measured alike, on the curve resampled so that no two points are more than
 0.1 cell apart (:data:`planners.smoothers.SAMPLE_STEP_CELLS`, the metrics' step): length, total
-turning, maximum Menger curvature and least clearance (:func:`study.metrics.path_metrics`), and
-whether it is exactly collision-free (:func:`planners.traversal.colliding_segments`).
+turning, maximum curvature (:func:`study.metrics.max_curvature`: 1/R on an arc of radius R, more
+than 5 at a corner turning by more than 30°) and least clearance
+(:func:`study.metrics.path_metrics`), and whether it is exactly collision-free
+(:func:`planners.traversal.colliding_segments`).
 
 Timing: each smoother's own function, its exact checks included, nothing else (OMPL's path is
 built from the cells before the clock starts). All kernels are run once before any timing. The

@@ -251,6 +251,8 @@ _ALL = (
         unit="1/cell",
         label="maximum curvature (1/cell)",
         better="lower",
+        description="maximum curvature (1/cell: an arc of radius R reads 1/R, a corner turning by "
+        "more than 30° over 5, more than any arc of radius 0.25 cell or more)",
     ),
     _metric(
         "safety_cost",
