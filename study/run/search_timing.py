@@ -4,23 +4,23 @@ Inside OMPL's Benchmark a run's search follows the previous run's post-processin
 path, smoothing, the metrics), which evicts the caches the search works in: two configurations
 whose searches are identical measured 1.3–1.4× apart there, the one that smooths being slower.
 So the study times the searches here, in the unit's process, before its Benchmark starts, with
-nothing between two clocks but searches and their set-up (problem and tables):
+nothing between two clocks but searches and their set-up (problem and tables).
 
-1. every grid configuration first searches the query once, untimed: a warm-up, never a
-   sample; its time is kept (the first configuration's is the query's cold run, caches empty of
-   it; a later one's follows the configurations before it);
-2. ``runs`` rounds follow, each timing every configuration's search once, in an order of its
-   own (a shuffle seeded by the unit, so that the orders differ from unit to unit as well as
-   from round to round), so that a drift in the machine's load falls on all configurations
-   alike and none always follows the same one; run ``i`` of a configuration gets round ``i``'s
-   time. Each timed search directly follows an untimed run of the same search. Both matter:
-   in the paper experiment's ablation table (``make reproduce`` at commits 4b6616f and
-   961dd6d, which had the one and then the other fault), the search timed right after A*'s
-   read 12–19 % slower than the identical search elsewhere in the round, and still 5–6 % slower
-   with the untimed run before it;
-3. the same, warm-up included, for the *floor* query: from the start to a free 4-neighbour, one
-   step, which times what any call costs on this map whatever the query (on the paper's 10×10
-   and 20×20 maps most of a search's time).
+Each configuration is timed in a *block* of its own: its first search of the query, untimed
+(a warm-up, never a sample; its time is kept: the first block's is the query's cold run, caches
+empty of it, a later one's follows the blocks before it), one more untimed, then its ``runs``
+timed searches back to back; run ``i`` gets the block's ``i``-th time. The blocks follow each
+other in an order drawn from the unit's seed, so that no configuration always follows the same
+one. The same blocks, warm-ups included, then time the *floor* query: from the start to a free
+4-neighbour, one step, which times what any call costs on this map whatever the query (on the
+paper's 10×10 and 20×20 maps most of a search's time).
+
+Why blocks and not rounds (each round timing every configuration once, as this module did
+before): a search timed right after another configuration's search is slower than in a run of
+its own, by an amount that depends on which configuration ran before it, even with an untimed
+run of its own in between — so with rounds a configuration's time depended on which other
+configurations the experiment ran. ``benchmarks.verdict_stability`` runs the paper's time
+verdicts with different companion configurations.
 
 A search time is :meth:`planners.Search.search_time_s`: the expansions and the reconstruction of
 the found path, not the result, smoothing or metrics. The searches are deterministic, so the
@@ -104,7 +104,7 @@ def _timed_search(
     return search.search_time_s()
 
 
-def _rounds(
+def _blocks(
     configs: Mapping[str, tuple[str, Mapping[str, Any]]],
     grid: GridMap,
     start: Cell,
@@ -113,34 +113,28 @@ def _rounds(
     limit: float,
     order: random.Random,
 ) -> tuple[dict[str, float], dict[str, list[float]]]:
-    """Warm-up times and ``runs`` round-robin rounds of timed searches, per configuration,
-    each round in an order drawn from ``order``.
+    """Warm-up times and ``runs`` timed searches per configuration, each configuration's in a
+    block of its own, the blocks in an order drawn from ``order``.
 
     A configuration whose warm-up search fails gets NaN times: its Benchmark runs fail the same
     way and say why.
     """
     warm_up: dict[str, float] = {}
-    for name, (planner, params) in configs.items():
+    times: dict[str, list[float]] = {}
+    for name in order.sample(list(configs), len(configs)):
+        planner, params = configs[name]
         try:
             warm_up[name] = _timed_search(planner, grid, start, goal, params, limit)
         except Exception as exc:  # the unit's other configurations must still be timed
             logger.warning("%s: not timed: %s: %s", name, type(exc).__name__, exc)
-            warm_up[name] = math.nan
-    times: dict[str, list[float]] = {name: [] for name in configs}
-    names = list(configs)
-    for _ in range(runs):
-        # Each round in another order, so that no configuration always follows the same one:
-        # not within a unit, and not across the units (with one round, a fixed order would
-        # put the same configuration after the same other one on every query).
-        for name in order.sample(names, len(names)):
-            planner, params = configs[name]
-            if math.isnan(warm_up[name]):
-                times[name].append(math.nan)
-                continue
-            # The same search once more first, untimed: the timed one then finds the caches
-            # as its own search leaves them, whichever configuration ran before it.
-            _timed_search(planner, grid, start, goal, params, limit)
-            times[name].append(_timed_search(planner, grid, start, goal, params, limit))
+            warm_up[name], times[name] = math.nan, [math.nan] * runs
+            continue
+        # Once more untimed: the timed searches then find the caches as their own search
+        # leaves them, not as the warm-up's set-up did.
+        _timed_search(planner, grid, start, goal, params, limit)
+        times[name] = [
+            _timed_search(planner, grid, start, goal, params, limit) for _ in range(runs)
+        ]
     return warm_up, times
 
 
@@ -169,7 +163,7 @@ def time_searches(
     time_limit_s : float
         A search stops at this time, as the Benchmark's run would.
     seed : int
-        Seeds the rounds' orders (the unit's own seed, say).
+        Seeds the blocks' order (the unit's own seed, say).
 
     Returns
     -------
@@ -187,12 +181,12 @@ def time_searches(
     if not configs:
         return {}
     order = random.Random(seed)
-    warm_up, times = _rounds(configs, grid, start, goal, runs, time_limit_s, order)
+    warm_up, times = _blocks(configs, grid, start, goal, runs, time_limit_s, order)
     goal_of_floor = floor_goal(grid, start)
     if goal_of_floor is None:
         floors: dict[str, Sequence[float]] = {name: [math.nan] * runs for name in configs}
     else:
-        floors = _rounds(configs, grid, start, goal_of_floor, runs, time_limit_s, order)[1]
+        floors = _blocks(configs, grid, start, goal_of_floor, runs, time_limit_s, order)[1]
     return {
         name: SearchTimes(tuple(times[name]), warm_up[name], tuple(floors[name]))
         for name in configs

@@ -48,36 +48,39 @@ def test_every_configuration_gets_one_time_per_run_and_a_floor():
         assert all(v > 0 and math.isfinite(v) for v in (*t.runs, *t.floor, t.warm_up_s))
 
 
-def test_rounds_pair_each_timed_search_with_its_own_and_change_the_order(monkeypatch):
+def test_each_configuration_is_timed_in_a_block_of_its_own(monkeypatch):
+    # Timed right after another configuration's search, a search reads slower by an amount
+    # that depends on that configuration: no other search may come between a configuration's
+    # warm-up and its timed searches.
     order = []
 
     def fake(planner, grid, start, goal, params, limit):
         order.append(planner)
-        return 1.0
+        return float(len(order))
 
     monkeypatch.setattr(search_timing, "_timed_search", fake)
     names = [f"c{i}" for i in range(6)]
     configs = {n: (n, {}) for n in names}
-    grid = GridMap(np.zeros((1, 1), bool))  # no 4-neighbour: no floor rounds
+    grid = GridMap(np.zeros((1, 1), bool))  # no 4-neighbour: no floor blocks
     times = time_searches(configs, grid, (0, 0), (0, 0), runs=4, time_limit_s=1.0, seed=1)
-    assert order[:6] == names  # the warm-ups, in the given order
-    rounds = [order[6 + 12 * r : 6 + 12 * (r + 1)] for r in range(4)]
-    for searches in rounds:
-        assert searches[0::2] == searches[1::2]  # an untimed search, then the same timed
-        assert sorted(searches[0::2]) == names  # every configuration once a round
-    followers = {tuple(searches[0::2]) for searches in rounds}
-    assert len(followers) == 4  # every round in another order
-    # ... and the same orders every time (seeded).
+    blocks = [order[6 * b : 6 * (b + 1)] for b in range(6)]
+    assert sorted(block[0] for block in blocks) == names  # every configuration once
+    assert all(len(set(block)) == 1 for block in blocks)  # 2 untimed + 4 timed, nothing between
+    for b, block in enumerate(blocks):
+        t = times[block[0]]
+        assert t.warm_up_s == 6 * b + 1  # the block's first search
+        assert t.runs == tuple(float(6 * b + k) for k in range(3, 7))  # its last four
+    assert [block[0] for block in blocks] != names  # the blocks in a drawn order...
     again = []
     monkeypatch.setattr(search_timing, "_timed_search", lambda p, *a: again.append(p) or 1.0)
     time_searches(configs, grid, (0, 0), (0, 0), runs=4, time_limit_s=1.0, seed=1)
-    assert again == order
+    assert again == order  # ... the same every time (seeded)
     assert all(math.isnan(v) for t in times.values() for v in t.floor)
 
 
-def test_each_unit_orders_its_rounds_by_its_own_seed(monkeypatch):
-    # With one round, a fixed order would time the same configuration right after A* on every
-    # query of the study; seeded per unit, the follower varies from unit to unit.
+def test_each_unit_orders_its_blocks_by_its_own_seed(monkeypatch):
+    # A fixed order would time the same configuration right after A* on every query of the
+    # study; seeded per unit, the follower varies from unit to unit.
     order = []
     monkeypatch.setattr(search_timing, "_timed_search", lambda p, *a: order.append(p) or 1.0)
     names = [f"c{i}" for i in range(6)]
@@ -87,9 +90,9 @@ def test_each_unit_orders_its_rounds_by_its_own_seed(monkeypatch):
     for seed in range(20):
         order.clear()
         time_searches(configs, grid, (0, 0), (0, 0), runs=1, time_limit_s=1.0, seed=seed)
-        timed = order[6::2]  # after the warm-ups: (untimed, timed) pairs
-        if timed.index("c0") + 1 < len(timed):
-            followers.add(timed[timed.index("c0") + 1])
+        blocks = order[::3]  # a warm-up, one untimed and one timed search each
+        if blocks.index("c0") + 1 < len(blocks):
+            followers.add(blocks[blocks.index("c0") + 1])
     assert len(followers) >= 3
 
 
@@ -123,9 +126,9 @@ def test_a_search_stops_at_the_first_slice_past_the_time_limit(monkeypatch):
     time_searches(
         {"d": ("dijkstra", {})}, grid, (0, 0), (299, 299), runs=2, time_limit_s=0.0, seed=1
     )
-    # Warm-up and two (untimed, timed) pairs of the query, one slice each; the floor query's
-    # searches end in their first.
-    assert steps == [search_timing.SLICE_EXPANSIONS] * 10
+    # The warm-up, one untimed and two timed searches of the query, one slice each; the floor
+    # query's searches end in their first.
+    assert steps == [search_timing.SLICE_EXPANSIONS] * 8
 
 
 def test_no_collection_runs_inside_the_clock(monkeypatch):
