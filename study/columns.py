@@ -276,8 +276,7 @@ _ALL = (
         label="share of the path inside the safety distance",
         better="lower",
     ),
-    # How a run's solution came and improved, from OMPL's progress samples (anytime planners)
-    # or its run time (every other planner): study.run.convergence.
+    # How a run's solution came and improved: study.run.unit and study.run.convergence.
     Column(
         "anytime",
         dtype="bool",
@@ -291,6 +290,13 @@ _ALL = (
         group="progress",
         unit="s",
         label="time to first solution (s)",
+        description="time to the first solution (s): for RRT*, Informed RRT* and BIT*, the "
+        "first time the planner's best cost was finite, as our checkers saw it polling the "
+        "planner at most every 0.1 ms while it planned (counted from just before OMPL's clock "
+        "of the run starts); for PRM and PRM*, which do not tell their best cost to Python, "
+        "the first of OMPL's progress samples (every 5 ms) with a path; for an anytime run "
+        "that returned before either showed its path, its OMPL time; for every other "
+        "planner, which stops at its first solution, its OMPL time",
         better="lower",
         log_name="first solution time",
         timing=True,
@@ -302,16 +308,18 @@ _ALL = (
             group="progress",
             unit="cells",
             label=f"path length after {ms} ms (cells)",
-            description=f"the best path's length after {ms} ms of planning (cells)",
+            description=f"the best path's length after {ms} ms of planning (cells; of an "
+            "anytime planner, the best cost at its last change or progress sample no later, "
+            "read as for the time to first solution)",
             better="lower",
             log_name=f"length at {ms}ms cells",
             timing=True,
         )
         for ms in BUDGETS_MS
     ),
-    # The work a run asked of our Python checkers (planners.ompl.checker_counts), the
-    # Benchmark's own checks of the solution path left out: units that do not depend on the
-    # language, and the time they cost in ours.
+    # The work a run asked of our Python checkers until the planner returned
+    # (planners.ompl.setup.run_check_counts: the Benchmark's own checks of the solution path
+    # left out): units that do not depend on the language, and the time they cost in ours.
     Column(
         "state_checks",
         dtype="int",
@@ -342,6 +350,10 @@ _ALL = (
         group="work",
         unit="s",
         label="time inside our Python checkers (s)",
+        description="time inside our Python checkers (s): the sum of the planner's own "
+        "checks' times, each timed inside the checker, from the run's start until the "
+        "Benchmark's first look at the returned path (its clearance, before it checks the "
+        "path); never negative, and without the C++ → Python crossing of each call",
         log_name="checker time",
         timing=True,
     ),

@@ -14,9 +14,15 @@ a one-cell wall pass as valid). The checker also implements
 
 The checkers count their work (state checks, motion checks, valid motions, cells examined) and
 the time spent inside them, per setup and from their last reset: :func:`checker_counts`,
-:func:`reset_checker_counts`, and :func:`solution_check_counts` for the checks an OMPL Benchmark
-adds after each run. OMPL's own ``valid segment fraction`` counts only its built-in validator
-and is 0 with this one; :attr:`CheckerCounts.valid_motion_fraction` is the true value.
+:func:`reset_checker_counts`; :func:`run_check_counts` for a Benchmark run's checks without the
+Benchmark's own checks of the returned path, and :func:`solution_check_counts` to replay those.
+OMPL's own ``valid segment fraction`` counts only its built-in validator and is 0 with this
+one; :attr:`CheckerCounts.valid_motion_fraction` is the true value.
+
+Because a planner calls them all the time it plans, the checkers are also where a planner's best
+cost can be watched from Python without a thread of its own (:func:`watch_best_cost`): the
+2.0.1 binding cannot take a Python intermediate-solution callback, and OMPL's anytime planners
+add their solution to the problem definition only when they return.
 
 Objects follow the OMPL 2.0.1 binding's rules: no ``SpaceInformation`` is stored on a checker
 (the arrays it needs are captured instead), and every state comes from ``si.allocState()`` and
@@ -25,7 +31,9 @@ is never freed by hand.
 
 from __future__ import annotations
 
+import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numba
@@ -44,27 +52,75 @@ from planners.traversal import segment_check
 _clock = time.perf_counter
 
 
+class _Shared:
+    """What a setup's two checkers share: the counts at the first ``clearance()`` query since
+    the last reset (:func:`run_check_counts`) and the watch on a best cost
+    (:func:`watch_best_cost`)."""
+
+    __slots__ = ("best_cost", "events", "last", "motion", "origin", "period_s", "snapshot", "state")
+
+    def __init__(self) -> None:
+        self.state: _StateTally | None = None
+        self.motion: _MotionTally | None = None
+        self.snapshot: CheckerCounts | None = None
+        self.best_cost: Callable[[], float] | None = None
+        self.events: list[tuple[float, float]] = []
+        self.last = math.inf
+        self.origin = 0.0
+        self.period_s = math.inf
+
+    def counts(self) -> CheckerCounts:
+        """Both checkers' counts now (zero for a checker that shares nothing with this one)."""
+        state, motion = self.state, self.motion
+        if state is None or motion is None:
+            return CheckerCounts()
+        return _tally_counts(state, motion)
+
+    def poll(self, now: float) -> None:
+        """Read the watched best cost; keep it, with the time since the watch began, when it
+        changed to a finite value; poll again ``period_s`` later. On every check that is due,
+        so kept short (about 2 µs, half of it the planner's ``bestCost()``)."""
+        value = self.best_cost()
+        if value != self.last:
+            self.last = value
+            if value < math.inf:
+                self.events.append((now - self.origin, value))
+        self.state.due = self.motion.due = now + self.period_s
+
+    def _due(self, when: float) -> None:
+        for tally in (self.state, self.motion):
+            if tally is not None:
+                tally.due = when
+
+
 class _StateTally:
     """What ``isValid`` reads and counts, on a plain object: reading an attribute of a nanobind
     instance (the checker) costs several times as much as one of a slotted object
-    (``benchmarks/ompl_checkers.py``)."""
+    (``benchmarks/ompl_checkers.py``). ``due``: when a check polls the watched best cost next
+    (infinite when nothing is watched)."""
 
-    __slots__ = ("checks", "h", "rows", "time_s", "w")
+    __slots__ = ("checks", "due", "h", "rows", "shared", "time_s", "w")
 
 
 class GridValidityChecker(ob.StateValidityChecker):
     """Valid: the state lies in a free cell of the map; ``clearance()`` is the exact distance
     to the nearest blocked cell (the map's edge counts as blocked).
 
-    Each ``isValid`` call is counted and timed (:func:`checker_counts`).
+    Each ``isValid`` call is counted and timed (:func:`checker_counts`). ``shared``: what it
+    shares with the setup's motion validator (:func:`make_setup` passes one; else its own).
     """
 
-    def __init__(self, si: ob.SpaceInformation, occupancy: np.ndarray) -> None:
+    def __init__(
+        self, si: ob.SpaceInformation, occupancy: np.ndarray, shared: _Shared | None = None
+    ) -> None:
         super().__init__(si)
         self._occupancy = np.ascontiguousarray(occupancy, dtype=np.bool_)
         tally = _StateTally()
         tally.rows = self._occupancy.tolist()  # list lookups are faster than numpy scalars here
         tally.h, tally.w = self._occupancy.shape
+        tally.due = math.inf
+        tally.shared = shared if shared is not None else _Shared()
+        tally.shared.state = tally
         self._tally = tally
         self.reset_counts()
 
@@ -80,11 +136,20 @@ class GridValidityChecker(ob.StateValidityChecker):
         y = state[1]
         valid = 0.0 <= x < tally.w and 0.0 <= y < tally.h and not tally.rows[int(y)][int(x)]
         tally.checks += 1
-        tally.time_s += _clock() - t0
+        t1 = _clock()
+        tally.time_s += t1 - t0
+        if t1 >= tally.due:  # outside the check's own time
+            tally.shared.poll(t1)
         return valid
 
     def clearance(self, state, *args) -> float:
-        # not counted: only the Benchmark's solution-clearance metric calls it
+        # Not counted: only the Benchmark's solution-clearance metric calls it, after the
+        # planner returned and before it checks the path. Its first call since the last reset
+        # therefore closes the planner's own checks (run_check_counts) and its watch.
+        shared = self._tally.shared
+        if shared.snapshot is None:
+            shared.snapshot = shared.counts()
+            shared._due(math.inf)
         point = np.array([[state[0], state[1]]], dtype=np.float64)
         return float(clearances(self._occupancy, point)[0])
 
@@ -107,7 +172,17 @@ def _compiled_entry(kernel, *example_args):
 class _MotionTally:
     """What ``checkMotion`` reads and counts, on a plain object (see :class:`_StateTally`)."""
 
-    __slots__ = ("cells", "checks", "corner_cutting", "kernel", "occupancy", "time_s", "valid")
+    __slots__ = (
+        "cells",
+        "checks",
+        "corner_cutting",
+        "due",
+        "kernel",
+        "occupancy",
+        "shared",
+        "time_s",
+        "valid",
+    )
 
 
 class GridMotionValidator(ob.MotionValidator):
@@ -115,13 +190,21 @@ class GridMotionValidator(ob.MotionValidator):
 
     Each ``checkMotion`` call is counted, with its verdict and the cells it examined
     (:func:`planners.traversal.segment_check`), and timed (:func:`checker_counts`).
+    ``shared``: as :class:`GridValidityChecker`'s.
     """
 
     def __init__(
-        self, si: ob.SpaceInformation, occupancy: np.ndarray, corner_cutting: bool
+        self,
+        si: ob.SpaceInformation,
+        occupancy: np.ndarray,
+        corner_cutting: bool,
+        shared: _Shared | None = None,
     ) -> None:
         super().__init__(si)
         tally = _MotionTally()
+        tally.due = math.inf
+        tally.shared = shared if shared is not None else _Shared()
+        tally.shared.motion = tally
         tally.occupancy = np.ascontiguousarray(occupancy, dtype=np.bool_)
         tally.corner_cutting = bool(corner_cutting)
         # the arguments' types are fixed here (C-contiguous bool array, floats, bool): the
@@ -148,7 +231,10 @@ class GridMotionValidator(ob.MotionValidator):
             tally.cells += n
         else:
             tally.cells -= n
-        tally.time_s += _clock() - t0
+        t1 = _clock()
+        tally.time_s += t1 - t0
+        if t1 >= tally.due:  # outside the check's own time
+            tally.shared.poll(t1)
         return n > 0
 
 
@@ -193,8 +279,11 @@ def make_setup(
     space.setBounds(bounds)
     ss = og.SimpleSetup(space)
     si = ss.getSpaceInformation()
-    ss.setStateValidityChecker(GridValidityChecker(si, occupancy))
-    si.setMotionValidator(GridMotionValidator(si, occupancy, movement == "8-corner-cutting"))
+    shared = _Shared()
+    ss.setStateValidityChecker(GridValidityChecker(si, occupancy, shared))
+    si.setMotionValidator(
+        GridMotionValidator(si, occupancy, movement == "8-corner-cutting", shared)
+    )
     s, g = si.allocState(), si.allocState()
     s[0], s[1] = start[0] + 0.5, start[1] + 0.5
     g[0], g[1] = goal[0] + 0.5, goal[1] + 0.5
@@ -309,7 +398,147 @@ def checker_counts(ss: og.SimpleSetup) -> CheckerCounts:
         When ``ss``'s checkers are not those of :func:`make_setup`.
     """
     checker, validator = _checkers(ss)
-    state, motion = checker._tally, validator._tally
+    return _tally_counts(checker._tally, validator._tally)
+
+
+def reset_checker_counts(ss: og.SimpleSetup) -> None:
+    """Set every count of ``ss``'s checkers to zero (an OMPL Benchmark's pre-run event, say),
+    :func:`run_check_counts`'s closing count included.
+
+    Raises
+    ------
+    TypeError
+        When ``ss``'s checkers are not those of :func:`make_setup`.
+    """
+    for part in _checkers(ss):
+        part.reset_counts()
+    _shared(ss).snapshot = None
+
+
+def run_check_counts(ss: og.SimpleSetup) -> CheckerCounts:
+    """The checks a planner's run made, without the checks an OMPL Benchmark makes of the
+    path it returned: calls, cells and times exactly as counted, from the last reset on.
+
+    After ``solve`` returns, ``Benchmark.benchmark`` computes the solution path's clearance
+    (``PathGeometric.clearance()``, which queries the state checker's ``clearance()`` for each
+    state) before it checks the path (``correct solution`` and ``correct solution strict``);
+    no planner of this project asks for a clearance while it plans. So the counts at the first
+    ``clearance()`` query since the last reset are the planner's; without one (no solution
+    path, nothing checked after the run), the current counts are. Unlike
+    ``checker_counts(ss) - solution_check_counts(ss)``, whose times mix the run's checks with a
+    replay's, no time here can be negative.
+
+    Parameters
+    ----------
+    ss : og.SimpleSetup
+        From :func:`make_setup`.
+
+    Raises
+    ------
+    TypeError
+        When ``ss``'s checkers are not those of :func:`make_setup`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> ss = make_setup(np.zeros((4, 6), bool), (0, 0), (5, 3))
+    >>> si = ss.getSpaceInformation()
+    >>> state = si.allocState()
+    >>> state[0], state[1] = 1.5, 1.5
+    >>> si.isValid(state), si.getStateValidityChecker().clearance(state) > 0, si.isValid(state)
+    (True, True, True)
+    >>> run_check_counts(ss).state_checks, checker_counts(ss).state_checks
+    (1, 2)
+    """
+    shared = _shared(ss)
+    return shared.snapshot if shared.snapshot is not None else shared.counts()
+
+
+def watch_best_cost(ss: og.SimpleSetup, best_cost: Callable[[], float], *, period_s: float) -> None:
+    """Watch a planner's best cost through ``ss``'s checkers, from the next check until
+    :func:`stop_watch`.
+
+    The next check and then every check that comes at least ``period_s`` after the last poll
+    call ``best_cost`` (after the check's own clock stopped: polls are not in the checkers'
+    time, but they are in the planner's) and keep its value, with the seconds since this call,
+    whenever it changes. Called in a Benchmark's pre-run event, the last thing before the
+    run's clock starts, the times count as OMPL's ``time`` does; a planner checks states or
+    motions every few microseconds while it plans, so a change is seen within about
+    ``period_s`` of it (later only where the planner's thread did not run, and not at all when
+    the planner made no check between its change and its return). The watch ends by itself at
+    the first ``clearance()`` query (the Benchmark's, after the planner returned; see
+    :func:`run_check_counts`).
+
+    Parameters
+    ----------
+    ss : og.SimpleSetup
+        From :func:`make_setup`.
+    best_cost : callable
+        Returns the planner's best cost so far as a float (infinite before its first
+        solution), e.g. ``lambda: planner.bestCost().value()`` for RRT*, Informed RRT* or BIT*.
+    period_s : float
+        The least time between two polls (positive).
+
+    Raises
+    ------
+    TypeError
+        When ``ss``'s checkers are not those of one :func:`make_setup`.
+    ValueError
+        When ``period_s`` is not positive.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> ss = make_setup(np.zeros((4, 6), bool), (0, 0), (5, 3))
+    >>> si = ss.getSpaceInformation()
+    >>> state = si.allocState()
+    >>> state[0], state[1] = 1.5, 1.5
+    >>> costs = iter([math.inf, 9.0, 9.0, 7.5])
+    >>> watch_best_cost(ss, lambda: next(costs), period_s=1e-9)
+    >>> for _ in range(4):
+    ...     _ = si.isValid(state)
+    >>> [cost for _, cost in stop_watch(ss)]
+    [9.0, 7.5]
+    """
+    if not period_s > 0:
+        raise ValueError(f"period_s must be positive, got {period_s!r}")
+    checker, validator = _checkers(ss)
+    shared = checker._tally.shared
+    if validator._tally.shared is not shared:
+        raise TypeError("the setup's checkers were not made together by make_setup")
+    shared.best_cost = best_cost
+    shared.events = []
+    shared.last = math.inf
+    shared.period_s = float(period_s)
+    shared._due(-math.inf)
+    shared.origin = _clock()
+
+
+def stop_watch(ss: og.SimpleSetup) -> list[tuple[float, float]]:
+    """End :func:`watch_best_cost`'s watch and return what it saw.
+
+    The watch lets go of ``best_cost``: a checker that kept a planner alive would close a
+    reference cycle through C++ that Python's collector cannot see.
+
+    Returns
+    -------
+    list of (float, float)
+        ``(seconds since the watch began, best cost)`` at every change to a finite
+        best cost that a poll saw, in time order; empty when nothing was watched.
+
+    Raises
+    ------
+    TypeError
+        When ``ss``'s checkers are not those of :func:`make_setup`.
+    """
+    shared = _shared(ss)
+    shared._due(math.inf)
+    shared.best_cost = None
+    events, shared.events = shared.events, []
+    return events
+
+
+def _tally_counts(state: _StateTally, motion: _MotionTally) -> CheckerCounts:
     return CheckerCounts(
         state_checks=state.checks,
         motion_checks=motion.checks,
@@ -320,16 +549,9 @@ def checker_counts(ss: og.SimpleSetup) -> CheckerCounts:
     )
 
 
-def reset_checker_counts(ss: og.SimpleSetup) -> None:
-    """Set every count of ``ss``'s checkers to zero (an OMPL Benchmark's pre-run event, say).
-
-    Raises
-    ------
-    TypeError
-        When ``ss``'s checkers are not those of :func:`make_setup`.
-    """
-    for part in _checkers(ss):
-        part.reset_counts()
+def _shared(ss: og.SimpleSetup) -> _Shared:
+    checker, _ = _checkers(ss)
+    return checker._tally.shared
 
 
 def _restore(ss: og.SimpleSetup, counts: CheckerCounts) -> None:

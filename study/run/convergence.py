@@ -2,13 +2,13 @@
 
 An anytime planner (RRT*, Informed RRT*, PRM, PRM*, BIT*) runs until its time limit whatever it
 has found, so its run time is the budget, not a measurement. What it measures is how soon it
-has a path and how good the path is after a given planning time. Both come from OMPL's progress
-samples, which the Benchmark takes every ``PROGRESS_PERIOD_S`` from the start of the run
-(``best cost``: the best path's length in cells, infinite before the first one):
+has a path and how good the path is after a given planning time. Both come from its best cost
+over time (the best path's length in cells, infinite before the first one): the solutions it
+was seen to find, each at its time (:mod:`study.run.unit`), or else OMPL's progress samples,
+which the Benchmark takes every ``PROGRESS_PERIOD_S`` from the start of the run:
 
-* ``first solution time`` — the first sample with a finite best cost (so it is known to the
-  sampling period);
-* ``length at B ms cells`` — the best cost at the last sample no later than ``B`` (empty when
+* ``first solution time`` — the first time with a finite best cost;
+* ``length at B ms cells`` — the best cost at the last time no later than ``B`` (empty when
   the planner had no path by then, or when ``B`` is beyond the run's time limit).
 
 Every other planner stops at its first solution: its run time (OMPL's ``time``) is its time to
@@ -58,20 +58,19 @@ def best_cost_series(samples: Sequence[Mapping[str, str]]) -> list[tuple[float, 
 
 
 def anytime_values(
-    samples: Sequence[Mapping[str, str]], *, time_limit_s: float
+    series: Sequence[tuple[float, float]], *, time_limit_s: float
 ) -> dict[str, float | None]:
-    """An anytime run's ``first solution time`` and ``length at B ms cells`` from its samples.
+    """An anytime run's ``first solution time`` and ``length at B ms cells`` from its best
+    cost over time: ``(time, best cost)`` pairs, in time order (:func:`best_cost_series` of
+    its progress samples, or the solutions it was seen to find).
 
-    >>> values = anytime_values([{"time REAL": "0.004", "best cost REAL": "inf"},
-    ...                          {"time REAL": "0.009", "best cost REAL": "9.0"},
-    ...                          {"time REAL": "0.060", "best cost REAL": "8.0"}],
+    >>> values = anytime_values([(0.004, math.inf), (0.009, 9.0), (0.060, 8.0)],
     ...                         time_limit_s=0.06)
     >>> values["first solution time"], values["length at 10ms cells"]
     (0.009, 9.0)
     >>> values["length at 50ms cells"], values["length at 100ms cells"]
     (9.0, None)
     """
-    series = best_cost_series(samples)
     first = next((t for t, cost in series if math.isfinite(cost)), None)
     out: dict[str, float | None] = {"first solution time": first}
     for ms in BUDGETS_MS:

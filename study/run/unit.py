@@ -14,15 +14,21 @@ Our columns, added to every planner's runs (grid planners and OMPL's alike, so t
   time`` (a one-step query), ``expanded nodes``, ``generated nodes``, ``smoothing repairs``,
   ``smoothing time``, ``safety fallback``; ``graph states`` is replaced by the expansions (OMPL
   records 0 for a Python planner). Empty — NULL in the database — for OMPL's planners.
-* for every planner, the work it asked of our Python checkers (:func:`planners.ompl.checker_counts`,
-  the Benchmark's two checks of the solution path left out): ``state checks``, ``motion
-  checks``, ``cells examined``, ``checker time`` and ``checker share`` (of OMPL's ``time``);
-  OMPL's ``valid segment fraction``, which counts only its own validator and reads 0 with ours,
-  is replaced by valid motions / motion checks (empty without motion checks).
+* for every planner, the work it asked of our Python checkers until it returned
+  (:func:`planners.ompl.setup.run_check_counts`: the Benchmark's checks of the solution path
+  left out): ``state checks``, ``motion checks``, ``cells examined``, ``checker time`` and
+  ``checker share`` (of OMPL's ``time``); OMPL's ``valid segment fraction``, which counts only
+  its own validator and reads 0 with ours, is replaced by valid motions / motion checks (empty
+  without motion checks).
 * for every planner, how its solution came (:mod:`study.run.convergence`): ``anytime``, ``first
   solution time`` and ``length at B ms cells`` for the budgets of
-  :data:`study.columns.BUDGETS_MS`, from OMPL's progress samples (taken every 5 ms) for the
-  anytime planners and from the run's time for the others.
+  :data:`study.columns.BUDGETS_MS`. For RRT*, Informed RRT* and BIT*, from the planner's own
+  best cost, which the checkers poll while it plans (:func:`planners.ompl.setup.watch_best_cost`,
+  every ``WATCH_PERIOD_S`` at most): each change at its time, also added to the run's progress
+  rows (their other properties empty), so that its cost-over-time curve has them; for PRM and
+  PRM*, which do not tell it to Python, from OMPL's progress samples (taken every 5 ms); a
+  solved anytime run that neither shows had its path by its end (OMPL's ``time``). For every
+  other planner, from the run's time.
 * for every planner, from the returned path, by :func:`study.metrics.path_metrics`: ``length
   cells``, ``min clearance cells`` (OMPL's own ``solution clearance`` is a *mean over vertices*;
   both are kept), ``unsafe samples``, ``safety cost``, ``total turning rad``, ``max curvature``
@@ -33,6 +39,10 @@ Our columns, added to every planner's runs (grid planners and OMPL's alike, so t
   path valid`` and ``simplification time`` — separate columns, because the simplifier turns a
   grid path into another path; the headline columns are always the planner's own path.
 
+Before the Benchmark, after the searches are timed, each grid configuration runs once and a
+path is measured, untimed, on the unit's own map (:func:`_warm_runs`): nothing a run does
+compiles or loads inside its clock.
+
 Rules of the OMPL 2.0.1 binding followed here: values written in the post-run event are lost
 (the event gets a copy of the run's record), so they are collected there and written back
 through ``getRecordedExperimentData()`` before the log is saved; the ``SimpleSetup`` outlives
@@ -42,6 +52,7 @@ nanobind leak is reported at exit.
 
 from __future__ import annotations
 
+import bisect
 import json
 import logging
 import math
@@ -62,18 +73,18 @@ from ompl import util as ou
 import planners
 from maps.grid import GridMap
 from planners.lookup import planner_spec, with_movement
-from planners.ompl import (
-    GridPlanner,
-    checker_counts,
-    make_ompl_planner,
-    make_setup,
-    reset_checker_counts,
-    solution_check_counts,
-)
+from planners.ompl import GridPlanner, make_ompl_planner, make_setup, reset_checker_counts
+from planners.ompl.setup import run_check_counts, stop_watch, watch_best_cost
 from planners.traversal import colliding_segments
 from study.columns import LOG_TYPES, METRICS, PARQUET_RENAMES, TEXT
 from study.metrics import path_metrics
-from study.run.convergence import PROGRESS_PERIOD_S, anytime_values, single_solution_values
+from study.run.convergence import (
+    BEST_COST_KEYS,
+    PROGRESS_PERIOD_S,
+    anytime_values,
+    best_cost_series,
+    single_solution_values,
+)
 from study.run.provenance import provenance
 from study.run.search_timing import SearchTimes, time_searches
 from study.units import (
@@ -87,6 +98,10 @@ from study.units import (
 )
 
 logger = logging.getLogger(__name__)
+
+# The least time between two polls of an anytime planner's best cost (planners.ompl.setup.
+# watch_best_cost): a poll costs about 2 µs, so at most 2 % of the planner's time.
+WATCH_PERIOD_S = 1e-4
 
 # OMPL's status enum, value -> name, as its log and database number them.
 STATUS_NAMES: dict[int, str] = {
@@ -215,17 +230,30 @@ class _RunCollector:
         self._corner_cutting = unit.movement == "8-corner-cutting"
         self._metrics = set(unit.metrics) or set(METRICS)
         self.values: dict[str, list[dict[str, str]]] = {}
+        # Per configuration and run: the watched best cost's changes (None: not watched).
+        self.events: dict[str, list[list[tuple[float, float]] | None]] = {}
         self.paths: list[dict[str, Any]] = []
+        self._anytime = {c.name: planner_spec(c.planner).anytime for c in unit.planners}
+        self._watched = False
 
     def before(self, planner: ob.Planner) -> None:
         # Each run's samplers are created in it, from OMPL's global generator: reseeding it
         # here makes a run depend on its own seed only, not on the planners run before it.
-        run = len(self.values.get(planner.getName(), []))
-        _seed(run_seed(self._unit.seed, planner.getName(), run))
+        name = planner.getName()
+        run = len(self.values.get(name, []))
+        _seed(run_seed(self._unit.seed, name, run))
         reset_checker_counts(self._ss)
+        # RRT*, Informed RRT* and BIT* tell their best cost (PRM and PRM* do not, in Python):
+        # watched through the checkers, it gives each solution's time within WATCH_PERIOD_S.
+        best_cost = getattr(planner, "bestCost", None)
+        self._watched = bool(self._anytime.get(name)) and best_cost is not None
+        if self._watched:
+            watch_best_cost(self._ss, lambda: best_cost().value(), period_s=WATCH_PERIOD_S)
 
     def __call__(self, planner: ob.Planner, run: Any) -> None:
         name = planner.getName()
+        events = stop_watch(self._ss)
+        self.events.setdefault(name, []).append(events if self._watched else None)
         index = len(self.values.get(name, []))
         values: dict[str, Any] = {"run seed": run_seed(self._unit.seed, name, index)}
         typed = {
@@ -257,9 +285,9 @@ class _RunCollector:
         )
 
     def _work_values(self, run_time_s: float) -> dict[str, Any]:
-        """The run's checks, without the two checks of its solution path that the Benchmark
-        made after the planner returned (read before anything else checks a state)."""
-        counts = checker_counts(self._ss) - solution_check_counts(self._ss)
+        """The run's checks, without the Benchmark's checks of its solution path after the
+        planner returned (:func:`planners.ompl.setup.run_check_counts`)."""
+        counts = run_check_counts(self._ss)
         return {
             "state checks": counts.state_checks,
             "motion checks": counts.motion_checks,
@@ -297,6 +325,13 @@ class _RunCollector:
                 }
             )
         return out
+
+    def measure_untimed(self, path: og.PathGeometric) -> None:
+        """Measure ``path`` as a run's would be and forget it: what warms the measurements'
+        kernels up before the Benchmark (:func:`_warm_runs`)."""
+        self._path_values(path)
+        if self._unit.simplify:
+            self._simplified_values(path)
 
     def _first_path(self, planner: ob.Planner, path: og.PathGeometric | None) -> dict[str, Any]:
         points = self._points(path) if path is not None else np.zeros((0, 2))
@@ -370,31 +405,96 @@ class _RunCollector:
 
 
 def _add_convergence(
-    benchmark: ot.Benchmark, values: dict[str, list[dict[str, str]]], unit: Unit
+    benchmark: ot.Benchmark,
+    values: dict[str, list[dict[str, str]]],
+    watched: dict[str, list[list[tuple[float, float]] | None]],
+    unit: Unit,
 ) -> None:
     """Add each run's time to first solution and lengths at the budgets
-    (:mod:`study.run.convergence`) to its collected values."""
-    anytime = {c.name: planner_spec(c.planner).anytime for c in unit.planners}
+    (:mod:`study.run.convergence`) to its collected values, and an anytime run's solutions to
+    its progress rows.
+
+    An anytime run's solutions are its watched best cost's changes (``watched``) where it was
+    watched, else the best costs of OMPL's progress samples; a run that returned a path
+    better than they showed (it returned before a check or a sample saw its last solution)
+    had it by its end, OMPL's ``time``. They also go into the run's progress rows
+    (:func:`_progress_rows`), so that its cost-over-time curve in the log and database has
+    every solution at its time. Every other run's values come from its time.
+    """
+    anytime_of = {c.name: planner_spec(c.planner).anytime for c in unit.planners}
     typed = LOG_TYPES["progress"]
     exp = benchmark.getRecordedExperimentData()
-    for planner in exp.planners:
+    recorded = exp.planners
+    for planner in recorded:
         name = planner.name.removeprefix("geometric_")
         progress = planner.runsProgressData
+        keys = planner.progressPropertyNames
+        cost_key = next((k for k in keys if k in BEST_COST_KEYS), None)
         for index, (run, extra) in enumerate(zip(planner.runs, values[name], strict=True)):
-            if anytime[name]:
-                samples = progress[index] if index < len(progress) else []
-                found = anytime_values(samples, time_limit_s=unit.time_limit_s)
-            else:
-                length = extra.get("length cells REAL", "")
+            time_s = float(run["time REAL"])
+            length = extra.get("length cells REAL", "")
+            solved = run["solved BOOLEAN"] == "1" and extra.get("path valid BOOLEAN") == "1"
+            if not anytime_of[name]:
                 found = single_solution_values(
-                    solved=run["solved BOOLEAN"] == "1" and extra.get("path valid BOOLEAN") == "1",
-                    time_s=float(run["time REAL"]),
+                    solved=solved,
+                    time_s=time_s,
                     length_cells=float(length) if length else None,
                     time_limit_s=unit.time_limit_s,
                 )
-            found["anytime"] = anytime[name]
+            else:
+                sampled = progress[index] if index < len(progress) else []
+                seen = watched[name][index]
+                # A change a poll saw came no later than the run's end.
+                solutions = (
+                    [(min(t, time_s), cost) for t, cost in seen]
+                    if seen is not None
+                    else best_cost_series(sampled)
+                )
+                last = min((cost for _, cost in solutions), default=math.inf)
+                # (OMPL writes some best costs with six decimals: a shorter path is shorter
+                # by more than their rounding.)
+                if solved and length and float(length) < last * (1 - 1e-6):
+                    solutions.append((time_s, float(length)))
+                found = anytime_values(solutions, time_limit_s=unit.time_limit_s)
+                if cost_key is not None and index < len(progress):
+                    progress[index] = _progress_rows(sampled, solutions, keys, cost_key)
+            found["anytime"] = anytime_of[name]
             extra.update({f"{k} {kind}": _log_value(found.get(k)) for k, kind in typed.items()})
-    del exp
+        planner.runsProgressData = progress
+    exp.planners = recorded
+    del exp, recorded
+
+
+def _progress_rows(
+    samples: list[dict[str, str]],
+    solutions: list[tuple[float, float]],
+    keys: list[str],
+    cost_key: str,
+) -> list[dict[str, str]]:
+    """A run's progress rows: OMPL's samples and a row for each solution at a time no sample
+    has (its other properties empty: every row has every key, because the log writes values
+    in key order), in time order, each with the run's best cost at its time (``solutions``:
+    ``(time, best cost)`` in time order).
+
+    The watched solutions' times count from the pre-run event, just before OMPL's clock of
+    the run starts; OMPL's samples count from the start of their own thread, later, so the
+    cost one read can be one the watch saw only at a later time: the solutions' cost at a
+    sample's time keeps the curve on one clock.
+    """
+    times = [t for t, _ in solutions]
+
+    def cost_at(t: float) -> str:
+        at = bisect.bisect_right(times, t)
+        return repr(solutions[at - 1][1]) if at else repr(math.inf)
+
+    sampled = {float(sample["time REAL"]) for sample in samples}
+    rows = [{**sample, cost_key: cost_at(float(sample["time REAL"]))} for sample in samples]
+    rows += [
+        {**dict.fromkeys(keys, ""), "time REAL": repr(t), cost_key: repr(cost)}
+        for t, cost in solutions
+        if t not in sampled  # the database keys progress rows by run and time
+    ]
+    return sorted(rows, key=lambda row: float(row["time REAL"]))
 
 
 def _write_back(benchmark: ot.Benchmark, values: dict[str, list[dict[str, str]]]) -> None:
@@ -539,6 +639,51 @@ def _paths_with_identity(
     ]
 
 
+def _warm_runs(
+    grid_planners: list[GridPlanner],
+    ss: og.SimpleSetup,
+    collector: _RunCollector,
+    unit: Unit,
+) -> float:
+    """Run what the Benchmark's runs will run once, untimed, on the unit's own grid and query,
+    so that nothing inside a run's clock compiles or loads: each grid configuration's whole
+    run (search, smoother, OMPL's simplifier, the exact check of a simplified path, the OMPL
+    path) and the post-run measurements (metrics, exact check, OMPL's simplifier with
+    ``simplify``) on a path from the start to the goal: the best of the grid configurations'
+    paths, else the straight segment.
+
+    :func:`planners.warm_up` compiles the kernels on a tiny grid, but numba compiles (or loads)
+    again for every new type of argument — the map's read-only array among them — so a
+    configuration's first smoothing on the map took 58–66 ms against 0.19 ms later, or seconds
+    to a minute with a cold cache. The checkers' counts are reset afterwards.
+
+    Returns
+    -------
+    float
+        Seconds it took.
+    """
+    t0 = time.perf_counter()
+    pdef = ss.getProblemDefinition()
+    si = ss.getSpaceInformation()
+    for planner in grid_planners:
+        planner.setProblemDefinition(pdef)
+        planner.setup()
+        planner.solve(ob.timedPlannerTerminationCondition(unit.time_limit_s))
+        planner.clear()
+    if pdef.hasExactSolution():
+        path = og.PathGeometric(ss.getSolutionPath())  # a copy outlives the cleared solutions
+    else:
+        path = og.PathGeometric(si)
+        state = si.allocState()  # never freed by hand; append copies it
+        for x, y in (unit.start, unit.goal):
+            state[0], state[1] = x + 0.5, y + 0.5
+            path.append(state)
+    pdef.clearSolutionPaths()
+    collector.measure_untimed(path)
+    reset_checker_counts(ss)
+    return time.perf_counter() - t0
+
+
 def _log_text(benchmark: ot.Benchmark) -> str:
     """The Benchmark's log, through a private temporary file (OMPL writes only to files)."""
     with tempfile.TemporaryDirectory(prefix="study-log-") as folder:
@@ -610,8 +755,11 @@ def run_unit(
             runs=unit.runs,
             time_limit_s=unit.time_limit_s,
         )
-        del made
         collector = _RunCollector(unit, grid, ss, search_times)
+        warm_up_s += _warm_runs(
+            [p for p in made if isinstance(p, GridPlanner)], ss, collector, unit
+        )
+        del made
         benchmark.setPreRunEvent(collector.before)
         benchmark.setPostRunEvent(collector)
         request = ot.Request(
@@ -624,13 +772,15 @@ def run_unit(
             simplify=False,  # see the module docstring: simplified columns are our own
         )
         benchmark.benchmark(request)
-        _add_convergence(benchmark, collector.values, unit)
+        _add_convergence(benchmark, collector.values, collector.events, unit)
         _write_back(benchmark, collector.values)
         log = _log_text(benchmark)
         rows = rows_from_experiment(benchmark, unit, grid)
         paths = _paths_with_identity(collector.paths, unit, rows)
     finally:
-        # nanobind reports callbacks that still hold OMPL objects at exit as leaks.
+        # nanobind reports callbacks that still hold OMPL objects at exit as leaks (a watch
+        # holds a planner).
+        stop_watch(ss)
         benchmark.setPreRunEvent(lambda planner: None)
         benchmark.setPostRunEvent(lambda planner, run: None)
     wall_s = time.perf_counter() - t0

@@ -26,7 +26,9 @@ def test_series_reads_both_type_words_and_sorts_by_time():
 
 def test_anytime_values_take_the_last_sample_within_each_budget():
     got = anytime_values(
-        samples((0.005, "inf"), (0.012, "20"), (0.049, "18"), (0.051, "17"), (0.3, "16")),
+        best_cost_series(
+            samples((0.005, "inf"), (0.012, "20"), (0.049, "18"), (0.051, "17"), (0.3, "16"))
+        ),
         time_limit_s=0.25,
     )
     assert got["first solution time"] == 0.012
@@ -36,7 +38,7 @@ def test_anytime_values_take_the_last_sample_within_each_budget():
 
 
 def test_budgets_beyond_the_time_limit_are_not_measured():
-    got = anytime_values(samples((0.004, "9"), (0.2, "8")), time_limit_s=0.05)
+    got = anytime_values(best_cost_series(samples((0.004, "9"), (0.2, "8"))), time_limit_s=0.05)
     assert got["length at 10ms cells"] == got["length at 50ms cells"] == 9.0
     assert got["length at 100ms cells"] is None and got["length at 250ms cells"] is None
     assert anytime_values([], time_limit_s=1.0)["first solution time"] is None
