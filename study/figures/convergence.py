@@ -25,23 +25,39 @@ from study.figures.style import (
 
 # Points of the common time grid on which every run's best cost is read.
 GRID_POINTS = 80
+# What a query's shortest path is, in the report's words (normalisers).
+SHORTEST_WORDS = "the query's shortest path (the least median length of any configuration on it)"
 
 
-def normalisers(runs: pd.DataFrame, by: str) -> tuple[pd.Series, str]:
+def normalisers(runs: pd.DataFrame, by: str | None = None) -> tuple[pd.Series, str]:
     """Each query's length that costs are divided by, so that queries of different lengths
     combine: configuration ``by``'s path length on it (the median of its solved runs) where
-    ``runs`` has that configuration, else the query's reference (optimal) length.
+    ``by`` is given and ``runs`` has it, else the query's shortest path — the least, over
+    every configuration that solved it, of its median length — which every experiment has.
 
     Returns
     -------
     (pandas.Series, str)
         The lengths indexed by ``(map, query_id)``, and the words for what they are.
+
+    Examples
+    --------
+    >>> runs = pd.DataFrame({"map": "m", "query_id": ["q0", "q0", "q0", "q1"],
+    ...                      "planner_config": ["a", "a", "b", "b"], "run": [0, 1, 0, 0],
+    ...                      "solved": True, "length_cells": [10.0, 12.0, 10.5, 7.0]})
+    >>> lengths, words = normalisers(runs)
+    >>> lengths.to_dict(), words
+    ({('m', 'q0'): 10.5, ('m', 'q1'): 7.0}, "the query's shortest path (the least median \
+length of any configuration on it)")
+    >>> normalisers(runs, "a")[0].to_dict()
+    {('m', 'q0'): 11.0}
     """
-    if by in set(runs["planner_config"]):
+    if by is not None and by in set(runs["planner_config"]):
         per_query = stats.per_query(runs[runs["planner_config"] == by], "length_cells")
         return per_query.set_index(["map", "query_id"])["length_cells"], f"{by}'s path length"
-    reference = runs.drop_duplicates(["map", "query_id"]).set_index(["map", "query_id"])
-    return reference["reference_length_cells"].dropna(), "the reference (optimal) length"
+    per_query = stats.per_query(runs, "length_cells")
+    shortest = per_query.groupby(["map", "query_id"])["length_cells"].min()
+    return shortest, SHORTEST_WORDS
 
 
 def cost_over_time(progress: pd.DataFrame, times: np.ndarray) -> np.ndarray:
@@ -79,11 +95,15 @@ class Curve:
 
 
 def convergence_curves(
-    progress: pd.DataFrame, runs: pd.DataFrame, *, normaliser: str = "improved-hybrid-astar"
+    progress: pd.DataFrame,
+    runs: pd.DataFrame,
+    *,
+    normaliser: str | None = "improved-hybrid-astar",
 ) -> tuple[dict[str, dict[str, Curve]], str]:
     """Every anytime planner's :class:`Curve` on every map of ``progress``.
 
-    Each run's best cost is divided by its query's length (:func:`normalisers`), read on a
+    Each run's best cost is divided by its query's length (:func:`normalisers`, by the
+    configuration ``normaliser`` where it ran, else by the query's shortest path), read on a
     common logarithmic time grid (:func:`cost_over_time`) and summarised over every run of
     every query of the map ("inverted CDF" quantiles, which never interpolate towards an
     unsolved run's ``inf``). Queries without a normalising length are left out.
@@ -116,7 +136,10 @@ def convergence_curves(
 
 
 def convergence_figure(
-    progress: pd.DataFrame, runs: pd.DataFrame, *, normaliser: str = "improved-hybrid-astar"
+    progress: pd.DataFrame,
+    runs: pd.DataFrame,
+    *,
+    normaliser: str | None = "improved-hybrid-astar",
 ) -> Figure:
     """Per map, each anytime planner's best cost over time against the grid planners.
 
@@ -131,9 +154,9 @@ def convergence_figure(
         The progress rows (:func:`study.report.progress.load_progress`).
     runs : pandas.DataFrame
         The runs table (the grid planners' points, the lengths, the colours).
-    normaliser : str
+    normaliser : str or None
         The configuration whose path length each query's costs are divided by (where the
-        results have it; else every query's reference length).
+        results have it; else, and with ``None``, each query's shortest path).
 
     Returns
     -------

@@ -182,12 +182,15 @@ def _robot_section(doc: Document, runs: pd.DataFrame, rule: Rule) -> None:
 
 
 def _convergence_section(doc: Document, progress: pd.DataFrame, runs: pd.DataFrame) -> None:
-    curves, normalised_by = convergence_curves(progress, runs, normaliser=IMPROVED)
+    # By each query's shortest path, which every experiment has (not by one planner's).
+    curves, normalised_by = convergence_curves(progress, runs, normaliser=None)
     if not any(curves.values()):
         return
     doc.heading("Convergence of the anytime planners")
     doc.paragraph(
-        f"OMPL's progress table: each run's best cost over time divided by {normalised_by} on "
+        "OMPL's progress table (its samples every 5 ms, and every change of the best cost that "
+        "the checkers saw, for the planners that tell it): each run's best cost over time "
+        f"divided by {normalised_by} on "
         "its query, so that queries combine; the median over every run of every query of the "
         "map, the interquartile range as a band, and the grid planners as points at their "
         "median time and length."
@@ -195,7 +198,7 @@ def _convergence_section(doc: Document, progress: pd.DataFrame, runs: pd.DataFra
     doc.figure(
         "convergence",
         "The anytime planners' best cost over time, per map",
-        partial(figures.convergence_figure, progress, runs, normaliser=IMPROVED),
+        partial(figures.convergence_figure, progress, runs, normaliser=None),
     )
     sentences = []
     for map_name, by_planner in curves.items():
