@@ -13,6 +13,8 @@ Every planner searches the same graph for a given movement model (see
 
 * :func:`solve` runs a query to the end (or to ``max_expansions``); :class:`Search` runs it in
   slices of a bounded number of expansions, for callers with a time limit.
+* :func:`solve_many` runs many queries on one map back to back in compiled code, without the
+  per-call cost of :func:`solve`, and returns per-query arrays (a :class:`BatchResult`).
 * :data:`PLANNERS` maps each name to a :class:`PlannerSpec`: its parameters and whether it is
   optimal, as data.
 * :func:`validate_path` checks any path against a map and a movement model, and
@@ -33,6 +35,8 @@ from planners.validation import validate_path, validate_polyline
 # (``planners.security``, ``planners.baselines``) does not load numba: reading results and
 # drawing figures never does.
 _COMPILED = {
+    "BatchResult": "planners.batch",
+    "solve_many": "planners.batch",
     "Search": "planners.api",
     "solve": "planners.api",
     "warm_up": "planners.api",
@@ -57,6 +61,7 @@ __all__ = [
     "DEFAULT_MOVEMENT",
     "MOVEMENTS",
     "PLANNERS",
+    "BatchResult",
     "ParamSpec",
     "PathValidationError",
     "PlannerConfigError",
@@ -65,6 +70,7 @@ __all__ = [
     "Search",
     "SearchResult",
     "solve",
+    "solve_many",
     "validate_path",
     "validate_polyline",
     "warm_up",
