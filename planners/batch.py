@@ -56,12 +56,9 @@ from planners.problem import check_cell, pose
 from planners.result import SearchResult
 from planners.theta_star import ThetaStarEngine, _theta_kernel
 
-# The loop's per-query outcome beside the kernels' FOUND and NO_PATH: the query is handed back
-# to planners.solve's code (a path that visits a cell twice, or one too long for the buffer).
-_AGAIN = 3
-# Columns of the loop's int64 ``stats`` array, one row per query.
-_STATUS, _EXPANSIONS, _GENERATED, _NS = range(4)
-_N_STATS = 4
+# The expansions a loop stores for a query it hands back to planners.solve's code (a path that
+# visits a cell twice, or one too long for the kernel's buffer): overwritten by that code's.
+_AGAIN = -1
 
 
 class BatchResult(NamedTuple):
@@ -131,32 +128,37 @@ def _begin(st, came, touched, n_touched, counters):
 
 
 @jit
-def _record(q, status, cost, path, n_path, ns, counters, stats, costs, seen, out, offsets, keep):
-    """Store query ``q``'s outcome, and its path ``path[:n_path]`` into ``out`` if ``keep``;
-    returns False, storing nothing, if ``out`` cannot hold the path."""
-    if status == FOUND:
-        if n_path < 0:  # the kernel's buffer could not hold the path
-            status = _AGAIN
-        else:
-            for i in range(n_path):  # a cell visited twice: planners.solve cuts the loop out
-                v = path[i]
-                if seen[v] == q:
-                    status = _AGAIN
-                    break
-                seen[v] = q
-    n_kept = n_path if status == FOUND and keep else 0
-    end = offsets[q] + n_kept
-    if end > out.size:
-        return False
-    for i in range(n_kept):
-        out[offsets[q] + i] = path[i]
-    offsets[q + 1] = end
-    stats[q, _STATUS] = status
-    stats[q, _EXPANSIONS] = counters[EXPANSIONS]
-    stats[q, _GENERATED] = counters[GENERATED]
-    stats[q, _NS] = ns
+def _record(
+    q, status, cost, path, n_path, t0, counters, seen, solved, costs, expansions, generated,
+    time_s, out, offsets,
+):  # fmt: skip
+    """Store query ``q``'s outcome (timed from ``t0``), and its path ``path[:n_path]`` into
+    ``out`` if ``offsets`` is not empty; returns ``(stored, handed back)``: nothing is stored if
+    ``out`` cannot hold the path. With ``seen`` (a mark per padded cell) not empty, a path that
+    visits a cell twice is handed back."""
+    time_s[q] = (_monotonic_ns() - t0) * 1e-9
+    found = status == FOUND
+    again = found and n_path < 0  # the kernel's buffer could not hold the path
+    if found and seen.size > 0:
+        for i in range(n_path):
+            v = path[i]
+            if seen[v] == q:
+                again = True
+                break
+            seen[v] = q
+    if offsets.size > 0:
+        n_kept = n_path if found and not again else 0
+        end = offsets[q] + n_kept
+        if end > out.size:
+            return False, False
+        for i in range(n_kept):
+            out[offsets[q] + i] = path[i]
+        offsets[q + 1] = end
+    solved[q] = found
     costs[q] = cost
-    return True
+    expansions[q] = _AGAIN if again else counters[EXPANSIONS]
+    generated[q] = counters[GENERATED]
+    return True, again
 
 
 # One loop per kernel. Each calls its kernel as the engine's advance does, with the engine's own
@@ -166,8 +168,9 @@ def _record(q, status, cost, path, n_path, ns, counters, stats, costs, seen, out
 def _astar_many(
     free, wp, hmode, dx, dy, delta, cost, side_a, side_b, strict, enter_cost, step_scale, bias,
     st, came, nodes, keys, gs, touched, n_touched, path, counters, budget, no_other,
-    ends, first, stats, costs, seen, out, offsets, keep,
+    ends, first, seen, solved, costs, expansions, generated, time_s, out, offsets,
 ):  # fmt: skip
+    n_again = 0
     for q in range(first, ends.shape[0]):
         _begin(st, came, touched, n_touched, counters)
         t0 = _monotonic_ns()
@@ -176,20 +179,23 @@ def _astar_many(
             strict, enter_cost, step_scale, bias, st, nodes, keys, gs, touched, n_touched, path,
             counters, budget, no_other,
         )  # fmt: skip
-        ns = _monotonic_ns() - t0
-        if not _record(
-            q, status, c, path, n_path, ns, counters, stats, costs, seen, out, offsets, keep
-        ):
-            return q
-    return ends.shape[0]
+        stored, again = _record(
+            q, status, c, path, n_path, t0, counters, seen, solved, costs, expansions,
+            generated, time_s, out, offsets,
+        )  # fmt: skip
+        if not stored:
+            return q, n_again
+        n_again += again
+    return ends.shape[0], n_again
 
 
 @jit
 def _jps_many(
     free, events, table, wp, model, hmode, bias, st, came, nodes, keys, gs, touched, n_touched,
     path, counters, budget, no_other, prune,
-    ends, first, stats, costs, seen, out, offsets, keep,
+    ends, first, seen, solved, costs, expansions, generated, time_s, out, offsets,
 ):  # fmt: skip
+    n_again = 0
     for q in range(first, ends.shape[0]):
         _begin(st, came, touched, n_touched, counters)
         t0 = _monotonic_ns()
@@ -197,12 +203,14 @@ def _jps_many(
             free, events, table, wp, ends[q, 0], ends[q, 1], model, hmode, bias, st, came,
             nodes, keys, gs, touched, n_touched, path, counters, budget, no_other, prune,
         )  # fmt: skip
-        ns = _monotonic_ns() - t0
-        if not _record(
-            q, status, c, path, n_cells, ns, counters, stats, costs, seen, out, offsets, keep
-        ):
-            return q
-    return ends.shape[0]
+        stored, again = _record(
+            q, status, c, path, n_cells, t0, counters, seen, solved, costs, expansions,
+            generated, time_s, out, offsets,
+        )  # fmt: skip
+        if not stored:
+            return q, n_again
+        n_again += again
+    return ends.shape[0], n_again
 
 
 @jit
@@ -212,8 +220,9 @@ def _bidirectional_many(
     st_f, came_f, nodes_f, keys_f, gs_f, touched_f, nt_f,
     st_b, came_b, nodes_b, keys_b, gs_b, touched_b, nt_b,
     counters, mu_box, path, budget,
-    ends, first, stats, costs, seen, out, offsets, keep,
+    ends, first, seen, solved, costs, expansions, generated, time_s, out, offsets,
 ):  # fmt: skip
+    n_again = 0
     for q in range(first, ends.shape[0]):
         _begin(st_f, came_f, touched_f, nt_f, counters)
         _reset(st_b, came_b, touched_b, nt_b)
@@ -231,12 +240,15 @@ def _bidirectional_many(
                 st_b, nodes_b, keys_b, gs_b, touched_b, nt_b,
                 counters, mu_box, path, budget,
             )  # fmt: skip
-        ns, c = _monotonic_ns() - t0, mu_box[0]
-        if not _record(
-            q, status, c, path, n_path, ns, counters, stats, costs, seen, out, offsets, keep
-        ):
-            return q
-    return ends.shape[0]
+        c = mu_box[0]
+        stored, again = _record(
+            q, status, c, path, n_path, t0, counters, seen, solved, costs, expansions,
+            generated, time_s, out, offsets,
+        )  # fmt: skip
+        if not stored:
+            return q, n_again
+        n_again += again
+    return ends.shape[0], n_again
 
 
 @jit
@@ -245,8 +257,9 @@ def _bidirectional_jps_many(
     st_f, came_f, nodes_f, keys_f, gs_f, touched_f, nt_f,
     st_b, came_b, nodes_b, keys_b, gs_b, touched_b, nt_b,
     counters, mu_box, jumps, cells, budget,
-    ends, first, stats, costs, seen, out, offsets, keep,
+    ends, first, seen, solved, costs, expansions, generated, time_s, out, offsets,
 ):  # fmt: skip
+    n_again = 0
     for q in range(first, ends.shape[0]):
         _begin(st_f, came_f, touched_f, nt_f, counters)
         _reset(st_b, came_b, touched_b, nt_b)
@@ -263,20 +276,24 @@ def _bidirectional_jps_many(
                 st_b, came_b, nodes_b, keys_b, gs_b, touched_b, nt_b,
                 counters, mu_box, jumps, cells, budget,
             )  # fmt: skip
-        ns, c = _monotonic_ns() - t0, mu_box[0]
-        if not _record(
-            q, status, c, cells, n_cells, ns, counters, stats, costs, seen, out, offsets, keep
-        ):
-            return q
-    return ends.shape[0]
+        c = mu_box[0]
+        stored, again = _record(
+            q, status, c, cells, n_cells, t0, counters, seen, solved, costs, expansions,
+            generated, time_s, out, offsets,
+        )  # fmt: skip
+        if not stored:
+            return q, n_again
+        n_again += again
+    return ends.shape[0], n_again
 
 
 @jit
 def _theta_many(
     free, blocked, wp, delta, side_a, side_b, strict, corner_cutting, scale, bias, h_weight,
     lazy, st, came, nodes, keys, gs, touched, n_touched, path, counters, budget,
-    ends, first, stats, costs, seen, out, offsets, keep,
+    ends, first, seen, solved, costs, expansions, generated, time_s, out, offsets,
 ):  # fmt: skip
+    n_again = 0
     for q in range(first, ends.shape[0]):
         _begin(st, came, touched, n_touched, counters)
         s, g = ends[q, 0], ends[q, 1]
@@ -294,79 +311,115 @@ def _theta_many(
         n_path, c = 0, np.inf
         if status == FOUND:  # the path is the chain of parents (the engine's route)
             n_path, c = trace_into(st, g, path), st[g].g
-        ns = _monotonic_ns() - t0
-        if not _record(
-            q, status, c, path, n_path, ns, counters, stats, costs, seen, out, offsets, keep
-        ):
-            return q
-    return ends.shape[0]
+        stored, again = _record(
+            q, status, c, path, n_path, t0, counters, seen, solved, costs, expansions,
+            generated, time_s, out, offsets,
+        )  # fmt: skip
+        if not stored:
+            return q, n_again
+        n_again += again
+    return ends.shape[0], n_again
 
 
-def _astar_args(engine: AStarEngine) -> tuple:
+@jit
+def _ends(starts, goals, occ, wp, ends):
+    """The padded indices of every query's start and goal into ``ends``; returns -1, or the
+    index of the first cell off the map or blocked (``n`` + its index for a goal)."""
+    h, w = occ.shape
+    n = starts.shape[0]
+    for k in range(2 * n):
+        cells = starts if k < n else goals
+        i = k if k < n else k - n
+        x, y = cells[i, 0], cells[i, 1]
+        if x < 0 or x >= w or y < 0 or y >= h or occ[y, x]:
+            return k
+        ends[i, 0 if k < n else 1] = (y + 1) * wp + x + 1
+    return -1
+
+
+class _Loop(NamedTuple):
+    """A compiled loop with the arguments of one engine in front of the queries'."""
+
+    run: Any
+    args: tuple
+    # What decides the loop's argument types beside the engine class (the kinds of JPS scan).
+    variant: tuple
+    # Whether a path may visit a cell twice (it is then handed back to planners.solve's code).
+    may_repeat: bool
+
+
+def _astar_loop(engine: AStarEngine) -> _Loop:
     p, m, side = engine.problem, engine.problem.moves, engine.side
-    return (
-        _astar_many, p.free, p.padded_width, engine._hmode, m.dx, m.dy, m.delta, m.cost,
-        m.side_a, m.side_b, m.strict, p.enter_cost, p.step_scale, p.priority_bias, side.state,
-        side.came, side.nodes, side.keys, side.gs, side.touched, side.n_touched, side.path,
+    args = (
+        p.free, p.padded_width, engine._hmode, m.dx, m.dy, m.delta, m.cost, m.side_a, m.side_b,
+        m.strict, p.enter_cost, p.step_scale, p.priority_bias, side.state, side.came,
+        side.nodes, side.keys, side.gs, side.touched, side.n_touched, side.path,
         engine.counters, api._UNLIMITED, NO_OTHER,
     )  # fmt: skip
+    return _Loop(_astar_many, args, (), False)  # one tree's path
 
 
-def _jps_args(engine: JPSEngine) -> tuple:
+def _jps_loop(engine: JPSEngine) -> _Loop:
     p, side, tab = engine.problem, engine.side, engine.tables
-    return (
-        _jps_many, p.free, tab.events, tab.table, p.padded_width, p.moves.code,
-        p.moves.heuristic, p.priority_bias, side.state, side.came, side.nodes, side.keys,
-        side.gs, side.touched, side.n_touched, side.path, engine.counters, api._UNLIMITED,
-        NO_OTHER, engine.prune,
+    args = (
+        p.free, tab.events, tab.table, p.padded_width, p.moves.code, p.moves.heuristic,
+        p.priority_bias, side.state, side.came, side.nodes, side.keys, side.gs, side.touched,
+        side.n_touched, side.path, engine.counters, api._UNLIMITED, NO_OTHER, engine.prune,
     )  # fmt: skip
+    # Without a bias in the keys the path is a shortest one, which never comes back to a cell.
+    variant = (tab.events is None, tab.table is None)
+    return _Loop(_jps_many, args, variant, p.priority_bias.size > 0)
 
 
-def _bidirectional_args(engine: BidirectionalAStarEngine) -> tuple:
+def _bidirectional_loop(engine: BidirectionalAStarEngine) -> _Loop:
     p, m, f, b = engine.problem, engine.problem.moves, engine.forward, engine.backward
-    return (
-        _bidirectional_many, p.free, p.padded_width, m.heuristic, m.dx, m.dy, m.delta, m.cost,
-        m.side_a, m.side_b, m.strict, p.enter_cost, p.step_scale, p.priority_bias,
-        engine._balanced, engine._first_meeting,
+    args = (
+        p.free, p.padded_width, m.heuristic, m.dx, m.dy, m.delta, m.cost, m.side_a, m.side_b,
+        m.strict, p.enter_cost, p.step_scale, p.priority_bias, engine._balanced,
+        engine._first_meeting,
         f.state, f.came, f.nodes, f.keys, f.gs, f.touched, f.n_touched,
         b.state, b.came, b.nodes, b.keys, b.gs, b.touched, b.n_touched,
         engine.counters, engine.mu, f.path, api._UNLIMITED,
     )  # fmt: skip
+    return _Loop(_bidirectional_many, args, (), True)
 
 
-def _bidirectional_jps_args(engine: BidirectionalJPSEngine) -> tuple:
+def _bidirectional_jps_loop(engine: BidirectionalJPSEngine) -> _Loop:
     p, f, b, tab = engine.problem, engine.forward, engine.backward, engine.tables
-    return (
-        _bidirectional_jps_many, p.free, tab.events, tab.table, p.padded_width, p.moves.code,
-        p.moves.heuristic, p.priority_bias, engine._first_meeting,
+    args = (
+        p.free, tab.events, tab.table, p.padded_width, p.moves.code, p.moves.heuristic,
+        p.priority_bias, engine._first_meeting,
         f.state, f.came, f.nodes, f.keys, f.gs, f.touched, f.n_touched,
         b.state, b.came, b.nodes, b.keys, b.gs, b.touched, b.n_touched,
         engine.counters, engine.mu, f.path, b.path, api._UNLIMITED,
     )  # fmt: skip
+    return _Loop(_bidirectional_jps_many, args, (tab.events is None, tab.table is None), True)
 
 
-def _theta_args(engine: ThetaStarEngine) -> tuple:
+def _theta_loop(engine: ThetaStarEngine) -> _Loop:
     p, m, side = engine.problem, engine.problem.moves, engine.side
-    return (
-        _theta_many, p.free, engine._blocked, p.padded_width, m.delta, m.side_a, m.side_b,
-        m.strict, p.movement == "8-corner-cutting", p.step_scale, p.priority_bias,
-        engine._h_weight, engine._lazy, side.state, side.came, side.nodes, side.keys, side.gs,
-        side.touched, side.n_touched, side.path, engine.counters, api._UNLIMITED,
+    args = (
+        p.free, engine._blocked, p.padded_width, m.delta, m.side_a, m.side_b, m.strict,
+        p.movement == "8-corner-cutting", p.step_scale, p.priority_bias, engine._h_weight,
+        engine._lazy, side.state, side.came, side.nodes, side.keys, side.gs, side.touched,
+        side.n_touched, side.path, engine.counters, api._UNLIMITED,
     )  # fmt: skip
+    return _Loop(_theta_many, args, (), False)  # one tree's vertices
 
 
-# Each engine class the loops know, and its loop with the engine's arguments in front of the
-# queries' (the engine's own classes only: a subclass may search differently).
+# Each engine class the loops know, and its loop (the engine's own classes only: a subclass
+# may search differently).
 _LOOPS = {
-    AStarEngine: _astar_args,
-    JPSEngine: _jps_args,
-    BidirectionalAStarEngine: _bidirectional_args,
-    BidirectionalJPSEngine: _bidirectional_jps_args,
-    ThetaStarEngine: _theta_args,
+    AStarEngine: _astar_loop,
+    JPSEngine: _jps_loop,
+    BidirectionalAStarEngine: _bidirectional_loop,
+    BidirectionalJPSEngine: _bidirectional_jps_loop,
+    ThetaStarEngine: _theta_loop,
 }
-# The loops (and argument types: the kinds of JPS scan) that have run in this process: the
-# first run of each compiles it or loads it from numba's cache, under a compile notice.
+# The loops (and variants) that have run in this process: the first run of each compiles it or
+# loads it from numba's cache, under a compile notice.
 _ran: set[tuple] = set()
+_NO_ARRAY = np.zeros(0, dtype=np.int64)
 
 
 def solve_many(
@@ -383,10 +436,10 @@ def solve_many(
     Each query's ``cost``, ``solved``, ``expansions`` and ``generated`` are those of
     ``planners.solve(planner, grid, starts[i], goals[i], **params)``, and its path (with
     ``return_paths``) is that call's path, or its smoothed curve where the configuration
-    smooths; the queries run back to back in one compiled loop (see the module notes), so a
-    call costs little more than its searches. Configurations the loop cannot run (per-query
-    grids: ``safety_rule="reject"``, and ``nav2-smac-2d`` and ``nav2-theta-star``, whose
-    never-entered cells depend on the query's ends) run each query through
+    smooths. The queries run back to back in one compiled loop (see :mod:`planners.batch`), so
+    that a call costs little more than its searches. Configurations the loop cannot run —
+    per-query grids: ``safety_rule="reject"``, and ``nav2-smac-2d`` and ``nav2-theta-star``,
+    whose never-entered cells depend on the query's ends — run each query through
     :func:`planners.solve`'s own code instead: the same results at the same per-query cost.
 
     Parameters
@@ -431,66 +484,64 @@ def solve_many(
     """
     spec = registry.get(planner)
     prep = prepared(spec, grid, params)
-    s = _cells("starts", starts, prep)
-    g = _cells("goals", goals, prep)
-    if s.shape[0] != g.shape[0]:
-        raise QueryError(
-            f"starts and goals must be as many, got {s.shape[0]} starts and {g.shape[0]} goals"
-        )
+    s, g = _cell_array("starts", starts), _cell_array("goals", goals)
     n = s.shape[0]
-    smooths = bool(prep.config.params.get("smooth"))
-    looped = (
-        n > 0
-        and prep.template is not None
-        and prep.config.params.get("ompl_simplifier", "none") == "none"  # Search refuses it
-    )
+    if g.shape[0] != n:
+        raise QueryError(f"starts and goals must be as many, got {n} starts and {g.shape[0]} goals")
+    template = prep.template
+    problem = prep.occupancy if template is None else template.problem
+    wp = prep.occupancy.shape[1] + 2
+    ends = np.empty((n, 2), dtype=np.int64)
+    bad = _ends(s, g, prep.occupancy, wp, ends) if n else -1
+    if bad >= 0:
+        what, given, i = ("starts", starts, bad) if bad < n else ("goals", goals, bad - n)
+        x, y = np.asarray(given)[i].tolist()  # as given: int64 may have wrapped it
+        check_cell(f"{what}[{i}]", (x, y), prep.occupancy, prep.name)  # raises
     engine = None
-    if looped:
+    if n and template is not None and prep.config.params["ompl_simplifier"] == "none":
         api._ensure_compiled(spec.name)
-        engine = prep.config.new_engine(pose(prep.template, _cell(s, 0), _cell(g, 0)))
-        looped = type(engine) in _LOOPS
-    if not looped:
+        problem = pose(template, _cell(s, 0), _cell(g, 0))
+        engine = prep.config.new_engine(problem)  # its costs were checked with the template
+        if type(engine) not in _LOOPS:
+            release_now(engine)
+            engine = None
+    if engine is None:  # also Search's refusal of the OMPL simplifier, on the first query
         return _one_by_one(prep, grid, s, g, return_paths)
-    try:
-        wp = prep.template.problem.padded_width
-        ends = np.empty((n, 2), dtype=np.int64)
-        ends[:, 0] = (s[:, 1] + 1) * wp + s[:, 0] + 1
-        ends[:, 1] = (g[:, 1] + 1) * wp + g[:, 0] + 1
-        stats, costs, out, offsets = _run(_LOOPS[type(engine)](engine), ends, return_paths)
-    finally:
-        release_now(engine)
-    status = stats[:, _STATUS]
-    time_s = stats[:, _NS] * 1e-9
     smoothing_time_s = np.zeros(n)
-    paths = _cell_paths(out, offsets, wp) if return_paths else None
-    if smooths and paths is not None:
-        search = api.Search._of(prep, grid, _cell(s, 0), _cell(g, 0))
-        release_now(search._engine)  # only its smoothing is used
-        for i in np.flatnonzero(status == FOUND).tolist():
-            smoothing = search._smoothed(paths[i])
-            paths[i], smoothing_time_s[i] = smoothing.smoothed, smoothing.time_s
     batch = BatchResult(
         spec.name,
         dict(prep.config.params),
-        costs,
-        status == FOUND,
-        stats[:, _EXPANSIONS],
-        stats[:, _GENERATED],
-        time_s,
-        paths,
+        np.empty(n),
+        np.empty(n, dtype=bool),
+        np.empty(n, dtype=np.int64),
+        np.empty(n, dtype=np.int64),
+        np.empty(n),
+        None,
         smoothing_time_s,
     )
-    again = np.flatnonzero(status == _AGAIN)
-    for i in again.tolist():
+    try:
+        out, offsets, n_again = _run(_LOOPS[type(engine)](engine), ends, batch, return_paths)
+    finally:
+        release_now(engine)
+    again = np.flatnonzero(batch.expansions == _AGAIN).tolist() if n_again else []
+    if return_paths:
+        paths = _cell_paths(out, offsets, wp)
+        if prep.config.params.get("smooth"):
+            search = api.Search._of(prep, grid, _cell(s, 0), _cell(g, 0))
+            release_now(search._engine)  # only its smoothing is used
+            smoothed = batch.solved.copy()
+            smoothed[again] = False
+            for i in np.flatnonzero(smoothed).tolist():
+                smoothing = search._smoothed(paths[i])
+                paths[i], smoothing_time_s[i] = smoothing.smoothed, smoothing.time_s
+        batch = batch._replace(paths=paths)
+    for i in again:
         _store(batch, i, _one(prep, grid, _cell(s, i), _cell(g, i)))
-    if paths is not None:
-        batch = batch._replace(paths=tuple(paths))
-    return batch
+    return batch if batch.paths is None else batch._replace(paths=tuple(batch.paths))
 
 
-def _cells(what: str, values: Any, prep: Prepared) -> np.ndarray:
-    """``values`` as an ``(n, 2)`` int64 array of free cells of the prepared map, or a one-line
-    :class:`QueryError` naming the first bad one by its index."""
+def _cell_array(what: str, values: Any) -> np.ndarray:
+    """``values`` as an ``(n, 2)`` int64 array, or a one-line :class:`QueryError`."""
     try:
         arr = np.asarray(values)
     except ValueError:  # ragged
@@ -499,17 +550,12 @@ def _cells(what: str, values: Any, prep: Prepared) -> np.ndarray:
         return np.empty((0, 2), dtype=np.int64)
     if arr.ndim != 2 or arr.shape[1] != 2:
         raise QueryError(f"{what} must be an (n, 2) array of cells (x, y), got shape {arr.shape}")
-    if arr.dtype == np.bool_ or not np.issubdtype(arr.dtype, np.integer):
-        raise QueryError(f"{what} must hold whole-number cells (x, y), got dtype {arr.dtype}")
-    occ = prep.occupancy
-    h, w = occ.shape
-    x, y = arr[:, 0], arr[:, 1]
-    bad = (x < 0) | (x >= w) | (y < 0) | (y >= h)
-    bad[~bad] = occ[y[~bad], x[~bad]]
-    if bad.any():
-        i = int(np.argmax(bad))
-        check_cell(f"{what}[{i}]", (int(x[i]), int(y[i])), occ, prep.name)  # raises
-    return arr.astype(np.int64, copy=False)
+    if arr.dtype != np.int64:
+        if arr.dtype == np.bool_ or not np.issubdtype(arr.dtype, np.integer):
+            raise QueryError(f"{what} must hold whole-number cells (x, y), got dtype {arr.dtype}")
+        wrapped = arr.astype(np.int64)  # beyond int64 (uint64): wrapped, and so off the map
+        arr = np.where(wrapped == arr, wrapped, -1)
+    return np.ascontiguousarray(arr)
 
 
 def _cell(cells: np.ndarray, i: int) -> tuple[int, int]:
@@ -517,34 +563,33 @@ def _cell(cells: np.ndarray, i: int) -> tuple[int, int]:
     return x, y
 
 
-def _run(args: tuple, ends: np.ndarray, keep: bool) -> tuple[np.ndarray, ...]:
-    """Run a loop (``args``: it and its engine's arguments) over the queries ``ends``; returns
-    ``(stats, costs, out, offsets)``: the loop's per-query rows and costs, and the stored paths'
-    padded cells with each query's slice of them."""
-    loop, engine_args = args[0], args[1:]
+def _run(
+    loop: _Loop, ends: np.ndarray, batch: BatchResult, keep: bool
+) -> tuple[np.ndarray, np.ndarray, int]:
+    """Run ``loop`` over the queries ``ends`` into ``batch``'s arrays; returns the paths' padded
+    cells with each query's slice of them (if ``keep``) and how many queries were handed back."""
     n = ends.shape[0]
-    n_cells = engine_args[0].size  # the padded grid
-    stats = np.empty((n, _N_STATS), dtype=np.int64)
-    costs = np.empty(n)
-    seen = np.full(n_cells, -1, dtype=np.int64)
-    offsets = np.zeros(n + 1, dtype=np.int64)
+    n_cells = loop.args[0].size  # the padded grid
+    seen = np.full(n_cells, -1, dtype=np.int64) if loop.may_repeat else _NO_ARRAY
     # Room for paths as long as the map's side, to start with; it grows as needed.
-    side = math.isqrt(n_cells)
-    out = np.empty(n * 2 * side if keep else 0, dtype=np.int64)
-    key = (loop, *(type(a) for a in engine_args))
-    first = 0
+    out = np.empty(n * 2 * math.isqrt(n_cells), dtype=np.int64) if keep else _NO_ARRAY
+    offsets = np.zeros(n + 1, dtype=np.int64) if keep else _NO_ARRAY
+    outputs = (batch.solved, batch.cost, batch.expansions, batch.generated, batch.time_s)
+    key = (loop.run, *loop.variant)
+    first, n_again = 0, 0
     while first < n:
         if key in _ran:
-            first = loop(*engine_args, ends, first, stats, costs, seen, out, offsets, keep)
+            first, again = loop.run(*loop.args, ends, first, seen, *outputs, out, offsets)
         else:
-            with api._compile_notice(f"the batch loop {loop.__name__}"):
-                first = loop(*engine_args, ends, first, stats, costs, seen, out, offsets, keep)
+            with api._compile_notice(f"the batch loop {loop.run.__name__}"):
+                first, again = loop.run(*loop.args, ends, first, seen, *outputs, out, offsets)
             _ran.add(key)
+        n_again += again
         if first < n:  # query `first` did not fit: room for it (a path fits its kernel's buffer)
             grown = np.empty(max(2 * out.size, offsets[first] + 2 * n_cells), dtype=np.int64)
             grown[: offsets[first]] = out[: offsets[first]]
             out = grown
-    return stats, costs, out, offsets
+    return out, offsets, n_again
 
 
 def _cell_paths(out: np.ndarray, offsets: np.ndarray, wp: int) -> list[np.ndarray]:
