@@ -10,8 +10,8 @@ loop. Each query is timed inside the loop too (``CLOCK_MONOTONIC``, the clock of
 reconstruction, what :attr:`planners.SearchResult.time_s` covers.
 
 A few queries are handed back to :func:`planners.solve`'s own code after the loop: those whose
-cell path visits a cell twice (the halves of a bidirectional search that met late, or jumps
-that a penalty made cross), whose cost :func:`planners.solve` recomputes once the loop is cut
+cell path visits a cell twice (the halves of a bidirectional JPS that met late, or jumps that
+a penalty made cross), whose cost :func:`planners.solve` recomputes once the loop is cut
 out, and those whose path did not fit the engine's buffer. Configurations that cannot run in
 the loop — per-query grids (``safety_rule="reject"``, and the Nav2 planners' cells that are
 never entered but at a query's own ends) or an engine the loop does not know — run every query
@@ -381,7 +381,10 @@ def _bidirectional_loop(engine: BidirectionalAStarEngine) -> _Loop:
         b.state, b.came, b.nodes, b.keys, b.gs, b.touched, b.n_touched,
         engine.counters, engine.mu, f.path, api._UNLIMITED,
     )  # fmt: skip
-    return _Loop(_bidirectional_many, args, (), True)
+    # Its halves never share a cell but the meeting node: every cell is a node of both trees,
+    # and a cell both trees' paths passed would have been the meeting node (found first, or
+    # cheaper); so the joined path never comes back to a cell.
+    return _Loop(_bidirectional_many, args, (), False)
 
 
 def _bidirectional_jps_loop(engine: BidirectionalJPSEngine) -> _Loop:
@@ -393,7 +396,9 @@ def _bidirectional_jps_loop(engine: BidirectionalJPSEngine) -> _Loop:
         b.state, b.came, b.nodes, b.keys, b.gs, b.touched, b.n_touched,
         engine.counters, engine.mu, f.path, b.path, api._UNLIMITED,
     )  # fmt: skip
-    return _Loop(_bidirectional_jps_many, args, (tab.events is None, tab.table is None), True)
+    # The cells between jump points are in neither tree: halves that met late can cross there.
+    variant = (tab.events is None, tab.table is None)
+    return _Loop(_bidirectional_jps_many, args, variant, True)
 
 
 def _theta_loop(engine: ThetaStarEngine) -> _Loop:

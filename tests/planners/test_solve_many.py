@@ -41,10 +41,10 @@ CONFIGS = [
 IDS = [f"{name}-{'-'.join(map(str, params.values())) or 'default'}" for name, params in CONFIGS]
 
 
-def random_grid(seed: int, size: int = 18) -> np.ndarray:
+def random_grid(seed: int, size: int = 18, density: float = 0.3) -> np.ndarray:
     """Random obstacles, with a free pocket walled off in the bottom-right corner (its cells are
     unreachable from outside it)."""
-    occ = np.random.default_rng(seed).random((size, size)) < 0.3
+    occ = np.random.default_rng(seed).random((size, size)) < density
     occ[-5:, -5:] = False
     occ[-5, -5:] = True
     occ[-5:, -5] = True
@@ -125,39 +125,50 @@ def test_every_query_is_solves(name, params, movement):
         np.testing.assert_array_equal(bare.expansions, batch.expansions)
 
 
-@pytest.mark.parametrize("movement", ["4", "8"])
-def test_paths_that_visit_a_cell_twice_are_solves(monkeypatch, movement):
-    """A first-meeting bidirectional JPS can join its halves past the point where they first
-    touch: solve cuts the loop out and recounts the cost; solve_many hands those queries to
+# Configurations and grids (seeds, size, obstacle density) on which some of solve's paths visit
+# a cell twice before it cuts the loop out: first-meeting bidirectional JPS (halves that met
+# late) and the unidirectional safe JPS (jumps that the safety penalty made cross).
+REPEATS = [
+    ("bidirectional-jps", {"stop": "first-meeting", "movement": "4"}, (3, 4), 30, 0.3),
+    ("bidirectional-jps", {"stop": "first-meeting", "movement": "8"}, (3, 4), 30, 0.3),
+    ("improved-hybrid-astar", {"bidirectional": False, "movement": "4"}, (5, 8), 18, 0.15),
+]
+
+
+@pytest.mark.parametrize(("name", "params", "seeds", "size", "density"), REPEATS)
+def test_paths_that_visit_a_cell_twice_are_solves(monkeypatch, name, params, seeds, size, density):
+    """solve cuts a path's loop out and recounts its cost; solve_many hands those queries to
     solve's code (counted here, so that the test is known to cover them)."""
     handed = []
     one = batch_module._one
     monkeypatch.setattr(batch_module, "_one", lambda *args: handed.append(args[2:]) or one(*args))
-    params = {"stop": "first-meeting", "movement": movement}
-    for seed in (3, 4):
-        occ = random_grid(seed, 30)
+    for seed in seeds:
+        occ = random_grid(seed, size, density)
         starts, goals = queries(occ, seed, 60)
-        batch = solve_many("bidirectional-jps", occ, starts, goals, return_paths=True, **params)
+        batch = solve_many(name, occ, starts, goals, return_paths=True, **params)
         for i, (s, g) in enumerate(pairs(starts, goals)):
-            r = solve("bidirectional-jps", occ, s, g, **params)
-            assert (batch.cost[i], batch.expansions[i]) == (r.cost, r.expansions)
+            r = solve(name, occ, s, g, **params)
+            assert (batch.cost[i], batch.expansions[i]) == (r.cost, r.expansions), (i, s, g)
             np.testing.assert_array_equal(batch.paths[i], expected_path(r))
     assert handed
 
 
 def test_long_paths_outgrow_the_first_buffer():
-    """A serpentine corridor: the path is far longer than the room first set aside for it."""
+    """A serpentine corridor: the paths are far longer than the room first set aside for them,
+    and the short path stored before them is kept when the room grows."""
     occ = np.zeros((21, 21), dtype=bool)
     for row in range(1, 21, 2):
         occ[row, :] = True
         occ[row, 0 if row % 4 == 3 else 20] = False
-    starts, goals = [(20, 0), (0, 0)], [(20, 20), (20, 20)]
+    starts, goals = [(0, 0), (20, 0), (0, 0)], [(3, 0), (20, 20), (20, 20)]
     for name in ("astar", "jps", "bidirectional-jps"):
         batch = solve_many(name, occ, starts, goals, return_paths=True)
+        lengths = []
         for i, (s, g) in enumerate(pairs(starts, goals)):
             r = solve(name, occ, s, g)
-            assert len(r.path) > 200
+            lengths.append(len(r.path))
             np.testing.assert_array_equal(batch.paths[i], expected_path(r))
+        assert lengths[0] == 4 and min(lengths[1:]) > 200
 
 
 def test_a_gridmap_and_its_array_give_the_same_answers():
