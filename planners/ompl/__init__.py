@@ -30,7 +30,6 @@ from planners.ompl.setup import (
     checker_counts,
     make_setup,
     reset_checker_counts,
-    solution_check_counts,
 )
 
 # The wheel logs at debug level to stdout by default; a library keeps quiet unless asked
@@ -80,5 +79,4 @@ __all__ = [
     "make_ompl_planner",
     "make_setup",
     "reset_checker_counts",
-    "solution_check_counts",
 ]

@@ -15,7 +15,7 @@ a one-cell wall pass as valid). The checker also implements
 The checkers count their work (state checks, motion checks, valid motions, cells examined) and
 the time spent inside them, per setup and from their last reset: :func:`checker_counts`,
 :func:`reset_checker_counts`; :func:`run_check_counts` for a Benchmark run's checks without the
-Benchmark's own checks of the returned path, and :func:`solution_check_counts` to replay those.
+Benchmark's own checks of the returned path.
 OMPL's own ``valid segment fraction`` counts only its built-in validator and is 0 with this
 one; :attr:`CheckerCounts.valid_motion_fraction` is the true value.
 
@@ -390,7 +390,7 @@ def checker_counts(ss: og.SimpleSetup) -> CheckerCounts:
     CheckerCounts
         Every check that reached the checkers: the planner's, and any other caller's (an OMPL
         Benchmark checks each run's solution path after the planner returns; see
-        :func:`solution_check_counts`).
+        :func:`run_check_counts`).
 
     Raises
     ------
@@ -424,9 +424,8 @@ def run_check_counts(ss: og.SimpleSetup) -> CheckerCounts:
     state) before it checks the path (``correct solution`` and ``correct solution strict``);
     no planner of this project asks for a clearance while it plans. So the counts at the first
     ``clearance()`` query since the last reset are the planner's; without one (no solution
-    path, nothing checked after the run), the current counts are. Unlike
-    ``checker_counts(ss) - solution_check_counts(ss)``, whose times mix the run's checks with a
-    replay's, no time here can be negative.
+    path, nothing checked after the run), the current counts are: counted, never replayed and
+    subtracted, so no time here can be negative.
 
     Parameters
     ----------
@@ -552,45 +551,3 @@ def _tally_counts(state: _StateTally, motion: _MotionTally) -> CheckerCounts:
 def _shared(ss: og.SimpleSetup) -> _Shared:
     checker, _ = _checkers(ss)
     return checker._tally.shared
-
-
-def _restore(ss: og.SimpleSetup, counts: CheckerCounts) -> None:
-    checker, validator = _checkers(ss)
-    state, motion = checker._tally, validator._tally
-    state.checks, state.time_s = counts.state_checks, counts.state_time_s
-    motion.checks, motion.valid = counts.motion_checks, counts.valid_motions
-    motion.cells, motion.time_s = counts.cells_examined, counts.motion_time_s
-
-
-def solution_check_counts(ss: og.SimpleSetup, passes: int = 2) -> CheckerCounts:
-    """The checks an OMPL Benchmark made on a run's solution path after the planner returned.
-
-    ``Benchmark.benchmark`` checks the solution path (``PathGeometric.check()``: its first
-    state, then each motion until one fails) for ``correct solution`` and again for
-    ``correct solution strict``: ``passes=2``. Called in the post-run event of a request with
-    ``simplify=False``, ``checker_counts(ss) - solution_check_counts(ss)`` is the planner's own
-    work. The checks are replayed on ``ss``'s solution path now, and ``ss``'s counts are left
-    as they were: the calls and cells are exactly the Benchmark's, the times are the replay's.
-    Without a solution path, the Benchmark checks nothing: all zero.
-
-    Parameters
-    ----------
-    ss : og.SimpleSetup
-        From :func:`make_setup`.
-    passes : int
-        How many times the caller checked the path.
-
-    Raises
-    ------
-    TypeError
-        When ``ss``'s checkers are not those of :func:`make_setup`.
-    """
-    before = checker_counts(ss)
-    if not ss.haveSolutionPath():
-        return CheckerCounts()
-    path = ss.getSolutionPath()
-    for _ in range(passes):
-        path.check()
-    replayed = checker_counts(ss) - before
-    _restore(ss, before)
-    return replayed

@@ -15,8 +15,8 @@ from planners.ompl import (
     make_ompl_planner,
     make_setup,
     reset_checker_counts,
-    solution_check_counts,
 )
+from planners.ompl.setup import run_check_counts
 from tests.planners.test_traversal import cells_met
 
 # 6 x 4, a wall at x = 3 with a gap at y = 3 (rows are y, columns x; True = blocked)
@@ -149,9 +149,8 @@ def test_the_benchmarks_own_checks_are_separated_from_the_planners():
 
     def after_run(planner, run):
         path = ss.getSolutionPath()
-        total, benchmarks = checker_counts(ss), solution_check_counts(ss)
-        assert checker_counts(ss) == total  # the replay leaves the counts as they were
-        seen.append((planner.getName(), path.getStateCount(), total, benchmarks))
+        total, run = checker_counts(ss), run_check_counts(ss)
+        seen.append((planner.getName(), path.getStateCount(), total, total - run))
 
     try:
         benchmark.addPlanner(make_ompl_planner("astar", si, grid))
@@ -175,7 +174,7 @@ def test_the_benchmarks_own_checks_are_separated_from_the_planners():
         # two passes of PathGeometric.check() over a free path: its first state, every motion
         assert benchmarks.state_checks == 2 and benchmarks.motion_checks == 2 * (states - 1)
         assert benchmarks.valid_motions == benchmarks.motion_checks
-        planner = total - benchmarks
+        planner = total - benchmarks  # the run's own: run_check_counts
         if name == "astar":
             # the grid search checks nothing through OMPL; OMPL itself checks the start and
             # the goal state when the planner reads them (PlannerInputStates)
