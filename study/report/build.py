@@ -97,9 +97,14 @@ def claims_table(runs: pd.DataFrame, rule: Rule = Rule()) -> tuple[pd.DataFrame,
             r = stats.reduction(
                 runs, check.metric, TRADITIONAL, check.candidate, map=paper.map_name
             )
+            # Too few queries for an interval: the range of their changes, as the caption says.
+            spread = (
+                f"range {human.interval(-r.range_high, -r.range_low, human.percent)}"
+                if r.kind == "too few"
+                else human.ratio_interval(-r.high, -r.low, r.kind, human.percent)
+            )
             row[f"change on {paper.map_name} (95 % CI)"] = (
-                f"{human.percent(-r.percent)} ({human.percent(-r.high)} to "
-                f"{human.percent(-r.low)}), n = {r.n}"
+                f"{human.percent(-r.percent)} ({spread}), n = {r.n}"
             )
         row["measured on"] = f"{label(check.metric)} of `{check.candidate}` against `{TRADITIONAL}`"
         rows.append(row)

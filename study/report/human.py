@@ -118,6 +118,23 @@ def interval(low: float, high: float, fmt=sig) -> str:
     return f"{fmt(low)} to {fmt(high)}"
 
 
+# Why a ratio has no interval, by its kind (`study.stats.ShiftEstimate`).
+NO_INTERVAL = {
+    "too few": "too few queries for an interval",
+    "empty": "no interval: the test accepts no ratio",
+    "no data": "no queries",
+}
+
+
+def ratio_interval(low: float, high: float, kind: str, fmt=sig) -> str:
+    """A ratio's interval (of the kinds of `study.stats.ShiftEstimate`), or why it has none.
+
+    >>> ratio_interval(0.5, 0.8, "exact"), ratio_interval(0.0, math.inf, "too few")
+    ('0.500 to 0.800', 'too few queries for an interval')
+    """
+    return NO_INTERVAL[kind] if kind in NO_INTERVAL else interval(low, high, fmt)
+
+
 def metric_value(metric: str, value: float, resolution_m: float | None = None) -> str:
     """``value`` of the runs-table column ``metric`` in its human unit (its column's ``unit``)."""
     unit = COLUMNS[metric].unit if metric in COLUMNS else ""

@@ -135,14 +135,16 @@ def success_table(runs: pd.DataFrame) -> pd.DataFrame:
     return table.assign(
         success=[
             f"{s}/{t} runs, {q} queries: {human.percent(100 * r)} "
-            f"(CI {human.percent(100 * lo)} to {human.percent(100 * hi)})"
-            for s, t, q, r, lo, hi in zip(
+            f"(CI {human.percent(100 * lo)} to {human.percent(100 * hi)}"
+            f"{', one query: its runs are one trial' if kind == 'one query' else ''})"
+            for s, t, q, r, lo, hi, kind in zip(
                 table["successes"],
                 table["trials"],
                 table["queries"],
                 table["rate"],
                 table["ci_low"],
                 table["ci_high"],
+                table["ci_kind"],
                 strict=True,
             )
         ]
@@ -206,6 +208,7 @@ def comparison_table(
     ratio = np.where(flip, 1 / pairs["ratio"], pairs["ratio"])
     low = np.where(flip, 1 / pairs["ratio_high"], pairs["ratio_low"])
     high = np.where(flip, 1 / pairs["ratio_low"], pairs["ratio_high"])
+    kinds = pairs["ratio_kind"]
     mine = np.where(flip, pairs["median_a"], pairs["median_b"])
     theirs = np.where(flip, pairs["median_b"], pairs["median_a"])
     table = pd.DataFrame(
@@ -222,8 +225,8 @@ def comparison_table(
                 for v, m in zip(theirs, pairs["map"], strict=True)
             ],
             f"ratio to {reference} (95 % CI)": [
-                f"{human.ratio(r)} ({human.sig(lo)} to {human.sig(hi)})"
-                for r, lo, hi in zip(ratio, low, high, strict=True)
+                f"{human.ratio(r)} ({human.ratio_interval(lo, hi, kind)})"
+                for r, lo, hi, kind in zip(ratio, low, high, kinds, strict=True)
             ],
             "p (Holm)": [human.p_value(p) for p in pairs["p_holm"]],
             "verdict": pairs["verdict"].where(
@@ -347,13 +350,16 @@ def success_comparison_table(
             continue
         found = [stats.compare_success(sub, reference, other) for other in others]
         adjusted = stats.holm([f["p"] for f in found])
-        for result, p_holm in zip(found, adjusted, strict=True):
+        can_decide = stats.decidable_family(
+            [f["p"] for f in found], [f["p_min"] for f in found], rule.alpha
+        )
+        for result, p_holm, decides in zip(found, adjusted, can_decide, strict=True):
             verdict = stats.success_verdict(
                 p_holm,
                 result["a_more"],
                 result["b_more"],
-                family_size=len(found),
                 alpha=rule.alpha,
+                decidable=bool(decides),
             )
             rows.append(
                 {

@@ -211,7 +211,10 @@ def test_planted_difference_is_found():
         "ratio",
         "ratio_low",
         "ratio_high",
+        "ratio_level",
+        "ratio_kind",
         "p_raw",
+        "p_min",
         "p_holm",
         "effect_size",
         "verdict",
@@ -394,7 +397,7 @@ def test_each_pair_keeps_its_own_queries():
 def test_inconclusive_counts_holm_and_zero_differences():
     # 9 queries, Holm over three maps: the smallest attainable p is 3 · 2 / 2**9 > 0.01
     assert not decidable(9, 3) and decidable(9, 1)
-    assert min_attainable_p(9) == 2 / 2**9
+    assert min_attainable_p(np.arange(1.0, 10.0)) == 2 / 2**9  # nine distinct differences
     a = np.arange(1.0, 13.0)
     b = a.copy()
     b[:4] *= 0.5  # only four queries differ: not enough for p < 0.01
