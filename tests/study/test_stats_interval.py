@@ -102,8 +102,10 @@ def test_the_interval_is_the_hull_of_the_shifts_the_test_accepts():
         p = _scipy_p(d)
         if p < alpha:
             up = np.sum(scipy_stats.rankdata(np.abs(d[d != 0])) * np.sign(d[d != 0])) > 0
-            accepted = [(max(lo, 0.0), hi) for lo, hi in accepted if (hi > 0 if up else lo < 0)]
-            accepted = [(lo, hi) if up else (lo, min(hi, 0.0)) for lo, hi in accepted]
+            if up:
+                accepted = [(max(lo, 0.0), hi) for lo, hi in accepted if hi > 0]
+            else:
+                accepted = [(lo, min(hi, 0.0)) for lo, hi in accepted if lo < 0]
         result = stats.hodges_lehmann(d, 1 - alpha)
         if not accepted:
             assert result.kind == "empty", (d, result)
