@@ -143,9 +143,20 @@ def _direction_state(found: str, want: str) -> str:
     return HOLDS if found == want else NOT_HOLDS
 
 
-def _size_state(low: float, high: float, claimed: float) -> str:
+def _size_state(kind: str, low: float, high: float, each: np.ndarray, claimed: float) -> str:
     """Reached where the interval ``[low, high]`` of the change is at least ``claimed``; not
-    reached where it lies wholly below (both in the claim's direction, larger is more)."""
+    reached where it lies wholly below (both in the claim's direction, larger is more).
+
+    An interval of kind "empty" (`stats.ShiftEstimate`: most queries do not change and the
+    others change one way, so the test accepts no shift at all) decides nothing; there the
+    per-query changes ``each`` do: the size is reached where every query reaches it, not
+    reached where none does. "too few" (no interval at this confidence) and "no data" leave
+    it undecided.
+    """
+    if kind == "empty" and each.size:
+        low, high = float(each.min()), float(each.max())
+    elif kind in ("too few", "empty", "no data"):
+        return SIZE_UNDECIDED
     if low >= claimed:
         return REACHED
     if high < claimed:
@@ -172,6 +183,11 @@ def _direction(
     maps = [paper.map_name for paper in TABLE_II]
     rows = [_pair(runs, metric, m, lower_is_better) for m in maps]
     p_maps = stats.holm([row["p_raw"] for row in rows])
+    # Whether each map's Holm p could reach alpha at all, given the other maps' p-values
+    # (Holm steps down) and the smallest p its own differences allow (ties included).
+    can_decide = stats.decidable_family(
+        [row["p_raw"] for row in rows], [row["p_min"] for row in rows], rule.alpha
+    )
     found = [
         stats.verdict(
             p_maps[i],
@@ -179,7 +195,7 @@ def _direction(
             alpha=rule.alpha,
             threshold=rule.threshold,
             lower_is_better=lower_is_better,
-            decidable=stats.decidable(int(row["n_nonzero"]), len(maps), rule.alpha),
+            decidable=bool(can_decide[i]),
         )
         for i, row in enumerate(rows)
     ]
@@ -197,10 +213,31 @@ def _change_cell(runs: pd.DataFrame, metric: str, map_name: str) -> str:
     """The change from A* to the hybrid on one map: the Hodges–Lehmann estimate of the
     per-query ratio as a percentage, its 95 % interval and the queries."""
     red = stats.reduction(runs, metric, TRADITIONAL, IMPROVED, map=map_name)
-    return (
-        f"{human.percent(-red.percent)} ({human.percent(-red.high)} to "
-        f"{human.percent(-red.low)}), n = {red.n}"
-    )
+    # as a change (the hybrid against A*, negative where it is lower): the reduction mirrored
+    each = -np.array([red.range_high, red.range_low])
+    spread = _spread(red.kind, -red.high, -red.low, each, human.percent)
+    return f"{human.percent(-red.percent)} ({spread}), n = {red.n}"
+
+
+def _signed(value: float) -> str:
+    return f"{value:+.2f}"
+
+
+def _spread(kind: str, low: float, high: float, each: np.ndarray, fmt) -> str:
+    """The 95 % interval ``low to high`` in ``fmt``, or where the test gives none (its
+    ``kind``, `stats.ShiftEstimate`) the range of the per-query values ``each``, said so."""
+    if kind in ("too few", "empty") and each.size:
+        why = "too few queries" if kind == "too few" else "the test accepts no shift"
+        return f"{why} for a 95 % CI; range {fmt(each.min())} to {fmt(each.max())}"
+    if kind == "no data":
+        return "no queries"
+    return f"95 % CI {fmt(low)} to {fmt(high)}"
+
+
+def _reduction_spread(red: stats.Reduction) -> str:
+    """`_spread` of a reduction in percent."""
+    each = np.array([red.range_low, red.range_high])
+    return _spread(red.kind, red.low, red.high, each, human.percent)
 
 
 def _test_words(p: float, row: pd.Series, found: str) -> str:
@@ -229,7 +266,9 @@ def _directional_claim(
     cells = {m: _change_cell(runs, metric, m) for m in maps}
     verdict = across_maps(maps, states)
     tests = dict(zip(maps, found, strict=True))
-    return ClaimCheck(claim, measured, verdict, metric, kind="directional", cells=cells, found=tests)
+    return ClaimCheck(
+        claim, measured, verdict, metric, kind="directional", cells=cells, found=tests
+    )
 
 
 def _reduction_claim(
@@ -249,13 +288,14 @@ def _reduction_claim(
         red = stats.reduction(runs, metric, TRADITIONAL, IMPROVED, map=map_name)
         # the claimed ratio widened by the practical threshold, as a reduction in percent
         needed = 100.0 * (1.0 - (1.0 - claimed_pct[i] / 100.0) * (1.0 + rule.threshold))
-        size = _size_state(red.low, red.high, needed)
+        each = np.array([red.range_low, red.range_high])
+        size = _size_state(red.kind, red.low, red.high, each, needed)
         sizes.append(size)
         ours = _paper_query_reduction(runs, metric, map_name)
         measured.append(
             f"{_median_line(metric, map_name, row)}; a reduction of "
             f"{human.percent(red.percent)} over its queries (Hodges–Lehmann estimate of the "
-            f"per-query ratio, 95 % CI {human.percent(red.low)} to {human.percent(red.high)}; "
+            f"per-query ratio, {_reduction_spread(red)}; "
             f"{human.percent(ours)} on the paper's query), the paper's {claimed_pct[i]} %: "
             f"size {size}; {_test_words(p_maps[i], row, found[i])}"
         )
@@ -290,15 +330,16 @@ def _difference_size_claim(
     for i, (map_name, row) in enumerate(zip(maps, rows, strict=True)):
         both = _per_query_pairs(runs, metric, map_name, IMPROVED)
         differences = (both[IMPROVED] - both[TRADITIONAL]).to_numpy()
-        estimate, low, high = stats.hodges_lehmann(differences)
-        size = _size_state(low, high, claimed) if differences.size else SIZE_UNDECIDED
+        shift = stats.hodges_lehmann(differences)
+        size = _size_state(shift.kind, shift.low, shift.high, differences, claimed)
         sizes.append(size)
         gains = differences.max() if differences.size else math.nan
-        cells[map_name] = f"{estimate:+.2f} ({low:+.2f} to {high:+.2f}), n = {differences.size}"
+        spread = _spread(shift.kind, shift.low, shift.high, differences, _signed)
+        cells[map_name] = f"{shift.estimate:+.2f} ({spread}), n = {differences.size}"
         measured.append(
-            f"{_median_line(metric, map_name, row)}; a change of {estimate:+.2f} (Hodges–"
-            f"Lehmann estimate of the per-query differences, 95 % CI {low:+.2f} to "
-            f"{high:+.2f}; largest gain {gains:+.2f}), at least {claimed:g} needed: size "
+            f"{_median_line(metric, map_name, row)}; a change of {shift.estimate:+.2f} "
+            f"(Hodges–Lehmann estimate of the per-query differences, {spread}; largest gain "
+            f"{gains:+.2f}), at least {claimed:g} needed: size "
             f"{size}; {_test_words(p_maps[i], row, found[i])}"
         )
     verdict = _two_verdicts(across_maps(maps, states), sizes_across_maps(maps, sizes))
