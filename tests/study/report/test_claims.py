@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import pytest
 
+from study.paper import IMPROVED
 from study.paper.claims import across_maps, paper_claims, share_state, sizes_across_maps
 from study.stats import Rule
 from tests.study.report.planted import PAPER_MAPS, planted
@@ -65,6 +66,21 @@ def test_a_clearance_gain_of_a_tenth_of_a_cell_is_refuted_in_size_not_undecided(
     assert found[CLEARANCE] == "holds in direction, not in size (reached on 0 of 3 maps)"
 
 
+def test_clearance_unchanged_on_most_queries_and_a_little_larger_on_some_is_not_reached():
+    # The paper study's shape: the least clearance half a cell on most queries for both, a
+    # quarter of a cell larger for the hybrid on a few. The test accepts no shift (23
+    # differences are zero, 4 go one way): no interval, and no query gains even half a cell,
+    # so the size is not reached.
+    runs = planted(n_queries=27)
+    runs["min_clearance_cells"] = 0.5
+    hybrid = runs["planner_config"] == IMPROVED
+    some = runs["query_id"].isin(["q1", "q2", "q3", "q4"])
+    runs.loc[hybrid & some, "min_clearance_cells"] = 0.75
+    check = paper_claims(runs)[CLEARANCE]
+    assert "not in size (reached on 0 of 3 maps)" in check.verdict
+    assert all("the test accepts no shift" in cell for cell in check.cells.values())
+
+
 def test_a_significant_reduction_a_third_of_the_claimed_size_is_not_reached():
     found = verdicts(planted(factors={"search_time_s": 1 - 0.67 / 3}))
     assert found[TIME] == "holds in direction, not in size (reached on 0 of 3 maps)"
@@ -102,8 +118,9 @@ def test_a_claim_that_holds_on_one_map_only_holds_in_part():
 
 
 def test_too_few_queries_leave_the_direction_inconclusive():
-    # nine queries a map, Holm over three maps: p cannot go below 3 · 2 / 2**9 > 0.01
-    checks = paper_claims(planted(n_queries=9))
+    # seven queries a map, their changes all equal (tied: the normal approximation, whose
+    # smallest p is 0.0081), Holm over three maps: p cannot go below 3 · 0.0081 > 0.01
+    checks = paper_claims(planted(n_queries=7))
     assert checks[TIME].verdict.startswith("inconclusive in direction")
     assert "too few queries" in checks[TIME].verdict
     assert checks[TURNING].verdict.startswith("inconclusive")
