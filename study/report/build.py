@@ -545,9 +545,10 @@ def build_report(
     anytime = _first_solutions(grouped, bound)
     if anytime is not None:
         doc.paragraph(
-            "The anytime planners' median time to a first solution over queries, from OMPL's "
-            "progress samples (every 5 ms), and their path's length after the longest budget "
-            "their time limit reached:"
+            "The anytime planners' median time to a first solution over queries (RRT*, "
+            "Informed RRT* and BIT* as the checkers saw their best cost change, to within "
+            "0.1 ms; PRM and PRM* from OMPL's progress samples, every 5 ms), and their path's "
+            "length after the longest budget their time limit reached:"
         )
         doc.table(anytime)
     parts = grid_time_parts(runs)
