@@ -3,8 +3,8 @@ hybrid A* and every ablation between them, side by side in one run.
 
 For each paper map and its query, every configuration's search is timed ``--repeat`` times as the
 study times it (:func:`study.run.search_timing.time_searches`: a block of its own per
-configuration, two untimed searches and then the timed ones, nothing but searches between the
-clocks), and solved ``--repeat`` times more for its smoothing;
+configuration, 5 ms of untimed searches and then the timed ones, nothing but searches
+between the clocks), and solved ``--repeat`` times more for its smoothing;
 the table gives the median search time (the search alone), the median one-step search on the
 same map (the per-call floor under every query's time), the median smoothing time, the
 expansions (the paper's "number of search nodes", both directions counted),

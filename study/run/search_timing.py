@@ -8,19 +8,22 @@ nothing between two clocks but searches and their set-up (problem and tables).
 
 Each configuration is timed in a *block* of its own: its first search of the query, untimed
 (a warm-up, never a sample; its time is kept: the first block's is the query's cold run, caches
-empty of it, a later one's follows the blocks before it), one more untimed, then its ``runs``
-timed searches back to back; run ``i`` gets the block's ``i``-th time. The blocks follow each
+empty of it, a later one's follows the blocks before it), more untimed searches for at least
+:data:`WARM_S` of wall time (at least one), then its ``runs`` timed searches back to back; run
+``i`` gets the block's ``i``-th time. The blocks follow each
 other in an order drawn from the unit's seed, so that no configuration always follows the same
 one. The same blocks, warm-ups included, then time the *floor* query: from the start to a free
 4-neighbour, one step, which times what any call costs on this map whatever the query (on the
 paper's 10×10 and 20×20 maps most of a search's time).
 
-Why blocks and not rounds (each round timing every configuration once, as this module did
-before): a search timed right after another configuration's search is slower than in a run of
-its own, by an amount that depends on which configuration ran before it, even with an untimed
-run of its own in between — so with rounds a configuration's time depended on which other
-configurations the experiment ran. ``benchmarks.verdict_stability`` runs the paper's time
-verdicts with different companion configurations.
+Why blocks, and why the warm time: a search timed right after another configuration's search
+is slower than in a run of its own, by an amount that depends on which configuration ran
+before it, even with an untimed run of its own in between; and a unit process's first
+searches stay slow for longer than one untimed run (with one, A*'s timed search on the paper's
+10×10 map read 8.1 µs in units of A* and the hybrid alone and 5.4 µs in units of every grid
+configuration, where it is seldom the first block). Either way a configuration's time depended
+on which other configurations the experiment ran; ``benchmarks.verdict_stability`` runs the
+paper's time verdicts with different companion configurations and shows they no longer do.
 
 A search time is :meth:`planners.Search.search_time_s`: the expansions and the reconstruction of
 the found path, not the result, smoothing or metrics. The searches are deterministic, so the
@@ -33,6 +36,7 @@ import gc
 import logging
 import math
 import random
+import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -47,6 +51,9 @@ logger = logging.getLogger(__name__)
 
 # Expansions between two looks at the time limit (about a millisecond on a 512 × 512 map).
 SLICE_EXPANSIONS = 4096
+
+# Wall seconds of untimed searches before a configuration's timed ones (at least one search).
+WARM_S = 0.005
 
 
 @dataclass(frozen=True)
@@ -129,9 +136,13 @@ def _blocks(
             logger.warning("%s: not timed: %s: %s", name, type(exc).__name__, exc)
             warm_up[name], times[name] = math.nan, [math.nan] * runs
             continue
-        # Once more untimed: the timed searches then find the caches as their own search
-        # leaves them, not as the warm-up's set-up did.
+        # Untimed again, at least once and for WARM_S of wall time: the timed searches then
+        # find the caches (and the processor) as their own search leaves them, not as the
+        # warm-up's set-up or a cold process did.
+        since = time.perf_counter()
         _timed_search(planner, grid, start, goal, params, limit)
+        while time.perf_counter() - since < WARM_S:
+            _timed_search(planner, grid, start, goal, params, limit)
         times[name] = [
             _timed_search(planner, grid, start, goal, params, limit) for _ in range(runs)
         ]

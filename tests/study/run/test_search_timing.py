@@ -59,6 +59,7 @@ def test_each_configuration_is_timed_in_a_block_of_its_own(monkeypatch):
         return float(len(order))
 
     monkeypatch.setattr(search_timing, "_timed_search", fake)
+    monkeypatch.setattr(search_timing, "WARM_S", 0.0)  # one untimed search after the warm-up
     names = [f"c{i}" for i in range(6)]
     configs = {n: (n, {}) for n in names}
     grid = GridMap(np.zeros((1, 1), bool))  # no 4-neighbour: no floor blocks
@@ -78,11 +79,32 @@ def test_each_configuration_is_timed_in_a_block_of_its_own(monkeypatch):
     assert all(math.isnan(v) for t in times.values() for v in t.floor)
 
 
+def test_untimed_searches_run_for_the_warm_time_before_the_timed_ones(monkeypatch):
+    # A process's first searches of a query read slow for longer than one untimed run (its
+    # first configuration's timed searches read 1.5x those of a later one): the untimed
+    # searches go on until WARM_S of wall time has passed.
+    clock = [0.0]
+    calls = []
+
+    def fake(planner, *args):
+        calls.append(planner)
+        clock[0] += 0.001  # each search takes a millisecond of wall time
+        return 0.001
+
+    monkeypatch.setattr(search_timing, "_timed_search", fake)
+    monkeypatch.setattr(search_timing.time, "perf_counter", lambda: clock[0])
+    monkeypatch.setattr(search_timing, "WARM_S", 0.005)
+    grid = GridMap(np.zeros((1, 1), bool))
+    time_searches({"a": ("a", {})}, grid, (0, 0), (0, 0), runs=2, time_limit_s=1.0, seed=1)
+    assert len(calls) == 1 + 5 + 2  # the warm-up, 5 ms of untimed searches, two timed
+
+
 def test_each_unit_orders_its_blocks_by_its_own_seed(monkeypatch):
     # A fixed order would time the same configuration right after A* on every query of the
     # study; seeded per unit, the follower varies from unit to unit.
     order = []
     monkeypatch.setattr(search_timing, "_timed_search", lambda p, *a: order.append(p) or 1.0)
+    monkeypatch.setattr(search_timing, "WARM_S", 0.0)
     names = [f"c{i}" for i in range(6)]
     configs = {n: (n, {}) for n in names}
     grid = GridMap(np.zeros((1, 1), bool))
@@ -122,6 +144,7 @@ def test_a_search_stops_at_the_first_slice_past_the_time_limit(monkeypatch):
         return step(self, max_expansions)
 
     monkeypatch.setattr(Search, "step", counted)
+    monkeypatch.setattr(search_timing, "WARM_S", 0.0)
     grid = GridMap(np.zeros((300, 300), bool))  # Dijkstra needs far more than one slice here
     time_searches(
         {"d": ("dijkstra", {})}, grid, (0, 0), (299, 299), runs=2, time_limit_s=0.0, seed=1
