@@ -21,10 +21,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from planners.arcs import DEFAULT_MIN_TURN_RADIUS_CELLS, smooth_shortcut_arcs
 from planners.nav2_simple import smooth_nav2_simple
-from planners.polyline import menger_curvatures, resample
 from planners.smoothing import smooth_cells
 
 SMOOTHERS = ("shortcut-arcs", "paper", "nav2-simple")
@@ -121,6 +121,48 @@ def tight_turns(points, min_turn_radius: float) -> int:
     :data:`SAMPLE_STEP_CELLS` apart) whose Menger curvature exceeds ``1 / min_turn_radius``."""
     if not (math.isfinite(min_turn_radius) and min_turn_radius > 0):
         raise ValueError(f"min_turn_radius must be a positive number, got {min_turn_radius!r}")
-    curvature = menger_curvatures(resample(points, SAMPLE_STEP_CELLS))
-    tight = curvature > (1.0 + _CURVATURE_SLACK) / min_turn_radius
-    return int(np.count_nonzero(tight[1:] & ~tight[:-1]) + (tight[:1].sum() if tight.size else 0))
+    pts = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 2)
+    return int(_curvature_runs(pts, SAMPLE_STEP_CELLS, (1.0 + _CURVATURE_SLACK) / min_turn_radius))
+
+
+@njit(cache=True)
+def _curvature_runs(points, step, bound):
+    """Runs of consecutive interior vertices of ``resample(points, step)`` whose Menger curvature
+    exceeds ``bound``: the values of :func:`planners.polyline.menger_curvatures` of that
+    polyline, bit for bit, in one pass with no array made (the numpy form took 0.1-0.2 ms of a
+    grid planner's OMPL run on the paper's maps, inside OMPL's clock)."""
+    n = points.shape[0]
+    runs = 0
+    if n < 2:
+        return runs
+    # The last three vertices of the resampled polyline: a, b, c.
+    ax = ay = bx = by = 0.0
+    seen = 1  # vertices so far (the first, points[0], is c)
+    cx, cy = points[0, 0], points[0, 1]
+    tight_before = False
+    for i in range(n - 1):
+        px, py = points[i, 0], points[i, 1]
+        dx, dy = points[i + 1, 0] - px, points[i + 1, 1] - py
+        # resample's parts: the piece in equal parts, at t = k / count, the last exactly 1
+        count = max(np.ceil(math.hypot(dx, dy) / step - 1e-9), 1.0)
+        inverse = 1.0 / count
+        parts = int(count)
+        for k in range(1, parts + 1):
+            t = 1.0 if k == parts else k * inverse
+            ax, ay, bx, by = bx, by, cx, cy
+            cx, cy = px + t * dx, py + t * dy
+            seen += 1
+            if seen < 3:
+                continue
+            # menger_curvatures at b, its operations in its order
+            ab = math.hypot(bx - ax, by - ay)
+            bc = math.hypot(cx - bx, cy - by)
+            ca = math.hypot(ax - cx, ay - cy)
+            cross = abs((bx - ax) * (cy - ay) - (by - ay) * (cx - ax))
+            denom = ab * bc * ca
+            curvature = 2.0 * cross / denom if denom > 0 else 0.0
+            tight = curvature > bound
+            if tight and not tight_before:
+                runs += 1
+            tight_before = tight
+    return runs
