@@ -24,12 +24,14 @@ What the OMPL 2.0.1 binding requires, and why the code looks as it does:
 
 What a run costs besides the search and the smoothing (``benchmarks/adapter_cost.py`` takes
 a run in OMPL's Benchmark apart): the OMPL path is built straight from the result's cells or
-curve, one state per point, with no intermediate array. Most of the rest is OMPL's: the
-Benchmark hands ``solve`` a termination condition whose helper thread polls the time limit,
-and the condition's last owner waits for that thread to wake up and end as ``solve`` returns,
-inside the run's clock — as it does for every OMPL planner in the same Benchmark, so it is
-left there: keeping the condition past ``solve`` would take that wait out of the grid
-planners' times only.
+curve, one state per point, three binding calls each (two coordinates and ``append``; about
+0.25 µs a point, most of this code's part of a run on a smoothed curve of hundreds of points).
+Most of the rest is OMPL's: the Benchmark hands ``solve`` a termination condition whose
+helper thread polls the time limit, sleeping about a millisecond at a time, and the
+condition's last owner waits for that sleep to end as ``solve`` returns, inside the run's
+clock — so a run that outlasts the thread's start ends at its next wake-up. It does so for
+every OMPL planner in the same Benchmark, so it is left there: keeping the condition past
+``solve`` would take that wait out of the grid planners' times only.
 """
 
 from __future__ import annotations
@@ -148,10 +150,11 @@ class GridPlanner(ob.Planner):
         if not result.solved:
             return ob.PlannerStatus(ob.PlannerStatus.INFEASIBLE)
         if result.smoothed is not None:
-            points = result.smoothed.tolist()
-        else:
-            points = [(x + 0.5, y + 0.5) for x, y in result.path]  # the cells' centres
-        path = self._path(start_state, points, goal_state)
+            xs, ys = result.smoothed.T.tolist()
+        else:  # the cells' centres
+            xs = [x + 0.5 for x, _ in result.path]
+            ys = [y + 0.5 for _, y in result.path]
+        path = self._path(start_state, xs, ys, goal_state)
         if self.simplifier != "none":
             self._simplify(path)
         self.getProblemDefinition().addSolutionPath(path, False, 0.0, self.getName())
@@ -178,12 +181,15 @@ class GridPlanner(ob.Planner):
             )
             logger.warning("%s: %s", self.getName(), self.error)
 
-    def _path(self, start_state, points: list[tuple[float, float]], goal_state) -> og.PathGeometric:
-        """The OMPL path through ``points`` (``(x, y)`` pairs), from the exact start state to
-        the exact goal state.
+    def _path(self, start_state, xs: list[float], ys: list[float], goal_state) -> og.PathGeometric:
+        """The OMPL path through the points ``(xs[i], ys[i])``, from the exact start state to the
+        exact goal state.
 
         The planner's points begin and end at the start and goal cells' centres; a start or goal
         state elsewhere in its cell is joined to the centre by a move inside that (free) cell.
+        The points come as two lists of floats: one list per coordinate costs less than a list
+        per point, and the binding has no call that takes many states' values at once (its
+        ``PathGeometric(si, states)`` wants OMPL states, one Python call each to make).
         """
         si = self.getSpaceInformation()
         path = og.PathGeometric(si)
@@ -191,12 +197,12 @@ class GridPlanner(ob.Planner):
         # path.append copies it; never freed by hand: allocState's shared pointer frees it, and a
         # second free corrupts the heap.
         state = si.allocState()
-        if (start_state[0], start_state[1]) != tuple(points[0]):
+        if start_state[0] != xs[0] or start_state[1] != ys[0]:
             append(start_state)
-        for x, y in points:
+        for x, y in zip(xs, ys, strict=True):
             state[0] = x
             state[1] = y
             append(state)
-        if (goal_state[0], goal_state[1]) != tuple(points[-1]):
+        if goal_state[0] != xs[-1] or goal_state[1] != ys[-1]:
             append(goal_state)
         return path

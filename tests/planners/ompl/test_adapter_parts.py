@@ -56,6 +56,29 @@ def test_a_start_off_the_cell_centre_is_joined_to_it():
     assert states(ss.getSolutionPath()) == [(0.25, 0.75), *centres]
 
 
+@pytest.mark.parametrize("config", ["astar", "improved-hybrid-astar"])
+def test_ends_off_their_centres_in_one_coordinate_are_joined_to_the_points(config):
+    # The start off its centre in y only, the goal in x only: each is its own state, the
+    # planner's points (cells' centres or the smoothed curve) between them, exactly.
+    planner, params = CONFIGS[config]
+    grid = maps.load("paper-20x20")
+    (q,) = maps.entry("paper-20x20").queries()
+    ss = make_setup(grid, q.start, q.goal)
+    si = ss.getSpaceInformation()
+    start, goal = si.allocState(), si.allocState()
+    start[0], start[1] = q.start[0] + 0.5, q.start[1] + 0.75
+    goal[0], goal[1] = q.goal[0] + 0.125, q.goal[1] + 0.5
+    ss.setStartAndGoalStates(start, goal)
+    pl = make_ompl_planner(planner, si, grid, **params)
+    ss.setPlanner(pl)
+    assert ss.solve(5.0) == ob.PlannerStatus.EXACT_SOLUTION
+    core = solve(planner, grid, q.start, q.goal, **params)
+    centres = [(x + 0.5, y + 0.5) for x, y in core.path]
+    points = centres if core.smoothed is None else [tuple(p) for p in core.smoothed.tolist()]
+    expected = [(start[0], start[1]), *points, (goal[0], goal[1])]
+    assert states(ss.getSolutionPath()) == expected
+
+
 def test_a_search_past_its_limit_still_stops_at_its_next_slice():
     occ = np.zeros((1500, 1500), dtype=bool)
     occ[100:, 750] = True  # a long wall: Dijkstra floods most of the map
