@@ -34,12 +34,25 @@ median over its queries (``worst`` is the largest per-query median):
   built through the binding, the solution handed to OMPL); ``exit`` — from ``solve``'s return
   to OMPL's clock stopping (the termination condition's thread ended, the memory read). The
   parts add up to ``adapter`` within the step calls' own overhead (microseconds);
+* ``ours`` — ``set-up + result + path``: the part of ``adapter`` that the grid planner's own
+  code spends (``enter`` and ``exit`` are OMPL's, below);
 * ``CPU`` — the thread CPU time of ``solve`` (against its wall time: ``search + smoothing +
   set-up + result + path``), which tells work from waiting.
 
-Then whether the results are the same in every variant (each run's status, and the exact
-states of its OMPL path), where ``solve`` ran (OMPL calls it on the thread that called
-``benchmark()``, so there is no hand-over of the GIL between threads), and the first
+``exit`` is OMPL's termination condition: the Benchmark hands ``solve`` a condition whose helper
+thread, started with the run, sleeps about a millisecond at a time between its looks at the
+time limit, and the condition's end waits for the sleep under way. A run whose helper thread
+has gone to sleep therefore ends at the thread's next wake-up, whatever planner it runs; on a
+machine with no free core the thread may not have started by the time ``solve`` returns, and
+the run ends with ``solve``. A cut in ``solve``'s work shows in OMPL's time only where it
+moves the run across a wake-up. The tick table shows both: OMPL's time of a Python planner
+that does nothing but spin for a given time and return a straight path, in a Benchmark of the
+experiment's request, and how many of its runs ended more than :data:`TICK_LATE_MS` after the
+spin, at a wake-up.
+
+Then the tick table, whether the results are the same in every variant (each run's status,
+and the exact states of its OMPL path), where ``solve`` ran (OMPL calls it on the thread that
+called ``benchmark()``, so there is no hand-over of the GIL between threads), and the first
 variant's ``enter`` and ``exit`` again at a switch interval of 0.1 ms against Python's 5 ms: a
 wait for the GIL would shrink with it.
 
@@ -73,7 +86,13 @@ TARGET_MS = 0.5
 # The switch interval of the GIL check (Python's default is 5 ms).
 SHORT_SWITCH_S = 1e-4
 PARTS = ("enter", "setup", "result", "path", "exit")
-COLUMNS = ("ompl", "search", "smoothing", "adapter", *PARTS, "cpu")
+COLUMNS = ("ompl", "search", "smoothing", "adapter", *PARTS, "ours", "cpu")
+# What the tick probe's planner spins for before it returns (ms), and its runs of each.
+TICK_SPINS_MS = (0.0, 0.2, 0.5, 0.8, 1.3, 2.0)
+TICK_RUNS = 50
+# A run that ends this much later than its spin ended at a wake-up (the sleeps are about 1 ms;
+# the rest of a run is about 0.05 ms).
+TICK_LATE_MS = 0.25
 HEADINGS = {
     "ompl": "OMPL",
     "search": "search",
@@ -84,6 +103,7 @@ HEADINGS = {
     "result": "result",
     "path": "path",
     "exit": "exit",
+    "ours": "ours",
     "cpu": "CPU",
 }
 
@@ -188,10 +208,71 @@ def _record(marks: dict[str, Any], planner, run) -> dict[str, Any]:
         "result": parts["result"] - smoother - (search - parts["steps"]),
         "path": body - parts["setup"] - parts["steps"] - parts["result"] - planner.simplify_time_s,
         "exit": ompl - (marks["exit"] - marks["pre end"]),
+        "ours": body - search - smoother - planner.simplify_time_s,  # set-up + result + path
         "cpu": marks["cpu"],
         "main thread": marks["main thread"],
         "python threads": marks["python threads"],
     }
+
+
+def tick_probe(time_limit_s: float, memory_limit_mb: float) -> list[dict[str, Any]]:
+    """OMPL's time of each run of a Python planner that spins for each of
+    :data:`TICK_SPINS_MS` and returns the straight path, in one Benchmark of the study's
+    request (``time_limit_s``, ``memory_limit_mb``, its progress period) on an empty square."""
+    from ompl import base as ob
+    from ompl import geometric as og
+    from ompl import tools as ot
+    from ompl import util as ou
+
+    from study.run.convergence import PROGRESS_PERIOD_S
+
+    ou.setLogLevel(ou.LOG_WARN)  # the wheel logs each planner's set-up to stdout
+
+    class Spin(ob.Planner):
+        def __init__(self, si, spin_ms: float) -> None:
+            super().__init__(si, f"spin {spin_ms:g} ms")
+            self.spin_s = spin_ms / 1e3
+
+        def solve(self, ptc):
+            t0 = time.perf_counter()
+            while time.perf_counter() - t0 < self.spin_s:
+                pass
+            inputs = self.getPlannerInputStates()
+            path = og.PathGeometric(
+                self.getSpaceInformation(), inputs.nextStart(), inputs.nextGoal()
+            )
+            self.getProblemDefinition().addSolutionPath(path, False, 0.0, self.getName())
+            return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION)
+
+    space = ob.RealVectorStateSpace(2)
+    space.setBounds(0.0, 10.0)
+    ss = og.SimpleSetup(space)
+    ss.setStateValidityChecker(lambda state: True)
+    si = ss.getSpaceInformation()
+    start, goal = si.allocState(), si.allocState()
+    start[0] = start[1] = 1.5
+    goal[0] = goal[1] = 8.5
+    ss.setStartAndGoalStates(start, goal)
+    benchmark = ot.Benchmark(ss, "tick")
+    for spin_ms in TICK_SPINS_MS:
+        benchmark.addPlanner(Spin(si, spin_ms))
+    request = ot.Request(
+        maxTime=time_limit_s,
+        maxMem=memory_limit_mb,
+        runCount=TICK_RUNS,
+        timeBetweenUpdates=PROGRESS_PERIOD_S,
+        displayProgress=False,
+        saveConsoleOutput=False,
+        simplify=False,
+    )
+    benchmark.benchmark(request)
+    experiment = benchmark.getRecordedExperimentData()
+    out = [
+        {"spin": spin_ms, "ompl": [float(run["time REAL"]) for run in planner.runs]}
+        for spin_ms, planner in zip(TICK_SPINS_MS, experiment.planners, strict=True)
+    ]
+    del experiment  # before the Benchmark: it keeps the Benchmark alive (nanobind's leak report)
+    return out
 
 
 def worker(job_file: Path) -> int:
@@ -204,6 +285,10 @@ def worker(job_file: Path) -> int:
     units = load_experiment(EXPERIMENT).units(
         planners=job["configs"], max_queries=job["queries"], runs=job["runs"]
     )
+    if job["tick"]:
+        tick = tick_probe(float(units[0].time_limit_s), float(units[0].memory_limit_mb))
+        Path(job["out"]).write_text(json.dumps(tick))
+        return 0
     marks: dict[str, Any] = {}
     records: list[dict[str, Any]] = []
     _instrument(marks, records)
@@ -243,8 +328,11 @@ def run_variant(
     args: argparse.Namespace,
     scratch: Path,
     switch_interval_s: float,
+    *,
+    tick: bool = False,
 ) -> list[dict[str, Any]]:
-    """One worker process's records for the variant in ``folder`` (None: this checkout)."""
+    """One worker process's records for the variant in ``folder`` (None: this checkout), or
+    with ``tick`` its :func:`tick_probe`."""
     out = scratch / f"records-{time.monotonic_ns()}.json"
     job = scratch / f"job-{time.monotonic_ns()}.json"
     job.write_text(
@@ -254,6 +342,7 @@ def run_variant(
                 "queries": args.queries,
                 "runs": args.runs,
                 "switch_interval_s": switch_interval_s,
+                "tick": tick,
                 "out": str(out),
             }
         )
@@ -273,8 +362,9 @@ def run_variant(
         last = (done.stderr.strip().splitlines() or ["no output"])[-1]
         raise RuntimeError(f"{label}: the worker failed ({last})")
     records = json.loads(out.read_text())
-    for record in records:
-        record["variant"] = label
+    if not tick:
+        for record in records:
+            record["variant"] = label
     return records
 
 
@@ -319,6 +409,7 @@ def report(
     records: list[dict[str, Any]],
     variants: list[str],
     gil: list[dict[str, Any]],
+    tick: list[dict[str, Any]],
 ) -> None:
     summary = _summary(records)
     maps_in_order = list(dict.fromkeys(r["map"] for r in records))
@@ -357,6 +448,13 @@ def report(
             f"{'met' if met else 'not met'} (worst {worst['worst']:.3f} ms, "
             f"{where[2]} on {where[1]})"
         )
+        ours = max(rows.values(), key=lambda r: r["ours"])
+        where = next(k for k, v in rows.items() if v is ours)
+        print(
+            f"  - its own code's part (ours = set-up + result + path), median per map: "
+            f"{'at most' if ours['ours'] <= TARGET_MS else 'above'} {TARGET_MS} ms "
+            f"(largest {ours['ours']:.3f} ms, {where[2]} on {where[1]})"
+        )
     problems = _identity(records, variants)
     runs = sum(1 for r in records if r["variant"] == variants[0])
     if problems:
@@ -375,6 +473,23 @@ def report(
         f"- solve ran on the thread that called benchmark(): {where}; "
         f"Python threads alive during the solves: at most {threads}"
     )
+    if tick:
+        print()
+        print(
+            f"OMPL's tick: a Python planner that spins, then returns; OMPL's time (ms) over "
+            f"{TICK_RUNS} runs in a Benchmark of the experiment's request"
+        )
+        print()
+        print("| spin | OMPL, min | OMPL, median | ended at a wake-up | their OMPL, median |")
+        print("|---:|---:|---:|---:|---:|")
+        for row in tick:
+            times = [1e3 * t for t in row["ompl"]]
+            late = [t for t in times if t > row["spin"] + TICK_LATE_MS]
+            print(
+                f"| {row['spin']:g} | {min(times):.3f} | {statistics.median(times):.3f} | "
+                f"{len(late)} of {len(times)} | "
+                f"{f'{statistics.median(late):.3f}' if late else '-'} |"
+            )
     if gil:
         print()
         first = variants[0]
@@ -433,6 +548,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument(
         "--no-gil-check", action="store_true", help="skip the run at a short switch interval"
     )
+    parser.add_argument(
+        "--no-tick", action="store_true", help="skip the probe of OMPL's termination thread"
+    )
     parser.add_argument("--worker", type=Path, help=argparse.SUPPRESS)
     return parser
 
@@ -463,22 +581,24 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.error(f"variant labels must differ: {', '.join(labels)}")
     print(f"load average at the start: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     try:
-        records, gil = _measure(args, folders)
+        records, gil, tick = _measure(args, folders)
     except RuntimeError as exc:  # a worker's failure, already in one line
         print(f"adapter_cost: {exc}", file=sys.stderr)
         return 1
     print(f"load average at the end: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     print()
-    report(args, records, labels, gil)
+    report(args, records, labels, gil, tick)
     return 0
 
 
 def _measure(
     args: argparse.Namespace, folders: list[tuple[str, Path | None]]
-) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
-    """Every variant's records, ``--repeats`` rounds in rotating order, and the GIL check's."""
+) -> tuple[list[dict[str, Any]], list[dict[str, Any]], list[dict[str, Any]]]:
+    """Every variant's records, ``--repeats`` rounds in rotating order, the GIL check's, and
+    the tick probe's (in this checkout: the probe runs no grid planner)."""
     records: list[dict[str, Any]] = []
     gil: list[dict[str, Any]] = []
+    tick: list[dict[str, Any]] = []
     with tempfile.TemporaryDirectory(prefix="adapter-cost-") as scratch:
         for repeat in range(args.repeats):
             shift = repeat % len(folders)
@@ -489,7 +609,9 @@ def _measure(
             for record in run_variant(label, folder, args, Path(scratch), SHORT_SWITCH_S):
                 record["variant"] = f"{label}, short switch"
                 gil.append(record)
-    return records, gil
+        if not args.no_tick:
+            tick = run_variant(THIS, None, args, Path(scratch), sys.getswitchinterval(), tick=True)
+    return records, gil, tick
 
 
 if __name__ == "__main__":
