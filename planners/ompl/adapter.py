@@ -39,6 +39,7 @@ from __future__ import annotations
 import logging
 import math
 import time
+from collections.abc import Iterable
 from typing import Any
 
 import numpy as np
@@ -150,11 +151,14 @@ class GridPlanner(ob.Planner):
         if not result.solved:
             return ob.PlannerStatus(ob.PlannerStatus.INFEASIBLE)
         if result.smoothed is not None:
+            # Its two columns as lists cost less than a list per row (about 10 % of the path).
             xs, ys = result.smoothed.T.tolist()
-        else:  # the cells' centres
-            xs = [x + 0.5 for x, _ in result.path]
-            ys = [y + 0.5 for _, y in result.path]
-        path = self._path(start_state, xs, ys, goal_state)
+            points: Iterable[tuple[float, float]] = zip(xs, ys, strict=True)
+            ends = (xs[0], ys[0]), (xs[-1], ys[-1])
+        else:
+            points = [(x + 0.5, y + 0.5) for x, y in result.path]  # the cells' centres
+            ends = points[0], points[-1]
+        path = self._path(start_state, points, ends, goal_state)
         if self.simplifier != "none":
             self._simplify(path)
         self.getProblemDefinition().addSolutionPath(path, False, 0.0, self.getName())
@@ -181,15 +185,21 @@ class GridPlanner(ob.Planner):
             )
             logger.warning("%s: %s", self.getName(), self.error)
 
-    def _path(self, start_state, xs: list[float], ys: list[float], goal_state) -> og.PathGeometric:
-        """The OMPL path through the points ``(xs[i], ys[i])``, from the exact start state to the
-        exact goal state.
+    def _path(
+        self,
+        start_state,
+        points: Iterable[tuple[float, float]],
+        ends: tuple[tuple[float, float], tuple[float, float]],
+        goal_state,
+    ) -> og.PathGeometric:
+        """The OMPL path through ``points`` (``(x, y)`` pairs, the first and last of them
+        ``ends``), from the exact start state to the exact goal state.
 
         The planner's points begin and end at the start and goal cells' centres; a start or goal
         state elsewhere in its cell is joined to the centre by a move inside that (free) cell.
-        The points come as two lists of floats: one list per coordinate costs less than a list
-        per point, and the binding has no call that takes many states' values at once (its
-        ``PathGeometric(si, states)`` wants OMPL states, one Python call each to make).
+        Each point costs three binding calls (two coordinates and ``append``): the binding has
+        no call that takes many states' values at once (its ``PathGeometric(si, states)`` wants
+        OMPL states, each one made or filled by calls of its own).
         """
         si = self.getSpaceInformation()
         path = og.PathGeometric(si)
@@ -197,12 +207,13 @@ class GridPlanner(ob.Planner):
         # path.append copies it; never freed by hand: allocState's shared pointer frees it, and a
         # second free corrupts the heap.
         state = si.allocState()
-        if start_state[0] != xs[0] or start_state[1] != ys[0]:
+        (first_x, first_y), (last_x, last_y) = ends
+        if start_state[0] != first_x or start_state[1] != first_y:
             append(start_state)
-        for x, y in zip(xs, ys, strict=True):
+        for x, y in points:
             state[0] = x
             state[1] = y
             append(state)
-        if goal_state[0] != xs[-1] or goal_state[1] != ys[-1]:
+        if goal_state[0] != last_x or goal_state[1] != last_y:
             append(goal_state)
         return path
