@@ -125,15 +125,16 @@ def sizes_across_maps(maps: Sequence[str], sizes: Sequence[str]) -> str:
     >>> sizes_across_maps(["a", "b", "c"], ["not reached"] * 3)
     'not in size (reached on 0 of 3 maps)'
     >>> sizes_across_maps(["a", "b"], ["reached", "undecided"])
-    'size undecided (reached on 1 of 2 maps; undecided on b)'
+    'size undecided (reached on 1 of 2 maps, undecided on 1)'
     """
     reached = sum(s == REACHED for s in sizes)
     tally = f"reached on {reached} of {len(maps)} maps"
     if reached == len(maps):
         return f"in size ({tally})"
-    open_ = [m for m, s in zip(maps, sizes, strict=True) if s == SIZE_UNDECIDED]
-    if open_:
-        return f"size undecided ({tally}; undecided on {', '.join(open_)})"
+    undecided = sum(s == SIZE_UNDECIDED for s in sizes)
+    if undecided:
+        # which maps: their cells and the appendix say (the headline stays short)
+        return f"size undecided ({tally}, undecided on {undecided})"
     return f"not in size ({tally})"
 
 
@@ -225,19 +226,28 @@ def _signed(value: float) -> str:
 
 def _spread(kind: str, low: float, high: float, each: np.ndarray, fmt) -> str:
     """The 95 % interval ``low to high`` in ``fmt``, or where the test gives none (its
-    ``kind``, `stats.ShiftEstimate`) the range of the per-query values ``each``, said so."""
+    ``kind``, `stats.ShiftEstimate`: too few queries, or a test that accepts no shift) the
+    range of the per-query values ``each``, said so."""
     if kind in ("too few", "empty") and each.size:
-        why = "too few queries" if kind == "too few" else "the test accepts no shift"
-        return f"{why} for a 95 % CI; range {fmt(each.min())} to {fmt(each.max())}"
+        return f"range {fmt(each.min())} to {fmt(each.max())}"
     if kind == "no data":
         return "no queries"
-    return f"95 % CI {fmt(low)} to {fmt(high)}"
+    return f"{fmt(low)} to {fmt(high)}"
+
+
+def _spread_words(kind: str, spread: str) -> str:
+    """`_spread`'s text for the appendix: what the interval is, or why there is none."""
+    if kind == "too few":
+        return f"no 95 % CI from so few queries, {spread}"
+    if kind == "empty":
+        return f"no 95 % CI: most queries unchanged, the rest one way, {spread}"
+    return f"95 % CI {spread}"
 
 
 def _reduction_spread(red: stats.Reduction) -> str:
-    """`_spread` of a reduction in percent."""
+    """`_spread_words` of a reduction in percent."""
     each = np.array([red.range_low, red.range_high])
-    return _spread(red.kind, red.low, red.high, each, human.percent)
+    return _spread_words(red.kind, _spread(red.kind, red.low, red.high, each, human.percent))
 
 
 def _test_words(p: float, row: pd.Series, found: str) -> str:
@@ -338,7 +348,8 @@ def _difference_size_claim(
         cells[map_name] = f"{shift.estimate:+.2f} ({spread}), n = {differences.size}"
         measured.append(
             f"{_median_line(metric, map_name, row)}; a change of {shift.estimate:+.2f} "
-            f"(Hodges–Lehmann estimate of the per-query differences, {spread}; largest gain "
+            f"(Hodges–Lehmann estimate of the per-query differences, "
+            f"{_spread_words(shift.kind, spread)}; largest gain "
             f"{gains:+.2f}), at least {claimed:g} needed: size "
             f"{size}; {_test_words(p_maps[i], row, found[i])}"
         )

@@ -476,7 +476,9 @@ def build_report(
             "change lies wholly at the claimed size or beyond, not reached where it lies wholly "
             "short of it); its cells give the change: the Hodges–Lehmann estimate of the "
             "per-query ratio as a percentage (of the per-query differences, in cells, for the "
-            "clearance) with its 95 % interval. How each was decided: the appendix."
+            "clearance) with its 95 % interval, or the range of the per-query changes where "
+            "the test gives no interval (too few queries, or most unchanged and the rest one "
+            "way). How each was decided: the appendix."
         )
         doc.table(claims)
         reasons = sorted({c.verdict for c in checks if ": " in c.verdict})

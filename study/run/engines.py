@@ -419,15 +419,22 @@ class _UnitStarter:
         self._lock = threading.Lock()
 
     def start(self, unit: Unit, scratch: Path, deadline_s: float) -> UnitProcess:
-        """A :class:`UnitProcess` running ``unit``."""
-        server = self._live_server()
-        if server is not None:
+        """A :class:`UnitProcess` running ``unit``: forked by the server, by a new one where
+        the server died since its last answer (a killed server can still look alive while it
+        ends), in a fresh interpreter where that one is lost too or there is no server."""
+        for attempt in range(2):
+            server = self._live_server()
+            if server is None:
+                break
             try:
                 return UnitProcess(unit, scratch, deadline_s, server=server)
-            except ForkServerLost as exc:  # the next unit starts a new server
-                logger.warning(
-                    "unit %s starts in a fresh interpreter: %s", unit.benchmark_name, exc
-                )
+            except ForkServerLost as exc:
+                if attempt:
+                    logger.warning(
+                        "unit %s starts in a fresh interpreter: %s", unit.benchmark_name, exc
+                    )
+                else:  # let it end, so that _live_server sees it gone and replaces it
+                    server.close()
         return UnitProcess(unit, scratch, deadline_s)
 
     def close(self) -> None:

@@ -78,7 +78,8 @@ def test_clearance_unchanged_on_most_queries_and_a_little_larger_on_some_is_not_
     runs.loc[hybrid & some, "min_clearance_cells"] = 0.75
     check = paper_claims(runs)[CLEARANCE]
     assert "not in size (reached on 0 of 3 maps)" in check.verdict
-    assert all("the test accepts no shift" in cell for cell in check.cells.values())
+    assert all("(range +0.00 to +0.25)" in cell for cell in check.cells.values())
+    assert all("no 95 % CI: most queries unchanged" in line for line in check.measured)
 
 
 def test_a_significant_reduction_a_third_of_the_claimed_size_is_not_reached():

@@ -184,6 +184,28 @@ def test_a_dead_server_fails_its_unit_and_a_new_one_forks_the_next(crash_site, t
     assert not unit_processes({os.getpid()}) and not fork_servers({os.getpid()})
 
 
+def test_a_server_that_still_looks_alive_when_it_is_gone_is_replaced(tmp_path, caplog, monkeypatch):
+    # A killed server can still look alive while its exit is under way: the request to fork
+    # then fails, and the unit is forked by a new server, not run in a fresh interpreter.
+    starter = _UnitStarter()
+    try:
+        assert isinstance(finish(starter.start(NORMAL, tmp_path, 120.0)), UnitOutcome)
+        (server,) = fork_servers({os.getpid()})
+        os.kill(server, signal.SIGKILL)
+        alive = ForkServer.alive
+        looks = iter([True])  # its first look: alive
+        monkeypatch.setattr(ForkServer, "alive", lambda self: next(looks, None) or alive(self))
+        with caplog.at_level(logging.WARNING, logger="study.run.engines"):
+            outcome = finish(starter.start(NORMAL, tmp_path, 120.0))
+        assert isinstance(outcome, UnitOutcome)
+        replaced = f"the fork server (pid {server}) was killed by SIGKILL; starting a new one"
+        assert replaced in caplog.text and "fresh interpreter" not in caplog.text
+        (new,) = fork_servers({os.getpid()})
+        assert new != server
+    finally:
+        starter.close()
+
+
 def test_a_killed_driver_leaves_no_server_and_no_unit_process(tmp_path):
     experiment = write_experiment(tmp_path, HANG_ONLY)
     command = [sys.executable, "-m", "study.cli", "run", str(experiment), "--out"]
