@@ -467,6 +467,8 @@ def build_report(
     if is_paper:
         claims, checks = claims_table(runs, rule)
         doc.heading("The paper's claims")
+        doc.table(claims)
+        # How to read it after the table: the verdicts stay on the first screen.
         doc.paragraph(
             "Each claim decided as it is stated, on every query of the paper's maps as "
             "reconstructed here. An absolute claim (a property of each path) holds on a map "
@@ -480,7 +482,6 @@ def build_report(
             "the test gives no interval (too few queries, or most unchanged and the rest one "
             "way). How each was decided: the appendix."
         )
-        doc.table(claims)
         reasons = sorted({c.verdict for c in checks if ": " in c.verdict})
         if reasons:
             doc.paragraph(
