@@ -150,6 +150,11 @@ def _record(
         n_kept = n_path if found and not again else 0
         end = offsets[q] + n_kept
         if end > out.size:
+            # Stored on the next call, which searches the query again: its cells unmarked, or
+            # they would read as visited twice (a path handed back has no room taken).
+            if seen.size > 0:
+                for i in range(n_kept):
+                    seen[path[i]] = -1
             return False, False
         for i in range(n_kept):
             out[offsets[q] + i] = path[i]

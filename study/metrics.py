@@ -201,6 +201,9 @@ def max_curvature(points) -> float:
     legs = np.hypot(*np.diff(vertices, axis=0).T)
     # on a circle of curvature κ a chord of length l spans 2 arcsin(l κ / 2) of arc
     resolves = np.maximum(legs[:-1], legs[1:]) * circle <= 2.0 * math.sin(MAX_ARC_GAP_RAD / 2)
+    # ... and a vertex on an arc turns by half its two gaps: no more than one gap may span
+    # (the chord test alone passes a reversal, whose three points lie on a line)
+    resolves &= np.abs(turn) <= MAX_ARC_GAP_RAD * (1.0 + 1e-9)
     same_arc = resolves[:-1] & resolves[1:] & (np.sign(turn[:-1]) == np.sign(turn[1:]))
     on_arc = np.zeros(len(turn), dtype=bool)
     on_arc[:-1] |= same_arc

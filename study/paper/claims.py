@@ -100,7 +100,9 @@ def across_maps(maps: Sequence[str], states: Sequence[str]) -> str:
     >>> across_maps(["a", "b", "c"], ["holds", "does not hold", "inconclusive"])
     'holds in part (on a; not on b; undecided on c)'
     >>> across_maps(["a", "b"], ["does not hold", "inconclusive"])
-    'inconclusive: too few queries to decide on b'
+    'does not hold (not on a; undecided on b)'
+    >>> across_maps(["a", "b"], ["inconclusive", "inconclusive"])
+    'inconclusive: too few queries to decide on a, b'
     """
     held = [m for m, s in zip(maps, states, strict=True) if s == HOLDS]
     failed = [m for m, s in zip(maps, states, strict=True) if s == NOT_HOLDS]
@@ -108,6 +110,8 @@ def across_maps(maps: Sequence[str], states: Sequence[str]) -> str:
     if len(held) == len(maps):
         return HOLDS
     if not held:
+        if open_ and failed:  # one map refutes a claim made for every map
+            return f"{NOT_HOLDS} (not on {', '.join(failed)}; undecided on {', '.join(open_)})"
         if open_:
             return f"{UNDECIDED}: too few queries to decide on {', '.join(open_)}"
         return NOT_HOLDS
@@ -142,6 +146,13 @@ def _direction_state(found: str, want: str) -> str:
     if found == "inconclusive":
         return UNDECIDED
     return HOLDS if found == want else NOT_HOLDS
+
+
+def _reached_where_held(size: str, direction: str) -> str:
+    """A size "reached" only on a map where the direction holds: the size's 95 % interval is
+    not the direction's test (α after Holm's factor), and a claimed reduction cannot be
+    reached where its direction is undecided. "Not reached" stands either way."""
+    return SIZE_UNDECIDED if size == REACHED and direction != HOLDS else size
 
 
 def _size_state(kind: str, low: float, high: float, each: np.ndarray, claimed: float) -> str:
@@ -299,7 +310,9 @@ def _reduction_claim(
         # the claimed ratio widened by the practical threshold, as a reduction in percent
         needed = 100.0 * (1.0 - (1.0 - claimed_pct[i] / 100.0) * (1.0 + rule.threshold))
         each = np.array([red.range_low, red.range_high])
-        size = _size_state(red.kind, red.low, red.high, each, needed)
+        size = _reached_where_held(
+            _size_state(red.kind, red.low, red.high, each, needed), states[i]
+        )
         sizes.append(size)
         ours = _paper_query_reduction(runs, metric, map_name)
         measured.append(
@@ -319,9 +332,15 @@ def _reduction_claim(
 
 def _two_verdicts(direction: str, size: str) -> str:
     """A quantitative claim's headline: its direction's verdict and its size's, with the
-    direction's reason (after ``": "``) last."""
+    direction's maps (in brackets) after its verdict and its reason (after ``": "``) last.
+
+    >>> _two_verdicts("holds in part (on a; not on b)", "not in size (reached on 0 of 2 maps)")
+    'holds in part in direction (on a; not on b), not in size (reached on 0 of 2 maps)'
+    """
     head, _, reason = direction.partition(": ")
-    return f"{head} in direction, {size}" + (f": {reason}" if reason else "")
+    word, _, maps = head.partition(" (")
+    where = f" ({maps}" if maps else ""
+    return f"{word} in direction{where}, {size}" + (f": {reason}" if reason else "")
 
 
 def _difference_size_claim(
@@ -341,7 +360,9 @@ def _difference_size_claim(
         both = _per_query_pairs(runs, metric, map_name, IMPROVED)
         differences = (both[IMPROVED] - both[TRADITIONAL]).to_numpy()
         shift = stats.hodges_lehmann(differences)
-        size = _size_state(shift.kind, shift.low, shift.high, differences, claimed)
+        size = _reached_where_held(
+            _size_state(shift.kind, shift.low, shift.high, differences, claimed), states[i]
+        )
         sizes.append(size)
         gains = differences.max() if differences.size else math.nan
         spread = _spread(shift.kind, shift.low, shift.high, differences, _signed)

@@ -489,10 +489,14 @@ def _progress_rows(
 
     sampled = {float(sample["time REAL"]) for sample in samples}
     rows = [{**sample, cost_key: cost_at(float(sample["time REAL"]))} for sample in samples]
+    # The database keys progress rows by run and time (a second row at a time is dropped):
+    # one row a time, the last solution's, the best (a change a poll saw after the run's end
+    # is put at its end, where the returned path can be too).
+    latest = dict(solutions)
     rows += [
         {**dict.fromkeys(keys, ""), "time REAL": repr(t), cost_key: repr(cost)}
-        for t, cost in solutions
-        if t not in sampled  # the database keys progress rows by run and time
+        for t, cost in latest.items()
+        if t not in sampled
     ]
     return sorted(rows, key=lambda row: float(row["time REAL"]))
 

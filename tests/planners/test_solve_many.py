@@ -153,9 +153,14 @@ def test_paths_that_visit_a_cell_twice_are_solves(monkeypatch, name, params, see
     assert handed
 
 
-def test_long_paths_outgrow_the_first_buffer():
+def test_long_paths_outgrow_the_first_buffer(monkeypatch):
     """A serpentine corridor: the paths are far longer than the room first set aside for them,
-    and the short path stored before them is kept when the room grows."""
+    and the short path stored before them is kept when the room grows; none visits a cell
+    twice, so none is handed back to solve()'s code (the query that found no room is searched
+    again with its cells unmarked)."""
+    handed_back = []
+    one = batch_module._one
+    monkeypatch.setattr(batch_module, "_one", lambda *a: handed_back.append(a[2:]) or one(*a))
     occ = np.zeros((21, 21), dtype=bool)
     for row in range(1, 21, 2):
         occ[row, :] = True
@@ -163,6 +168,7 @@ def test_long_paths_outgrow_the_first_buffer():
     starts, goals = [(0, 0), (20, 0), (0, 0)], [(3, 0), (20, 20), (20, 20)]
     for name in ("astar", "jps", "bidirectional-jps"):
         batch = solve_many(name, occ, starts, goals, return_paths=True)
+        assert handed_back == [], name
         lengths = []
         for i, (s, g) in enumerate(pairs(starts, goals)):
             r = solve(name, occ, s, g)

@@ -165,6 +165,20 @@ def chamfered(turn, cut, leg):
     return pts
 
 
+@pytest.mark.parametrize(
+    "path",
+    [
+        [(0, 0), (2, 0), (1, 0), (3, 0)],  # two reversals in a row: collinear points
+        [(0, 0), (2, 0), (1, 0.01), (3, -0.02)],  # two hairpins of about 179°
+        [(0, 0), (3, 0), (0, 0.5), (3, 1.0)],  # a zig-zag of narrow turns
+    ],
+)
+def test_consecutive_reversals_read_as_corners_not_as_an_arc(path):
+    # Their turns have the same sign and their points lie on a line (a circle of curvature
+    # 0): only the turn itself tells that no arc is resolved.
+    assert max_curvature(path) > 19.0
+
+
 @pytest.mark.parametrize("leg", [0.5, 5.0, 50.0])
 def test_a_corner_cut_by_two_close_vertices_reads_as_two_corners(leg):
     """Each of the two vertices turns gently, but the circle through it and its neighbours puts

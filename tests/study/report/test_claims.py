@@ -4,6 +4,7 @@ answer is known, mixed maps included."""
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from study.paper import IMPROVED
@@ -112,7 +113,7 @@ def test_a_claim_that_holds_on_one_map_only_holds_in_part():
     runs = planted(per_map={m: same for m in PAPER_MAPS[1:]})
     found = verdicts(runs)
     rest = ", ".join(PAPER_MAPS[1:])
-    assert found[TIME].startswith(f"holds in part (on {PAPER_MAPS[0]}; not on {rest}) in direction")
+    assert found[TIME].startswith(f"holds in part in direction (on {PAPER_MAPS[0]}; not on {rest})")
     assert found[TURNING] == f"holds in part (on {PAPER_MAPS[0]}; not on {rest})"
     # the safety distance is kept where the clearance is tripled, not where it is A*'s
     assert found[SAFETY] == f"holds in part (on {PAPER_MAPS[0]}; not on {rest})"
@@ -149,6 +150,23 @@ def test_the_rule_decides_what_counts():
 )
 def test_an_absolute_claim_holds_on_nearly_every_query(k, n, state):
     assert share_state(k, n)[0] == state
+
+
+def test_a_size_is_not_reached_where_the_direction_is_undecided():
+    # Six queries a map, node reductions of 85-90 %, all one way: each map's 95 % interval
+    # lies beyond the claimed size, but six queries cannot reach alpha after Holm's factor.
+    runs = planted(n_queries=6, factors={"expanded_nodes": 0.12})
+    rng = np.random.default_rng(1)
+    hybrid = runs["planner_config"] == IMPROVED
+    runs.loc[hybrid, "expanded_nodes"] *= rng.uniform(0.85, 1.25, hybrid.sum())
+    verdict = paper_claims(runs)[NODES].verdict
+    assert verdict.startswith("inconclusive in direction, size undecided"), verdict
+
+
+def test_one_map_that_refutes_a_claim_for_every_map_decides_it():
+    maps = ["a", "b", "c"]
+    state = across_maps(maps, ["does not hold", "inconclusive", "inconclusive"])
+    assert state == "does not hold (not on a; undecided on b, c)"
 
 
 def test_the_verdict_across_maps_needs_every_map():

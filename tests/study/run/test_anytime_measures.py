@@ -12,7 +12,7 @@ import pytest
 
 from study.report.progress import load_progress
 from study.results import ResultStore
-from study.run.unit import run_unit
+from study.run.unit import _progress_rows, run_unit
 from study.units import PlannerConfig, Unit
 
 # OMPL's Benchmark samples progress every 5 ms: the floor under every sampled first solution.
@@ -52,7 +52,9 @@ def test_every_solved_anytime_run_has_its_first_solution(open_map_runs):
     # ... and the length of its path after 10 ms, which only improves later on.
     at_10, at_50 = runs["length_at_10ms_cells"], runs["length_at_50ms_cells"]
     bit = runs["planner_config"] == "bitstar"
-    assert at_10[bit].notna().all()
+    # (exactly where its first solution came within the budget: a loaded machine can delay it)
+    first = runs["first_solution_time_s"]
+    assert bit.any() and (at_10[bit].notna() == (first[bit] <= 0.010)).all()
     seen = at_10.notna()
     assert (at_10[seen] >= at_50[seen]).all()
     assert (at_50 >= runs["length_cells"] * (1 - 1e-6)).all()  # PRM's: six decimals
@@ -100,3 +102,15 @@ def test_every_solved_anytime_run_has_its_solutions_in_the_progress_table(tmp_pa
         assert finite["best_cost"].iloc[-1] == pytest.approx(row["length_cells"], rel=1e-6)
     # Every run has a curve, BIT*'s that end before OMPL's first sample among them.
     assert len(progress.groupby(["planner_config", "run"])) == len(rows)
+
+
+def test_two_solutions_at_one_time_give_one_progress_row_with_the_better_cost():
+    # A change a poll saw after the run's end is put at its end, where the returned path can
+    # be too: the database keeps one row per run and time, so the row must be the better.
+    samples = [{"time REAL": "0.005", "best cost REAL": "9.0", "iterations INTEGER": "40"}]
+    keys = ["time REAL", "best cost REAL", "iterations INTEGER"]
+    solutions = [(0.001, 9.0), (0.007, 8.5), (0.007, 8.25)]
+    rows = _progress_rows(samples, solutions, keys, "best cost REAL")
+    times = [row["time REAL"] for row in rows]
+    assert times == ["0.001", "0.005", "0.007"]
+    assert rows[-1]["best cost REAL"] == "8.25" and rows[-1]["iterations INTEGER"] == ""
