@@ -1154,13 +1154,21 @@ def hodges_lehmann(d: npt.ArrayLike, confidence: float = 0.95) -> ShiftEstimate:
         segments = [(max(lo, min(_ABOVE_ZERO, hi)), hi) for lo, hi in segments if hi > 0.0]
     else:
         segments = [(lo, min(hi, max(-_ABOVE_ZERO, lo))) for lo, hi in segments if lo < 0.0]
+    exact = _is_exact(n, ties_gap)
+    if not segments and np.isinf(d).all() and (d == d[0]).all():
+        # Every change infinite, one way (a baseline of 0 on every query): no finite shift
+        # is accepted, and the only one the data leave is that infinity.
+        level = _exact_level(n, alpha) if exact else confidence
+        return ShiftEstimate(
+            estimate, float(d[0]), float(d[0]), level, "exact" if exact else "normal"
+        )
     if not segments:
         return ShiftEstimate(estimate, np.nan, np.nan, np.nan, "empty")
     low = float(min(lo for lo, _ in segments))
     high = float(max(hi for _, hi in segments))
     if np.isinf(low) and np.isinf(high) and _rank_sum_p(n * (n + 1) / 2.0, n, ties_gap) >= alpha:
         return ShiftEstimate(estimate, low, high, 1.0, "too few")
-    if _is_exact(n, ties_gap):
+    if exact:
         return ShiftEstimate(estimate, low, high, _exact_level(n, alpha), "exact")
     return ShiftEstimate(estimate, low, high, confidence, "normal")
 

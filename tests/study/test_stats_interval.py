@@ -191,3 +191,14 @@ def test_a_test_that_rejects_every_ratio_says_so():
     assert human.ratio_interval(result.low, result.high, result.kind) == (
         "no interval: the test accepts no ratio"
     )
+
+
+def test_changes_all_infinite_one_way_have_that_infinity_as_their_interval():
+    # A baseline of 0 on every query against a positive candidate: every log-ratio is +inf.
+    # No finite ratio is accepted; the interval is the one the data leave, not "no interval".
+    result = stats.hodges_lehmann(np.full(12, np.inf))
+    assert (result.estimate, result.low, result.high) == (np.inf, np.inf, np.inf)
+    assert result.kind in ("exact", "normal") and result.level >= 0.95
+    down = stats.hodges_lehmann(np.full(12, -np.inf))
+    assert (down.low, down.high) == (-np.inf, -np.inf)
+    assert stats.hodges_lehmann(np.full(3, np.inf)).kind == "too few"  # p cannot reach 0.05
