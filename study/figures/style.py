@@ -219,9 +219,11 @@ def planner_styles(planners: Mapping[str, str]) -> dict[str, PlannerStyle]:
 def configurations(table: pd.DataFrame) -> dict[str, str]:
     """Configuration → planner of a runs or paths table, in order of first appearance (a table
     without a ``planner`` column names each configuration's planner by the configuration)."""
-    planner = "planner" if "planner" in table.columns else "planner_config"
-    pairs = table[["planner_config", planner]].drop_duplicates("planner_config")
-    return dict(zip(pairs["planner_config"].astype(str), pairs[planner].astype(str), strict=True))
+    if "planner" not in table.columns:
+        names = table["planner_config"].astype(str).drop_duplicates()
+        return dict(zip(names, names, strict=True))
+    pairs = table[["planner_config", "planner"]].drop_duplicates("planner_config")
+    return dict(zip(pairs["planner_config"].astype(str), pairs["planner"].astype(str), strict=True))
 
 
 def lineup(table: pd.DataFrame) -> list[str]:

@@ -120,3 +120,9 @@ def test_convergence_divides_each_query_by_the_hybrids_length(runs):
     assert len(points) == 3  # the grid planners: the method, its ablation and A*
     with pytest.raises(ValueError, match="no progress rows"):
         figures.convergence_figure(progress.iloc[:0], runs)
+
+
+def test_a_table_without_planners_names_each_configuration_by_itself():
+    table = pd.DataFrame({"planner_config": ["b", "a", "b"], "length_cells": [1.0, 2.0, 3.0]})
+    assert style.configurations(table) == {"b": "b", "a": "a"}
+    assert sorted(style.lineup(table)) == ["a", "b"]
