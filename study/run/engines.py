@@ -65,6 +65,7 @@ import threading
 import time
 import traceback
 from collections import deque
+from concurrent.futures import CancelledError
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from multiprocessing.connection import Connection, wait
@@ -836,10 +837,12 @@ class DaskEngine:
         Raises
         ------
         SchedulerLost
-            As soon as the connection to the scheduler is lost (within
-            :data:`SCHEDULER_POLL_S` of the client noticing it).
+            As soon as the connection to the scheduler is lost: within
+            :data:`SCHEDULER_POLL_S` of the client noticing it, or when a finished unit's
+            result can no longer be fetched from the scheduler.
         """
         from distributed import as_completed
+        from distributed.comm.core import CommClosedError
 
         self._check_connected()
         futures = {
@@ -865,9 +868,15 @@ class DaskEngine:
                     self._check_connected()
                     unit = futures[future]
                     try:
-                        yield unit, future.result()
+                        outcome = future.result()
+                    except (CommClosedError, CancelledError) as exc:
+                        # The result could not be fetched, or the client cancelled the future
+                        # on losing the scheduler: the loss, which the client's status may not
+                        # show yet, not a failure of the unit.
+                        raise SchedulerLost(str(self._address)) from exc
                     except Exception as exc:  # a worker's exception, or KilledWorker
-                        yield unit, UnitFailure(unit.key(), f"{type(exc).__name__}: {exc}")
+                        outcome = UnitFailure(unit.key(), f"{type(exc).__name__}: {exc}")
+                    yield unit, outcome
         finally:
             if self._client.status == "running":
                 self._client.cancel(list(futures))

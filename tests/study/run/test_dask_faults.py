@@ -29,13 +29,15 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+from distributed.client import FutureCancelledError
+from distributed.comm.core import CommClosedError
 
 from planners.baselines import BASELINES
 from planners.ompl.baselines import FACTORIES
 from study.cli import main
 from study.experiment import load_experiment
 from study.results import ResultStore
-from study.run.engines import DaskEngine, LocalEngine, UnitFailure, _dask_task
+from study.run.engines import DaskEngine, LocalEngine, SchedulerLost, UnitFailure, _dask_task
 from study.run.runner import plan, run_study
 from study.units import PlannerConfig, Unit
 from tests import fault_planners
@@ -355,8 +357,11 @@ def test_a_lost_scheduler_is_one_line_and_the_run_resumes_on_a_new_cluster(
     print(f"scheduler loss reported {reported_s:.2f} s after the SIGKILL")
     assert driver.returncode == 1
     assert reported_s < 10
-    assert "Traceback" not in stderr
-    (line,) = [line for line in stderr.splitlines() if "scheduler" in line]
+    # Nothing but the one line (and the notice of compiling kernels): no unit reported as
+    # failed because its result could not be fetched from the lost scheduler.
+    lines = [line for line in stderr.splitlines() if not line.startswith("study: compiling")]
+    assert len(lines) == 1, stderr
+    (line,) = lines
     assert line.startswith(f"study run: the Dask scheduler at {first.address} is unreachable")
     resume = line.split("with: ", 1)[1]
     assert resume.endswith("--resume") and f"--out {out}" in resume
@@ -368,6 +373,37 @@ def test_a_lost_scheduler_is_one_line_and_the_run_resumes_on_a_new_cluster(
     assert_same_units(out, reference)
     manifest = json.loads((out / "manifest.json").read_text())
     assert manifest["counts"]["units_already_done"] == len(committed)
+
+
+@pytest.mark.parametrize(
+    "loss",
+    [
+        CommClosedError("in <TCP ConnectionPool.gather>: ConnectionResetError"),
+        FutureCancelledError("unit-x", reason="scheduler-connection-lost"),
+    ],
+    ids=["result-not-fetched", "future-cancelled"],
+)
+def test_a_result_lost_with_the_scheduler_is_the_loss_not_a_unit_failure(
+    shared_cluster, experiment_file, tmp_path, monkeypatch, caplog, loss
+):
+    """The client's status still says "running" just after the scheduler is lost, while a
+    finished unit's result can no longer be fetched (or its future is cancelled): the run
+    stops as for the loss, with no unit recorded or retried as failed."""
+    from distributed import Future
+
+    def lost(self, timeout=None):
+        raise loss
+
+    monkeypatch.setattr(Future, "result", lost)
+    engine = DaskEngine(shared_cluster.address)
+    try:
+        with caplog.at_level(logging.WARNING, logger="study.run.runner"):
+            with pytest.raises(SchedulerLost, match=re.escape(shared_cluster.address)):
+                run_study(load_experiment(experiment_file), tmp_path / "out", engine)
+    finally:
+        engine.close()
+    assert not [record for record in caplog.records if "failed" in record.getMessage()]
+    assert not ResultStore(tmp_path / "out").committed_keys()
 
 
 @pytest.fixture(scope="module")
