@@ -5,8 +5,8 @@ and OMPL's ``time`` of a run is what the report's time to solution shows beside 
 This runs the paper experiment's units (``study/experiment/paper.yaml``: its three maps, the
 map's query and the random ones, its seed, runs and time limit) for the configurations
 ``astar``, ``jps``, ``hybrid-shortcut-arcs`` and ``improved-hybrid-astar`` through
-:func:`study.run.unit.run_unit` — the study's own Benchmark loop: its request, its pre- and
-post-run events and all its post-processing between runs — and times every run's parts.
+:func:`study.run.unit_benchmark.run_unit` — the study's own Benchmark loop: its request, its pre-
+and post-run events and all its post-processing between runs — and times every run's parts.
 
 Each code variant runs in processes of its own: this checkout, and each ``--baseline DIR`` /
 ``--variant LABEL=DIR``, a folder holding another ``planners`` package imported in its place
@@ -117,8 +117,8 @@ def _instrument(marks: dict[str, Any], records: list[dict[str, Any]]) -> None:
     this process imported)."""
     from ompl import tools as ot
 
-    from planners import api
     from planners.ompl import GridPlanner
+    from planners.query import search
 
     clock = time.perf_counter
     # Searches run outside solve too (the study's search timing before the Benchmark).
@@ -136,9 +136,9 @@ def _instrument(marks: dict[str, Any], records: list[dict[str, Any]]) -> None:
 
         setattr(owner, name, wrapper)
 
-    timed(api.Search, "_begin", "setup")
-    timed(api.Search, "step", "steps")
-    timed(api.Search, "result", "result")
+    timed(search.Search, "_begin", "setup")
+    timed(search.Search, "step", "steps")
+    timed(search.Search, "result", "result")
 
     solve = GridPlanner.solve
 
@@ -280,7 +280,7 @@ def worker(job_file: Path) -> int:
     job = json.loads(job_file.read_text())
     sys.setswitchinterval(job["switch_interval_s"])
     from study.experiment import load_experiment
-    from study.run.unit import run_unit
+    from study.run.unit_benchmark import run_unit
 
     units = load_experiment(EXPERIMENT).units(
         planners=job["configs"], max_queries=job["queries"], runs=job["runs"]

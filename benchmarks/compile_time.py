@@ -4,11 +4,12 @@ Every measurement runs in a fresh Python process whose ``NUMBA_CACHE_DIR`` is a 
 folder, so that numba compiles everything it needs and loads nothing:
 
 * one process per planner of the registry (or of ``--planners``): the seconds of
-  ``planners.api._ensure_compiled(name)`` (the planner's own kernels, on a tiny grid in every
+  ``planners.query.warm.ensure_compiled(name)`` (the planner's own kernels, on a tiny grid in every
   movement model, as ``warm_up`` does it), then the seconds the rest of
   ``planners.warm_up([name])`` adds (the smoothers, for a planner that smooths; not with
   ``--kernels-only``), and the process's peak resident memory (``ru_maxrss``) after each;
-* one process for the smoothers alone (``planners.api._ensure_smoother_compiled`` in both corner
+* one process for the smoothers alone (``planners.query.warm.ensure_smoother_compiled`` in both
+corner
   rules, as ``warm_up`` calls it);
 * one process for the whole ``planners.warm_up()`` (every planner and the smoothers);
 * one process for the first ``planners.solve("jps", …)`` on a shipped map (``--map``, its
@@ -39,14 +40,14 @@ import time
 
 _PLANNER_SCRIPT = """
 import json, resource, sys, time
-from planners import api
+from planners.query import warm
 name = sys.argv[1]
 t0 = time.perf_counter()
-api._ensure_compiled(name)
+warm.ensure_compiled(name)
 kernels_s = time.perf_counter() - t0
 kernels_rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 if sys.argv[2] == "warm_up":
-    api.warm_up([name])
+    warm.warm_up([name])
 total_s = time.perf_counter() - t0
 total_rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 print(json.dumps([kernels_s, kernels_rss, total_s, total_rss]))
@@ -54,10 +55,10 @@ print(json.dumps([kernels_s, kernels_rss, total_s, total_rss]))
 
 _SMOOTHERS_SCRIPT = """
 import json, resource, time
-from planners import api
+from planners.query import warm
 t0 = time.perf_counter()
 for corner_cutting in (False, True):
-    api._ensure_smoother_compiled({"corner_cutting": corner_cutting, "keep_clearance": True,
+    warm.ensure_smoother_compiled({"corner_cutting": corner_cutting, "keep_clearance": True,
                                    "min_turn_radius": 0.5, "resolution_m": 1.0})
 elapsed = time.perf_counter() - t0
 rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss

@@ -1,9 +1,9 @@
 """What a process of its own costs a unit on a Dask cluster, and what restarting a worker costs.
 
-The Dask engine runs every unit in a watched process of its own inside its task
-(``study.run.engines.run_in_process``), forked by the worker's fork server, so that a hung or
+The Dask backend runs every unit in a watched process of its own inside its task
+(``study.run.backends.run_in_process``), forked by the worker's fork server, so that a hung or
 runaway unit cannot hang or take down its worker. The alternatives keep units in the worker
-process (``study.run.engines.execute``, what the engine did first) and restart a worker whose
+process (``study.run.backends.execute``, what the backend did first) and restart a worker whose
 unit overruns (``Client.restart_workers``), or start each unit's process as a fresh
 interpreter (what it did next). This script times, on a two-process ``LocalCluster`` (one
 thread each, as the README starts workers):
@@ -28,7 +28,7 @@ import time
 from distributed import Client, LocalCluster
 
 from study.experiment import load_experiment
-from study.run.engines import execute, run_in_process, unit_deadline_s
+from study.run.backends import execute, run_in_process, unit_deadline_s
 from study.run.runner import Narrowing, plan
 
 # Seconds a worker restart may take before it counts as stuck.

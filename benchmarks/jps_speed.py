@@ -69,13 +69,13 @@ from scipy import ndimage
 import maps
 import planners
 from maps.grid import GridMap
-from planners import registry
-from planners._jps_scans import event_lines, stepping_lines
-from planners._state import NO_OTHER, _reset, new_counters
-from planners.jps import JPSEngine, _jps_kernel
-from planners.jps_plus import jump_table
-from planners.movement import MODEL_8, SQRT2
-from planners.problem import make_problem
+from planners.grid.movement import MODEL_8, SQRT2
+from planners.grid.problem import make_problem
+from planners.kernels.state import NO_OTHER, _reset, new_counters
+from planners.lookup import grid_planner_spec
+from planners.search.jps.plus import jump_table
+from planners.search.jps.scans import event_lines, stepping_lines
+from planners.search.jps.search import JPSEngine, _jps_kernel
 from tests.planners.reference import distances
 
 MAPS = (
@@ -557,7 +557,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the benchmark and print its report (markdown)."""
     args = build_parser().parse_args(argv)
-    versus = [registry.get(n).name for n in args.versus.split(",")] if args.baseline else []
+    versus = [grid_planner_spec(n).name for n in args.versus.split(",")] if args.baseline else []
     compile_s = planners.warm_up(list(dict.fromkeys(["jps", "jps-plus", "astar", *versus])))
     grids = {name: maps.load(name) for name in args.maps}
     queries = {n: long_queries(n, g, args.queries, args.seed) for n, g in grids.items()}

@@ -6,7 +6,7 @@ run side by side in one process:
 
 * ``before`` — the checkers of an earlier revision (``--before``, default ``c80c16c``: no
   counts, numba's dispatcher on every motion check), loaded from ``git show`` of its
-  ``planners/traversal.py`` and ``planners/ompl/setup.py``;
+  ``planners/geometry/traversal.py`` and ``planners/ompl/setup.py``;
 * ``after`` — the checkers of this checkout, counting their work and timing themselves.
 
 Measured, each variant in turn within every round (the order rotates), medians over the rounds:
@@ -51,35 +51,64 @@ from ompl import geometric as og
 from ompl import util as ou
 
 import maps
+from planners.geometry.traversal import segment_check
 from planners.ompl import checker_counts, make_setup, reset_checker_counts
 from planners.ompl import setup as after
-from planners.traversal import segment_check
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
 def load_before(revision: str, folder: Path) -> ModuleType:
-    """The ``planners.ompl.setup`` module of ``revision``, importing that revision's traversal."""
+    """The ``planners.ompl.setup`` module of ``revision``, importing that revision's traversal;
+    the other modules it imports are today's, under the names they had there."""
+    renames = _renames(revision)
     sources = {}
-    for name in ("planners/traversal.py", "planners/ompl/setup.py"):
-        shown = subprocess.run(
-            ["git", "show", f"{revision}:{name}"],
-            cwd=ROOT,
-            check=False,
-            capture_output=True,
-            text=True,
-        )
+    for name in ("planners/geometry/traversal.py", "planners/ompl/setup.py"):
+        shown = _git("show", f"{revision}:{renames.get(name, name)}")
         if shown.returncode != 0:
             reason = (shown.stderr.strip().splitlines() or ["no output"])[0]
             raise ValueError(f"--before {revision}: git show cannot read {name} ({reason})")
         sources[name] = shown.stdout
-    traversal = _module("before_traversal", folder, sources["planners/traversal.py"])
-    current = sys.modules["planners.traversal"]
-    sys.modules["planners.traversal"] = traversal  # what the old setup imports
+    traversal = _module("before_traversal", folder, sources["planners/geometry/traversal.py"])
+    names = {
+        _dotted(old): importlib.import_module(_dotted(new))
+        for new, old in renames.items()
+        if new.startswith("planners/") and new.endswith(".py") and not new.endswith("__init__.py")
+    }
+    names["planners.geometry.traversal"] = traversal
+    names[_dotted(renames.get("planners/geometry/traversal.py", ""))] = traversal
+    names.pop("", None)
+    current = {name: sys.modules.get(name) for name in names}
+    sys.modules.update(names)  # what the old setup imports
     try:
         return _module("before_setup", folder, sources["planners/ompl/setup.py"])
     finally:
-        sys.modules["planners.traversal"] = current
+        for name, module in current.items():
+            if module is None:
+                sys.modules.pop(name, None)
+            else:
+                sys.modules[name] = module
+
+
+def _git(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run(["git", *args], cwd=ROOT, check=False, capture_output=True, text=True)
+
+
+def _renames(revision: str) -> dict[str, str]:
+    """Today's path of each file that git's rename detection finds moved since ``revision``,
+    and the path it had there."""
+    diff = _git("diff", "--name-status", "--find-renames", revision)
+    moved = {}
+    for line in diff.stdout.splitlines():
+        status, *names = line.split("\t")
+        if status.startswith("R"):
+            moved[names[1]] = names[0]
+    return moved
+
+
+def _dotted(path: str) -> str:
+    """``planners/geometry/traversal.py`` → ``planners.geometry.traversal``."""
+    return path.removesuffix(".py").replace("/", ".") if path else ""
 
 
 def _module(name: str, folder: Path, source: str) -> ModuleType:

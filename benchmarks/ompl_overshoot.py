@@ -3,8 +3,8 @@
 OMPL's Benchmark hands each planner ``solve(ptc, 0.1)``: a thread evaluates the time limit every
 0.1 s, and no ``Request`` field changes that period. So a run ends at the first check after
 its limit, up to 0.1 s late. This runs RRT* on the paper's 50×50 map through
-:func:`study.run.unit.run_unit`, as the study does, at several limits, and prints the median run
-time (OMPL's ``time``) and its excess over the limit. The study's convergence columns
+:func:`study.run.unit_benchmark.run_unit`, as the study does, at several limits, and prints the
+median run time (OMPL's ``time``) and its excess over the limit. The study's convergence columns
 (``first_solution_time_s``, ``length_at_<B>ms_cells``) come from progress samples timed from
 the run's start, so they do not depend on this excess; only the run's own time does.
 
@@ -19,7 +19,7 @@ import sys
 from collections.abc import Sequence
 
 import maps
-from study.run.unit import run_unit
+from study.run.unit_benchmark import run_unit
 from study.units import PlannerConfig, Unit
 
 LIMITS_S = (0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35)

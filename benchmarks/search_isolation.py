@@ -2,8 +2,8 @@
 
 ``improved-hybrid-astar`` and ``hybrid-no-smoothing`` run the same search (same expansions, same
 cells); only the first smooths its path afterwards. This runs the paper experiment's units
-(every query of the three paper maps) through :func:`study.run.unit.run_unit`, exactly as the
-study does, with those two configurations and A*, and prints per map the median over queries of
+(every query of the three paper maps) through :func:`study.run.unit_benchmark.run_unit`, exactly as
+the study does, with those two configurations and A*, and prints per map the median over queries of
 the per-query ratio of median search times:
 
 * ``search time`` — the study's column, timed apart from the runs (:mod:`study.run.search_timing`);
@@ -26,7 +26,7 @@ import pandas as pd
 
 from study.experiment import load_experiment
 from study.experiment.expand import expand
-from study.run.unit import run_unit
+from study.run.unit_benchmark import run_unit
 
 # In the experiment's order: A* before the hybrid, the identical search without the spline after.
 CONFIGS = ("astar", "improved-hybrid-astar", "hybrid-no-smoothing")

@@ -5,10 +5,12 @@ few Moving AI scenarios and on a long query across the Open-RMF hotel's first le
 Each path is smoothed by
 
 * nothing (the cell centres),
-* ``paper`` — the paper's cubic spline with its repairs (:func:`planners.smoothing.smooth_cells`),
+* ``paper`` — the paper's cubic spline with its repairs
+(:func:`planners.smoothing.spline.smooth_cells`),
 * ``shortcut-arcs`` — the shortcut with circular corners
-  (:func:`planners.arcs.smooth_shortcut_arcs`),
-* ``nav2-simple`` — Nav2's simple smoother (:func:`planners.nav2_simple.smooth_nav2_simple`),
+  (:func:`planners.smoothing.arcs.smooth_shortcut_arcs`),
+* ``nav2-simple`` — Nav2's simple smoother
+(:func:`planners.smoothing.nav2_simple.smooth_nav2_simple`),
 * ``ompl`` — OMPL's ``og.PathSimplifier``: ``partialShortcutPath`` (OMPL 1.x's
   ``shortcutPath``, same parameters and defaults) then ``smoothBSpline``, on a
   ``SpaceInformation`` with the exact grid motion validator (:func:`planners.ompl.make_setup`);
@@ -17,11 +19,11 @@ Each path is smoothed by
   the shortcut path is the result.
 
 Every curve is measured alike, on the curve resampled so that no two points are more than
-0.1 cell apart (:data:`planners.smoothers.SAMPLE_STEP_CELLS`, the metrics' step): length, total
-turning, maximum curvature (:func:`study.metrics.max_curvature`: 1/R on an arc of radius R, more
-than 5 at a corner turning by more than 30°) and least clearance
+0.1 cell apart (:data:`planners.smoothing.smoothers.SAMPLE_STEP_CELLS`, the metrics' step): length,
+total turning, maximum curvature (:func:`study.metrics.max_curvature`: 1/R on an arc of radius R,
+more than 5 at a corner turning by more than 30°) and least clearance
 (:func:`study.metrics.path_metrics`), and whether it is exactly collision-free
-(:func:`planners.traversal.colliding_segments`).
+(:func:`planners.geometry.traversal.colliding_segments`).
 
 Timing: each smoother's own function, its exact checks included, nothing else (OMPL's path is
 built from the cells before the clock starts). All kernels are run once before any timing. The
@@ -51,13 +53,13 @@ from scipy import ndimage
 
 import maps
 import planners
-from planners.arcs import smooth_shortcut_arcs
-from planners.nav2_simple import smooth_nav2_simple
+from planners.geometry.polyline import resample
+from planners.geometry.traversal import colliding_segments
 from planners.ompl import make_setup
-from planners.polyline import resample
-from planners.smoothers import SAMPLE_STEP_CELLS
-from planners.smoothing import smooth_cells
-from planners.traversal import colliding_segments
+from planners.smoothing.arcs import smooth_shortcut_arcs
+from planners.smoothing.nav2_simple import smooth_nav2_simple
+from planners.smoothing.smoothers import SAMPLE_STEP_CELLS
+from planners.smoothing.spline import smooth_cells
 from study.metrics import path_metrics
 
 SMOOTHERS = ("none", "paper", "shortcut-arcs", "nav2-simple", "ompl")

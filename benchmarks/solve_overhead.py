@@ -26,7 +26,7 @@ instead, for which nothing per map can be cached).
 Then whether each of ours meets issue 11's target of a fixed cost of at most 10 µs on the
 10×10 one-step query (with pyastar2d's whole call there beside it), and where the fixed cost
 goes on that query: one call of
-:func:`planners.solve` taken apart into the stages ``planners.api._solve_at_once`` runs (the
+:func:`planners.solve` taken apart into the stages ``planners.query.search.solve_at_once`` runs (the
 parameters' and map's prepared entry, the cell checks and the problem, the engine, the search,
 the result, the return of the engine's pooled arrays), each timed in turn, and, for
 comparison, one whole call.
@@ -49,10 +49,10 @@ import numpy as np
 
 import planners
 from maps.grid import GridMap
-from planners import api, registry
-from planners._prepared import prepared
-from planners._state import release_now
-from planners.problem import check_cell, pose
+from planners.grid.problem import check_cell, pose
+from planners.kernels.state import release_now
+from planners.lookup import grid_planner_spec
+from planners.query.prepared import prepared
 
 SIZES = (3, 10, 20)
 OURS: dict[str, dict[str, Any]] = {
@@ -129,14 +129,14 @@ def stages(
     planner: str, params: dict[str, Any], grid: GridMap | np.ndarray, n_calls: int, n_warm: int
 ) -> dict[str, float]:
     """Median seconds of each stage of one :func:`planners.solve` call, taken apart as
-    ``planners.api._solve_at_once`` runs it (its private helpers, called in its order)."""
+    ``planners.query.search.solve_at_once`` runs it (its private helpers, called in its order)."""
     start, goal = queries(10)["one-step"]
     clock = time.perf_counter
     times: dict[str, list[float]] = {}
 
     def one_call() -> list[tuple[str, float]]:
         t0 = clock()
-        spec = registry.get(planner)
+        spec = grid_planner_spec(planner)
         prep = prepared(spec, grid, params)
         t1 = clock()
         s = check_cell("start", start, prep.occupancy, prep.name)
@@ -148,9 +148,9 @@ def stages(
         status = int(engine.advance(2**62))
         route = engine.route()
         t4 = clock()
-        found = api._found_path(spec, problem, route)
-        expansions, generated = api._counts(engine.counters)
-        result = api._result(
+        found = route.found_path(spec, problem, route)
+        expansions, generated = route.counts(engine.counters)
+        result = route.build_result(
             spec, prep.config.params, prep.config.optimal, s, g, status, found,
             expansions, generated, t4 - t3,
         )  # fmt: skip
@@ -162,7 +162,7 @@ def stages(
         if not result.solved:  # kept alive to here, as a call's result is
             raise SystemExit(f"{planner} found no path: nothing to time")
         return [
-            ("parameters and map: registry.get, prepared", t1 - t0),
+            ("parameters and map: grid_planner_spec, prepared", t1 - t0),
             ("two cell checks and the problem (pose)", t2 - t1),
             ("the engine (its pooled arrays)", t3 - t2),
             ("search: advance and route (time_s)", t4 - t3),

@@ -1,7 +1,9 @@
-"""Grid search planners: A*, Dijkstra, bidirectional A*, Jump Point Search, bidirectional JPS.
+"""Grid path planners by name, and OMPL's beside them.
 
-Every planner searches the same graph for a given movement model (see
-:mod:`planners.movement`), runs as a compiled numba kernel, and is called by its registry name:
+The grid planners (:data:`PLANNERS`: A* and Dijkstra, bidirectional A*, Jump Point Search and its
+variants, Theta*, the paper's improved hybrid A*, Nav2's planners) search the same graph for a
+given movement model (see :mod:`planners.grid.movement`) with compiled numba kernels; OMPL's
+sampling planners run through :mod:`planners.ompl`. Every one is called by its registry name:
 
 >>> import numpy as np
 >>> from planners import solve
@@ -15,8 +17,9 @@ Every planner searches the same graph for a given movement model (see
   slices of a bounded number of expansions, for callers with a time limit.
 * :func:`solve_many` runs many queries on one map back to back in compiled code, without the
   per-call cost of :func:`solve`, and returns per-query arrays (a :class:`BatchResult`).
-* :data:`PLANNERS` maps each name to a :class:`PlannerSpec`: its parameters and whether it is
-  optimal, as data.
+* :data:`PLANNERS` maps each grid planner's name to a :class:`PlannerSpec`: its parameters and
+  whether it is optimal, as data; :func:`planner_spec` looks up any planner, grid or OMPL
+  (:func:`planner_names` lists them all).
 * :func:`validate_path` checks any path against a map and a movement model, and
   :func:`validate_polyline` an any-angle one.
 * :func:`warm_up` compiles (or loads from numba's cache) the kernels ahead of time and returns
@@ -26,21 +29,23 @@ Every planner searches the same graph for a given movement model (see
 import importlib
 
 from planners.errors import PathValidationError, PlannerConfigError, QueryError
-from planners.movement import DEFAULT_MOVEMENT, MOVEMENTS
+from planners.geometry.validation import validate_path, validate_polyline
+from planners.grid.movement import DEFAULT_MOVEMENT, MOVEMENTS
 from planners.params import ParamSpec
 from planners.result import SearchResult
-from planners.validation import validate_path, validate_polyline
 
 # The compiled kernels load on first use, so that a module that needs only the light parts
-# (``planners.security``, ``planners.baselines``) does not load numba: reading results and
+# (``planners.costs.security``, ``planners.baselines``) does not load numba: reading results and
 # drawing figures never does.
 _COMPILED = {
-    "BatchResult": "planners.batch",
-    "solve_many": "planners.batch",
-    "Search": "planners.api",
-    "solve": "planners.api",
-    "warm_up": "planners.api",
+    "BatchResult": "planners.query.batch",
+    "solve_many": "planners.query.batch",
+    "Search": "planners.query.search",
+    "solve": "planners.query.search",
+    "warm_up": "planners.query.warm",
     "PLANNERS": "planners.registry",
+    "planner_names": "planners.lookup",
+    "planner_spec": "planners.lookup",
     "PlannerSpec": "planners.registry",
 }
 
@@ -69,6 +74,8 @@ __all__ = [
     "QueryError",
     "Search",
     "SearchResult",
+    "planner_names",
+    "planner_spec",
     "solve",
     "solve_many",
     "validate_path",

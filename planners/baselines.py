@@ -19,9 +19,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
-from maps.yamlfile import short_repr
-from planners.errors import PlannerConfigError
-from planners.params import ParamSpec
+from planners.params import ParamSpec, PlannerParams
 
 RANGE = ParamSpec(
     "range",
@@ -34,9 +32,10 @@ RANGE = ParamSpec(
 
 
 @dataclass(frozen=True)
-class BaselineSpec:
+class BaselineSpec(PlannerParams):
     """An OMPL planner class under a registry name, with the interface of
-    :class:`planners.registry.PlannerSpec` (``params``, ``resolve``, ``is_optimal``).
+    :class:`planners.registry.PlannerSpec` (``params``, ``resolve``, ``is_optimal``; the first
+    two from :class:`planners.params.PlannerParams`).
 
     Parameters
     ----------
@@ -64,22 +63,6 @@ class BaselineSpec:
     params: tuple[ParamSpec, ...] = ()
     optimising: bool = False
     anytime: bool = False
-
-    @property
-    def param_names(self) -> tuple[str, ...]:
-        """The names of the parameters, in declaration order."""
-        return tuple(p.name for p in self.params)
-
-    def resolve(self, given: Mapping[str, Any]) -> dict[str, Any]:
-        """Every parameter's value, defaults filled in (unknown names or bad values:
-        ``PlannerConfigError``)."""
-        unknown = sorted(set(given) - set(self.param_names))
-        if unknown:
-            raise PlannerConfigError(
-                f"planner {self.name!r} has no parameter {', '.join(map(short_repr, unknown))}; "
-                f"valid parameters: {', '.join(self.param_names) or 'none'}"
-            )
-        return {p.name: p.coerce(given.get(p.name, p.default)) for p in self.params}
 
     def is_optimal(self, params: Mapping[str, Any]) -> bool:
         """Never: a sampling planner stops with a path of unknown quality, at best

@@ -33,6 +33,25 @@ def planner_spec(name: str) -> AnySpec:
     return spec
 
 
+def grid_planner_spec(name: str) -> PlannerSpec:
+    """The spec of a planner that searches the grid's graph (what :func:`planners.solve` runs),
+    or ``PlannerConfigError``: for one of OMPL's planners, that it plans through
+    :mod:`planners.ompl`; for an unknown name, the valid names.
+
+    >>> grid_planner_spec("ompl-prm")
+    Traceback (most recent call last):
+    ...
+    planners.errors.PlannerConfigError: planner 'ompl-prm' is OMPL's PRM: it plans through ...
+    """
+    spec = planner_spec(name)
+    if not spec.grid:
+        raise PlannerConfigError(
+            f"planner {name!r} is OMPL's {spec.ompl_class}: it plans through planners.ompl (as "
+            f"the study runs it), not planners.solve; grid planners: {', '.join(PLANNERS)}"
+        )
+    return spec
+
+
 def with_movement(name: str, params: Mapping[str, Any], movement: str) -> dict[str, Any]:
     """The parameters of planner ``name`` when it searches with ``movement``.
 

@@ -110,6 +110,32 @@ class ParamSpec:
         return converted
 
 
+class PlannerParams:
+    """What every planner spec shares, grid or OMPL: a ``name`` and its ``params`` (a tuple of
+    :class:`ParamSpec`), and the one way their values are checked and filled in."""
+
+    name: str
+    params: tuple[ParamSpec, ...]
+
+    @property
+    def param_names(self) -> tuple[str, ...]:
+        """The names of the parameters, in declaration order."""
+        return tuple(p.name for p in self.params)
+
+    def resolve(self, given: Mapping[str, Any]) -> dict[str, Any]:
+        """Every parameter's value: ``given`` checked and converted, defaults for the rest
+        (an unknown name or a bad value: ``PlannerConfigError``)."""
+        unknown = sorted(set(given) - set(self.param_names))
+        if unknown:
+            raise PlannerConfigError(
+                f"planner {self.name!r} has no parameter {', '.join(map(short_repr, unknown))}; "
+                f"valid parameters: {', '.join(self.param_names) or 'none'}"
+            )
+        return {
+            p.name: p.coerce(given[p.name]) if p.name in given else p.default for p in self.params
+        }
+
+
 class MapLengthError(PlannerConfigError):
     """A length parameter longer than the diagonal of the map it is used on."""
 

@@ -24,36 +24,35 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any, ClassVar
 
-from maps.yamlfile import short_repr
-from planners.astar import AStarEngine
-from planners.bidirectional import BidirectionalAStarEngine
-from planners.bidirectional_jps import BidirectionalJPSEngine
-from planners.errors import PlannerConfigError
-from planners.hybrid import (
-    SafetyCosts,
-    hybrid_engine,
-    hybrid_is_optimal,
-    safe_astar_is_optimal,
-    safety_costs,
-)
-from planners.inflation import (
+from planners.costs.inflation import (
     NAV2_COST_SCALING_FACTOR,
     NAV2_INFLATION_RADIUS_M,
     NAV2_ROBOT_RADIUS_M,
     smac_2d_costs,
     theta_star_costs,
 )
-from planners.jps import JPSEngine, reject_enter_cost
-from planners.movement import DEFAULT_MOVEMENT, MOVEMENTS
-from planners.params import ParamSpec
-from planners.problem import GridProblem
-from planners.security import PAPER_SAFETY_DISTANCE_CELLS, PAPER_SAFETY_FACTOR
-from planners.smoothers import DEFAULT_MIN_TURN_RADIUS_CELLS, DEFAULT_SMOOTHER, SMOOTHERS
-from planners.theta_star import ThetaStarEngine
+from planners.costs.safety import SafetyCosts
+from planners.costs.security import PAPER_SAFETY_DISTANCE_CELLS, PAPER_SAFETY_FACTOR
+from planners.grid.movement import DEFAULT_MOVEMENT, MOVEMENTS
+from planners.grid.problem import GridProblem, reject_enter_cost
+from planners.kernels.engine import Engine
+from planners.methods.hybrid import (
+    hybrid_engine,
+    hybrid_is_optimal,
+    safe_astar_is_optimal,
+    safety_costs,
+)
+from planners.params import ParamSpec, PlannerParams
+from planners.search.astar import AStarEngine
+from planners.search.bidirectional import BidirectionalAStarEngine
+from planners.search.jps.bidirectional import BidirectionalJPSEngine
+from planners.search.jps.search import JPSEngine
+from planners.search.theta_star import ThetaStarEngine
+from planners.smoothing.smoothers import DEFAULT_MIN_TURN_RADIUS_CELLS, DEFAULT_SMOOTHER, SMOOTHERS
 
 
 @dataclass(frozen=True)
-class PlannerSpec:
+class PlannerSpec(PlannerParams):
     """A planner: its name, parameters, guarantee and the engine that runs it.
 
     Parameters
@@ -65,15 +64,16 @@ class PlannerSpec:
     params : tuple of ParamSpec
         Every parameter the planner accepts.
     engine : callable
-        ``engine(problem, **engine_params)`` → a resumable search engine; it receives the
-        parameters whose :attr:`ParamSpec.engine` is true.
+        ``engine(problem, **engine_params)`` → a resumable search engine
+        (:class:`planners.kernels.engine.Engine`); it receives the parameters whose
+        :attr:`ParamSpec.engine` is true.
     optimal : bool or callable
         Whether it returns a least-cost path of its cost model with default parameters, or a
         function of the resolved parameters that says so.
     not_optimal_when : mapping of str to tuple
         Parameter values that void the optimality guarantee (with a boolean ``optimal``).
     costs : callable, optional
-        ``costs(grid, params)`` → :class:`planners.hybrid.SafetyCosts`: the per-cell penalty
+        ``costs(grid, params)`` → :class:`planners.costs.safety.SafetyCosts`: the per-cell penalty
         arrays the search runs with (the safety-aware planners).
     uniform_cost : bool
         Whether the planner assumes that every cell costs the same (jumps over cells): a
@@ -82,8 +82,8 @@ class PlannerSpec:
         The cost that ``optimal`` (and the result's ``cost``) refers to.
     any_angle : bool
         Whether the path is a polyline between cell centres whose segments may cross any
-        number of cells (validated by :func:`planners.validation.validate_polyline`), rather
-        than a chain of the movement model's moves.
+        number of cells (validated by :func:`planners.geometry.validation.validate_polyline`),
+        rather than a chain of the movement model's moves.
     """
 
     # A grid planner searches the map's graph; it returns at its first complete answer.
@@ -100,23 +100,6 @@ class PlannerSpec:
     uniform_cost: bool = False
     cost_model: str = "length"
     any_angle: bool = False
-
-    @property
-    def param_names(self) -> tuple[str, ...]:
-        """The names of the parameters, in declaration order."""
-        return tuple(p.name for p in self.params)
-
-    def resolve(self, given: Mapping[str, Any]) -> dict[str, Any]:
-        """Every parameter's value: ``given`` checked and converted, defaults for the rest."""
-        unknown = sorted(set(given) - set(self.param_names))
-        if unknown:
-            raise PlannerConfigError(
-                f"planner {self.name!r} has no parameter {', '.join(map(short_repr, unknown))}; "
-                f"valid parameters: {', '.join(self.param_names)}"
-            )
-        return {
-            p.name: p.coerce(given[p.name]) if p.name in given else p.default for p in self.params
-        }
 
     def is_optimal(self, params: Mapping[str, Any]) -> bool:
         """Whether the planner is optimal with these parameters (defaults fill the rest)."""
@@ -148,12 +131,12 @@ class PlannerSpec:
         """
         return {k: v for k, v in params.items() if k not in SMOOTHING_PARAM_NAMES}
 
-    def make_engine(self, problem: GridProblem, params: Mapping[str, Any]) -> Any:
+    def make_engine(self, problem: GridProblem, params: Mapping[str, Any]) -> Engine:
         """A fresh search engine for ``problem`` (``params`` as returned by :meth:`resolve`)."""
         self.check_costs(problem)
         return self.engine_maker(params)(problem)
 
-    def engine_maker(self, params: Mapping[str, Any]) -> Callable[[GridProblem], Any]:
+    def engine_maker(self, params: Mapping[str, Any]) -> Callable[[GridProblem], Engine]:
         """:meth:`make_engine` with ``params`` bound and without :meth:`check_costs`: for
         callers that check a problem's costs once for many queries."""
         return functools.partial(
@@ -190,16 +173,15 @@ KEEP_CLEARANCE = ParamSpec(
     "(false: avoid collisions only; smoothers shortcut-arcs and paper)",
     engine=False,
 )
-# How smooth=true smooths (planners.smoothers); every planner with SMOOTH takes these.
+# How smooth=true smooths (planners.smoothing.smoothers); every planner with SMOOTH takes these.
 SMOOTHER_PARAMS = (
     ParamSpec(
         "smoother",
         str,
         DEFAULT_SMOOTHER,
-        "with smooth: 'shortcut-arcs' (any-angle shortcut with circular corners), 'paper' (the "
-        "paper's cubic spline through the turning points) or 'nav2-simple' (Nav2's simple "
-        "smoother)",
-        choices=SMOOTHERS,
+        "with smooth: "
+        + "; ".join(f"'{name}': {entry.summary}" for name, entry in SMOOTHERS.items()),
+        choices=tuple(SMOOTHERS),
         engine=False,
     ),
     ParamSpec(
@@ -271,7 +253,7 @@ SCAN = ParamSpec(
 # m * d, with m up to (2s+1)^2, summed along a path).
 MAX_FACTOR = 1e6
 
-# The safety matrix (§II.C) and the hybrid's components (§II.D); see planners.hybrid.
+# The safety matrix (§II.C) and the hybrid's components (§II.D); see planners.methods.hybrid.
 SAFETY_PARAMS = (
     ParamSpec(
         "safety_distance",
@@ -327,7 +309,7 @@ SAFETY_PARAMS = (
         engine=False,
     ),
 )
-# Nav2's inflation layer (planners.inflation): the robot and the decay, in metres.
+# Nav2's inflation layer (planners.costs.inflation): the robot and the decay, in metres.
 INFLATION_PARAMS = (
     ParamSpec(
         "robot_radius_m",
@@ -523,13 +505,3 @@ PLANNERS: dict[str, PlannerSpec] = {
         ),
     )
 }
-
-
-def get(name: str) -> PlannerSpec:
-    """The :class:`PlannerSpec` called ``name``, or ``PlannerConfigError`` listing the names."""
-    try:
-        return PLANNERS[name]
-    except (KeyError, TypeError):
-        raise PlannerConfigError(
-            f"unknown planner {name!r}; valid planners: {', '.join(PLANNERS)}"
-        ) from None

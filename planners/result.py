@@ -57,9 +57,8 @@ class SearchResult:
         points in cell units (cell ``(x, y)`` spans ``[x, x + 1) × [y, y + 1)``), from the start
         cell's centre to the goal cell's centre; ``None`` when smoothing is off.
     smoothing_repairs : int
-        The smoother's repairs (:class:`planners.smoothers.Smoothed`): for ``"shortcut-arcs"``
-        radius reductions, sharpened arcs and kept cell ranges; for ``"paper"`` knots inserted
-        and pieces straightened; for ``"nav2-simple"`` segments stopped early.
+        The smoother's repairs: what each smoother counts is its entry's ``repairs`` in
+        :data:`planners.smoothing.smoothers.SMOOTHERS`.
     smoothing_tight_turns : int
         Places where ``smoothed`` turns tighter than the ``min_turn_radius`` parameter (runs of
         points whose Menger curvature exceeds its inverse, on the curve sampled at 0.1 cell).

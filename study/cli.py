@@ -95,7 +95,7 @@ def _one_line(message: str) -> str:
 
 
 def _show_compile_notices() -> None:
-    """Print the planners' one-line notice that kernels are compiling (``planners.api``'s
+    """Print the planners' one-line notice that kernels are compiling (``planners.query.search``'s
     ``compile_notices`` logger), with or without ``--verbose``, so that nobody thinks it hung."""
     notices = logging.getLogger("planners.compile")
     handler = logging.StreamHandler(sys.stderr)  # this call's stderr (tests replace it)
@@ -106,7 +106,7 @@ def _show_compile_notices() -> None:
 
 
 def _on_sigterm(signum, frame) -> None:
-    # Unwind as for Ctrl-C, so that the engines' clean-up stops their worker processes.
+    # Unwind as for Ctrl-C, so that the backends' clean-up stops their worker processes.
     raise KeyboardInterrupt
 
 

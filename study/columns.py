@@ -1,7 +1,7 @@
 """The runs table's vocabulary: every column once, with its type, unit, label and direction.
 
 Everything that writes, reads, compares or draws a column takes its facts from here: the OMPL
-log's property names and types (:mod:`study.run.unit`), the statistics' metrics
+log's property names and types (:mod:`study.run.unit_benchmark`), the statistics' metrics
 (:mod:`study.stats`), the report's words and which direction is better (:mod:`study.report`),
 the figures' axis labels (:mod:`study.figures`) and the experiment files' ``metrics`` list.
 
@@ -278,7 +278,7 @@ _ALL = (
         label="share of the path inside the safety distance",
         better="lower",
     ),
-    # How a run's solution came and improved: study.run.unit and study.run.convergence.
+    # How a run's solution came and improved: study.run.measure and study.run.convergence.
     Column(
         "anytime",
         dtype="bool",

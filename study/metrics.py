@@ -10,14 +10,15 @@ zig-zags, smoothed arcs and random polylines densified at random). Definitions:
 
 * **length** — the sum of the straight pieces between consecutive points (cells and metres).
 * **samples** — the path cut into ``n = ⌈length / SAMPLE_STEP_CELLS⌉`` equal parts and
-  sampled at the middle of each (:func:`planners.polyline.uniform_samples`): the points are
+  sampled at the middle of each (:func:`planners.geometry.polyline.uniform_samples`): the points are
   equally spaced along the path, at most 0.1 cell apart, wherever its vertices are. Samples
   in the (closed) start and goal cells are left out: the query fixes them, whatever the planner
   does (a path that never leaves those two cells keeps all its samples).
 * **minimum clearance** — the exact least Euclidean distance between the path, away from the
   start and goal cells, and any blocked cell's square (cells off the map count as blocked, as
   the safety matrix counts them by default), in cells and metres; 0 if it enters a blocked
-  cell. Computed on the polyline (:func:`planners.clearance.polyline_clearance`), not on samples.
+  cell. Computed on the polyline (:func:`planners.geometry.clearance.polyline_clearance`), not on
+  samples.
 * **mean clearance** — the mean of the samples' exact clearances: the midpoint rule for the
   average along the path, within the step of it.
 * **unsafe samples** — how many samples lie closer than the safety distance (by more than
@@ -26,8 +27,9 @@ zig-zags, smoothed arcs and random polylines densified at random). Definitions:
   distance (its ends left out). The minimum clearance can be below the safety distance on a
   stretch shorter than a step that no sample sees.
 * **turning points** — the path's corners: vertices where the heading changes by more than
-  :data:`planners.polyline.TURN_EPS` (points on a straight piece and repeated points are none;
-  :func:`planners.polyline.turns`);
+  :data:`planners.geometry.polyline.TURN_EPS` (points on a straight piece and repeated points are
+  none;
+  :func:`planners.geometry.polyline.turns`);
   **total turning** — the sum of the absolute heading changes there, in radians.
 * **maximum curvature** — the largest curvature along the path, in 1/cell
   (:func:`max_curvature`), read at the vertices where its heading changes. Where consecutive
@@ -55,9 +57,9 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from maps.grid import GridMap
-from planners.clearance import clearances, polyline_clearance
-from planners.polyline import ARC_EPS, bends, menger_curvatures, turns, uniform_samples
-from planners.security import PAPER_SAFETY_FACTOR, obstacle_influence
+from planners.costs.security import PAPER_SAFETY_FACTOR, obstacle_influence
+from planners.geometry.clearance import clearances, polyline_clearance
+from planners.geometry.polyline import ARC_EPS, bends, menger_curvatures, turns, uniform_samples
 from study.path_cells import passed_map_cells, unsafe_path_cells
 
 SAMPLE_STEP_CELLS = 0.1
@@ -113,15 +115,15 @@ def max_curvature(points) -> float:
 
     A polyline is straight between its vertices and turns at them, so its curvature is 0 or
     infinite: a finite reading must decide what each vertex stands for. Only the vertices where
-    the heading changes count (:func:`planners.polyline.bends`: points on straight pieces and
-    repeated points are dropped, so the reading is a property of the curve), each with its two
+    the heading changes count (:func:`planners.geometry.polyline.bends`: points on straight pieces
+    and repeated points are dropped, so the reading is a property of the curve), each with its two
     neighbours among them and the path's ends. On the circle through a vertex and its two
     neighbours, each neighbour lies some angle of arc away (the two angles add up to twice the
     vertex's turn); where both are at most :data:`MAX_ARC_GAP_RAD` (30°), the vertex
     *resolves* an arc. Two consecutive vertices that both resolve an arc and turn the same way
     are **samples of an arc**, and each reads the curvature of its circle
-    (:func:`planners.polyline.menger_curvatures`). Any other vertex is a **corner**, where the
-    path turns at a point, and reads ``2 sin(φ / 2) / h`` for its turn φ and the sample step
+    (:func:`planners.geometry.polyline.menger_curvatures`). Any other vertex is a **corner**, where
+    the path turns at a point, and reads ``2 sin(φ / 2) / h`` for its turn φ and the sample step
     ``h`` = :data:`SAMPLE_STEP_CELLS`: the curvature of the circle through the corner and the
     two points a step along its legs, whatever their lengths.
 

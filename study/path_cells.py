@@ -2,7 +2,7 @@
 
 A path is a polyline in cell units (cell ``(x, y)`` is the square ``[x, x + 1] × [y, y + 1]``).
 It *passes* a cell when it meets the cell's closed square, by the rules of
-:mod:`planners.traversal`'s exact collision check:
+:mod:`planners.geometry.traversal`'s exact collision check:
 
 * ``corner_cutting=True`` (the default, the ``"8-corner-cutting"`` rule): over a positive
   length. A diagonal through a grid vertex does not pass the two cells it only touches there,
@@ -25,12 +25,12 @@ import numpy as np
 import pandas as pd
 
 from maps.grid import GridMap
-from planners.security import obstacle_influence
+from planners.costs.security import obstacle_influence
 
 Cells = np.ndarray  # shape (N, 2) of int: (x, y)
 
-# Parameter-space tolerance for "meets at exactly one point", as planners.traversal uses it:
-# clip bounds computed from x and from y for the same geometric point differ in the last bits.
+# Parameter-space tolerance for "meets at exactly one point", as planners.geometry.traversal uses
+# it: clip bounds computed from x and from y for the same geometric point differ in the last bits.
 _TOUCH_EPS = 1e-12
 
 
@@ -73,9 +73,9 @@ def path_cells(points: Any, *, corner_cutting: bool = True) -> Cells:
 def _met_cells(points: np.ndarray, corner_cutting: bool):
     """Every (cell, piece) meeting: the cell, ``i + t_in`` and ``i + t_out`` on piece ``i``.
 
-    The Liang–Barsky clip of :func:`planners.traversal.clip_interval`, for the cells near every
-    piece at once: the columns its x-extent meets and, in each, the rows its y-extent there
-    meets (one more each side for rounding), as :func:`planners.traversal.segment_is_free`
+    The Liang–Barsky clip of :func:`planners.geometry.traversal.clip_interval`, for the cells near
+    every piece at once: the columns its x-extent meets and, in each, the rows its y-extent there
+    meets (one more each side for rounding), as :func:`planners.geometry.traversal.segment_is_free`
     visits them, so the work grows with the path's length, not its bounding box. In numpy, not
     numba: the figures, which read results, use it and must not load the compiled planners.
     """

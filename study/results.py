@@ -30,7 +30,7 @@ database and the files disagree in any other way, :meth:`ResultStore.recover` st
 Damaged or unwritable files are :class:`ResultsError` too, one line naming the file.
 
 Every text value (unit keys, map names, query ids, configuration names) is stored as text:
-see :data:`study.run.unit.TEXT` for why OMPL's own type word would turn some into numbers.
+see :data:`study.columns.TEXT` for why OMPL's own type word would turn some into numbers.
 """
 
 from __future__ import annotations

@@ -203,7 +203,7 @@ class UnitOutcome:
     log_text : str
         The OMPL log (custom columns included).
     rows : list of dict
-        One row per run, typed (see :func:`study.run.unit.rows_from_experiment`).
+        One row per run, typed (see :func:`study.run.log_rows.rows_from_experiment`).
     paths : list of dict
         The first run's path of every planner configuration, for figures: ``unit_key``,
         ``map``, ``query_id``, ``planner_config``, ``planner``, ``status``, ``points_x`` and

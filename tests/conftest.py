@@ -164,7 +164,7 @@ def study_results(tmp_path_factory: pytest.TempPathFactory) -> Path:
     # Imported here, so that collecting the tests that do not use the fixture stays light.
     from study.cli import main
     from study.experiment import load_experiment
-    from study.run.engines import LocalEngine
+    from study.run.backends import LocalBackend
     from study.run.runner import Narrowing, run_study
 
     root = tmp_path_factory.mktemp("study-results")
@@ -178,7 +178,7 @@ def study_results(tmp_path_factory: pytest.TempPathFactory) -> Path:
         summary = run_study(
             load_experiment(name),
             root / name,
-            LocalEngine(2),
+            LocalBackend(2),
             narrowing=Narrowing(planners=SMALL_PLANNERS, max_queries=1, runs=1),
         )
         assert not summary.failures, f"{name}: units failed: {summary.failures}"
@@ -191,13 +191,13 @@ def study_results(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def no_large_security_matrix(monkeypatch):
     """Fail a test at once, before allocating, if a security matrix larger than one for the
     diagonal of a 10 x 10 map (paper-10x10's) is asked for: a safety distance not checked."""
-    import planners.security
+    import planners.costs.security
 
-    made = planners.security.comparison_matrix
+    made = planners.costs.security.comparison_matrix
     largest = 2 * math.ceil(math.hypot(10, 10)) + 1
 
     def bounded(k):
         assert k <= largest, f"a {k} x {k} security matrix was asked for"
         return made(k)
 
-    monkeypatch.setattr(planners.security, "comparison_matrix", bounded)
+    monkeypatch.setattr(planners.costs.security, "comparison_matrix", bounded)

@@ -38,36 +38,36 @@ ou.setLogLevel(ou.LOG_WARN)
 
 
 def make_ompl_planner(
-    name: str,
+    planner: str,
     si: ob.SpaceInformation,
     grid: GridMap | np.ndarray,
     /,
     *,
-    config_name: str | None = None,
+    display_name: str | None = None,
     **params: Any,
 ) -> ob.Planner:
     """An OMPL planner for any registry name: a grid planner or an OMPL baseline.
 
     Parameters
     ----------
-    name : str
+    planner : str
         A grid planner (``planners.PLANNERS``) or a baseline (``ompl-rrtstar``, ``ompl-prm``, …).
     si : ob.SpaceInformation
         From :func:`make_setup`.
     grid : GridMap or ndarray of bool
         The map (the grid planners search it; the baselines use ``si``'s checkers).
-    config_name : str, optional
+    display_name : str, optional
         The name OMPL records the planner's runs under (default: the grid planner's registry
         name, or OMPL's own class name for a baseline).
     **params
         The planner's parameters.
     """
-    if planner_spec(name).grid:
-        return GridPlanner(si, grid, name, name=config_name, **params)
-    planner = make_baseline(name, si, params)
-    if config_name:
-        planner.setName(config_name)
-    return planner
+    if planner_spec(planner).grid:
+        return GridPlanner(si, grid, planner, display_name=display_name, **params)
+    baseline = make_baseline(planner, si, params)
+    if display_name:
+        baseline.setName(display_name)
+    return baseline
 
 
 __all__ = [

@@ -47,11 +47,11 @@ from ompl import base as ob
 from ompl import geometric as og
 
 from maps.grid import GridMap
-from planners import registry
-from planners.api import Search
-from planners.problem import occupancy_of
+from planners.geometry.traversal import colliding_segments
+from planners.grid.problem import occupancy_of
+from planners.lookup import grid_planner_spec
+from planners.query.search import Search
 from planners.result import SearchResult
-from planners.traversal import colliding_segments
 
 logger = logging.getLogger(__name__)
 
@@ -70,7 +70,7 @@ class GridPlanner(ob.Planner):
         The map the states refer to.
     planner : str
         A registry name (``planners.PLANNERS``).
-    name : str, optional
+    display_name : str, optional
         The name OMPL records (default: ``planner``); give each configuration its own.
     slice_expansions : int
         Expansions between two polls of the termination condition.
@@ -97,17 +97,17 @@ class GridPlanner(ob.Planner):
         grid: GridMap | np.ndarray,
         planner: str,
         *,
-        name: str | None = None,
+        display_name: str | None = None,
         slice_expansions: int = DEFAULT_SLICE_EXPANSIONS,
         **params: Any,
     ) -> None:
-        spec = registry.get(planner)
+        spec = grid_planner_spec(planner)
         resolved = spec.resolve(params)
         self.simplifier = resolved.pop("ompl_simplifier", "none")
         # The search's own parameters: planners.solve reruns the same search with them (the
         # simplifier needs OMPL, so planners.solve refuses it).
         self.params = resolved
-        super().__init__(si, name or planner)
+        super().__init__(si, display_name or planner)
         self.planner = spec.name
         self._grid = grid
         self._slice = int(slice_expansions)

@@ -6,11 +6,11 @@ are ``[0, W] × [0, H]`` and a grid cell's state is its centre ``(x + 0.5, y + 0
 cells × ``resolution_m``.
 
 Validity is exact on the grid. A state is valid when it lies in a free cell. A motion is valid
-when the straight segment meets only free cells (:func:`planners.traversal.segment_is_free`,
-with the movement model's corner rule); OMPL's default discrete motion checking would let
-segments cross thin walls and clip corners (at the default resolution 26 of 100 crossings of
-a one-cell wall pass as valid). The checker also implements
-``clearance()``, from the exact clearance of :mod:`planners.clearance`.
+when the straight segment meets only free cells
+(:func:`planners.geometry.traversal.segment_is_free`, with the movement model's corner rule); OMPL's
+default discrete motion checking would let segments cross thin walls and clip corners (at the
+default resolution 26 of 100 crossings of a one-cell wall pass as valid). The checker also
+implements ``clearance()``, from the exact clearance of :mod:`planners.geometry.clearance`.
 
 The checkers count their work (state checks, motion checks, valid motions, cells examined) and
 the time spent inside them, per setup and from their last reset: :func:`checker_counts`,
@@ -42,10 +42,10 @@ from ompl import base as ob
 from ompl import geometric as og
 
 from maps.grid import GridMap
-from planners.clearance import clearances
 from planners.errors import QueryError
-from planners.problem import Cell, occupancy_of
-from planners.traversal import segment_check
+from planners.geometry.clearance import clearances
+from planners.geometry.traversal import segment_check
+from planners.grid.problem import Cell, occupancy_of
 
 # Each checked call reads the clock twice: its own cost, measured in benchmarks/ompl_checkers.py,
 # is stated in CheckerCounts.
@@ -189,7 +189,7 @@ class GridMotionValidator(ob.MotionValidator):
     """Exact motion checking: the segment between two states meets only free cells.
 
     Each ``checkMotion`` call is counted, with its verdict and the cells it examined
-    (:func:`planners.traversal.segment_check`), and timed (:func:`checker_counts`).
+    (:func:`planners.geometry.traversal.segment_check`), and timed (:func:`checker_counts`).
     ``shared``: as :class:`GridValidityChecker`'s.
     """
 
@@ -317,7 +317,7 @@ class CheckerCounts:
     cells_examined : int
         Cells the motion checks examined: per check, the cells the segment meets in order
         from its first state, up to and including the first blocked one
-        (:func:`planners.traversal.segment_check`).
+        (:func:`planners.geometry.traversal.segment_check`).
     state_time_s, motion_time_s : float
         Seconds spent inside ``isValid`` and inside ``checkMotion``.
 

@@ -13,9 +13,9 @@ from study.errors import UsageError
 from study.experiment import load_experiment
 from study.report import write_report
 from study.results import ResultsError
-from study.run.engines import LocalEngine
+from study.run.backends import LocalBackend
 from study.run.folder_lock import writer_lock
-from study.run.progress import Progress
+from study.run.progress_bar import Progress
 from study.run.runner import Narrowing, identity, run_study, stored_identity
 
 # --quick: the paper query and two random queries per map, one run each (about a minute).
@@ -67,11 +67,11 @@ def run(args: argparse.Namespace) -> int:
                 aside = out.with_name(f"{out.name}.previous-{time.strftime('%Y%m%d-%H%M%S')}")
                 out.rename(aside)
             print(f"{out} held a run of other code or settings; moved it to {aside}")
-        engine = LocalEngine(args.workers)
+        backend = LocalBackend(args.workers)
         summary = run_study(
             experiment,
             out,
-            engine,
+            backend,
             narrowing=narrowing,
             resume=True,
             progress=lambda units, runs: Progress(units, runs),

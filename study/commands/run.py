@@ -11,8 +11,8 @@ from study.commands import COMMANDS
 from study.commands._args import positive_int
 from study.errors import UsageError
 from study.experiment import ExperimentError, load_experiment, shipped_experiments
-from study.run.engines import DaskEngine, EngineError, LocalEngine, SchedulerLost
-from study.run.progress import Progress, format_duration
+from study.run.backends import BackendError, DaskBackend, LocalBackend, SchedulerLost
+from study.run.progress_bar import Progress, format_duration
 from study.run.runner import Narrowing, estimate_s, plan, run_study
 
 
@@ -105,14 +105,14 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError("--workers sets local processes; with --scheduler the cluster decides")
     if args.dry_run:
         print(f"{experiment.name} ({experiment.path}) -> {out}")
-        _print_plan(units, args.workers or LocalEngine().workers)
+        _print_plan(units, args.workers or LocalBackend().workers)
         return 0
-    engine = DaskEngine(args.scheduler) if args.scheduler else LocalEngine(args.workers)
+    backend = DaskBackend(args.scheduler) if args.scheduler else LocalBackend(args.workers)
     try:
         summary = run_study(
             experiment,
             out,
-            engine,
+            backend,
             narrowing=narrowing,
             resume=args.resume,
             progress=lambda units, runs: Progress(units, runs),
@@ -126,7 +126,7 @@ def run(args: argparse.Namespace) -> int:
         )
         return 1
     finally:
-        engine.close()
+        backend.close()
     print(
         f"{experiment.name}: {summary.units_committed} units committed "
         f"({summary.units_already_done} already done, {summary.units_failed} failed), "
@@ -151,4 +151,4 @@ def _resume_command(args: argparse.Namespace, out: Path) -> str:
     return shlex.join([*words, "--resume"])
 
 
-USER_ERRORS = (ExperimentError, EngineError, UsageError)
+USER_ERRORS = (ExperimentError, BackendError, UsageError)

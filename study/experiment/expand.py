@@ -200,7 +200,7 @@ def _select(experiment: Experiment, names: Sequence[str] | None) -> tuple[Planne
 def _load(experiment: Experiment, ref: MapRef) -> tuple[GridMap, GridMap]:
     """The map as loaded, and as the units use it (resampled if the experiment says so)."""
     base = maps.load(ref.map, **dict(ref.options))
-    # The units' grid exactly as the benchmark will build it (study.run.unit).
+    # The units' grid exactly as the benchmark will build it (study.run.unit_benchmark).
     return base, load_run_map(ref.map, dict(ref.options), experiment.resolution_m)
 
 

@@ -19,8 +19,8 @@ import maps
 from maps.grid import GridMap
 from maps.yamlfile import BoundedSafeLoader, short_repr
 from planners.errors import PlannerConfigError
+from planners.grid.movement import DEFAULT_MOVEMENT, MOVEMENTS
 from planners.lookup import planner_names, planner_spec, with_movement
-from planners.movement import DEFAULT_MOVEMENT, MOVEMENTS
 from planners.params import MapLengthError
 from planners.registry import PLANNERS
 from study.experiment.errors import ExperimentError

@@ -17,7 +17,7 @@ from maps.errors import MapFormatError
 from maps.grid import GridMap
 from maps.movingai import Scenario
 from maps.yamlfile import short_repr
-from planners.clearance import clearances
+from planners.geometry.clearance import clearances
 
 if TYPE_CHECKING:
     from study.experiment.spec import Experiment, MapRef

@@ -9,9 +9,9 @@ from typing import Any
 
 import maps
 from maps.grid import GridMap
-from planners.inflation import NAV2_COST_SCALING_FACTOR, NAV2_INFLATION_RADIUS_M
-from planners.movement import DEFAULT_MOVEMENT
-from planners.security import safety_distance_cells
+from planners.costs.inflation import NAV2_COST_SCALING_FACTOR, NAV2_INFLATION_RADIUS_M
+from planners.costs.security import safety_distance_cells
+from planners.grid.movement import DEFAULT_MOVEMENT
 from study.columns import METRICS
 from study.experiment.expand import expand
 from study.units import (

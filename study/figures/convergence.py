@@ -151,7 +151,7 @@ def convergence_figure(
     Parameters
     ----------
     progress : pandas.DataFrame
-        The progress rows (:func:`study.report.progress.load_progress`).
+        The progress rows (:func:`study.report.ompl_progress.load_progress`).
     runs : pandas.DataFrame
         The runs table (the grid planners' points, the lengths, the colours).
     normaliser : str or None

@@ -322,7 +322,7 @@ def safety_figure(
 
     A path cell is *unsafe* if the paper's security weight square matrix of side
     ``2 · safety_distance_cells + 1`` centred on it covers an obstacle or the map's edge: its
-    obstacle influence ``m`` (`planners.security.obstacle_influence`) is above 0. The path
+    obstacle influence ``m`` (`planners.costs.security.obstacle_influence`) is above 0. The path
     cells are those whose interior the path's polyline passes through; the start and goal
     cells are left out, as the query fixes them whatever the planner does.
 

@@ -442,7 +442,7 @@ def build_report(
     progress: pd.DataFrame | None = None,
 ) -> Report:
     """The report of a results folder's tables (:func:`study.results.load_results`) and its
-    progress rows (:func:`study.report.progress.load_progress`; none: no convergence figure).
+    progress rows (:func:`study.report.ompl_progress.load_progress`; none: no convergence figure).
 
     For results of the paper's maps it has the paper's claims, Table II and the ablation; for
     every experiment, the time-against-quality figures, the convergence of the anytime

@@ -10,7 +10,7 @@ from study.errors import UsageError
 from study.figures import save_figure
 from study.report.build import build_report
 from study.report.document import FIGURE_DIR
-from study.report.progress import load_progress
+from study.report.ompl_progress import load_progress
 from study.results import atomic_write_text, load_results
 from study.stats import Rule
 

@@ -4,7 +4,7 @@ An anytime planner (RRT*, Informed RRT*, PRM, PRM*, BIT*) runs until its time li
 has found, so its run time is the budget, not a measurement. What it measures is how soon it
 has a path and how good the path is after a given planning time. Both come from its best cost
 over time (the best path's length in cells, infinite before the first one): the solutions it
-was seen to find, each at its time (:mod:`study.run.unit`), or else OMPL's progress samples,
+was seen to find, each at its time (:mod:`study.run.measure`), or else OMPL's progress samples,
 which the Benchmark takes every ``PROGRESS_PERIOD_S`` from the start of the run:
 
 * ``first solution time`` — the first time with a finite best cost;

@@ -1,8 +1,8 @@
-"""Run an experiment: plan its units, run them on an engine, commit each one as it finishes.
+"""Run an experiment: plan its units, run them on a backend, commit each one as it finishes.
 
 The results folder (:class:`study.results.ResultStore`) holds every committed unit and a
 ``manifest.json`` describing the run: the experiment file and its hash, the narrowing options,
-the engine, the code and machine (:func:`study.run.provenance.provenance`), start and end times,
+the backend, the code and machine (:func:`study.run.provenance.provenance`), start and end times,
 counts and failures. A unit counts as done only when it is committed, so an interrupted run
 loses at most the units in flight, and ``resume=True`` runs exactly the units not yet
 committed. A unit that fails is retried once; if it fails again it is recorded in the manifest
@@ -29,11 +29,11 @@ from planners.lookup import planner_spec
 from study.errors import UsageError
 from study.experiment import Experiment
 from study.results import MANIFEST, ResultStore, atomic_write_text, read_manifest
-from study.run.engines import UnitFailure
+from study.run.backends import UnitFailure
 from study.run.folder_lock import LOCK_NAME, writer_lock
-from study.run.progress import Progress
+from study.run.log_text import utf8_text
+from study.run.progress_bar import Progress
 from study.run.provenance import provenance
-from study.run.unit import utf8_text
 from study.units import Unit, load_unit_map
 
 logger = logging.getLogger(__name__)
@@ -45,8 +45,8 @@ ATTEMPTS = 2
 UNIT_START_S = 0.2
 
 
-class Engine(Protocol):
-    """What :func:`run_study` needs of an engine (:mod:`study.run.engines`)."""
+class Backend(Protocol):
+    """What :func:`run_study` needs of a backend (:mod:`study.run.backends`)."""
 
     def describe(self) -> str: ...
 
@@ -200,14 +200,14 @@ def _check_out_dir(store: ResultStore, wanted: dict[str, Any], resume: bool) -> 
 def run_study(
     experiment: Experiment,
     out: str | os.PathLike,
-    engine: Engine,
+    backend: Backend,
     *,
     narrowing: Narrowing = Narrowing(),
     resume: bool = False,
     progress: Callable[[int, int], Progress] | None = None,
     units: Sequence[Unit] | None = None,
 ) -> Summary:
-    """Run ``experiment`` on ``engine`` into the results folder ``out``.
+    """Run ``experiment`` on ``backend`` into the results folder ``out``.
 
     Parameters
     ----------
@@ -215,8 +215,8 @@ def run_study(
         From :func:`study.experiment.load_experiment`.
     out : path
         The results folder; must be empty or absent unless ``resume``.
-    engine : Engine
-        A :class:`study.run.engines.LocalEngine` or :class:`study.run.engines.DaskEngine`.
+    backend : Backend
+        A :class:`study.run.backends.LocalBackend` or :class:`study.run.backends.DaskBackend`.
     narrowing : Narrowing
         Command-line narrowing, recorded in the manifest.
     resume : bool
@@ -224,7 +224,7 @@ def run_study(
         and the narrowing must be the same as before).
     progress : callable, optional
         Makes the progress display from the units and runs still to do, e.g.
-        :class:`study.run.progress.Progress`.
+        :class:`study.run.progress_bar.Progress`.
     units : sequence of Unit, optional
         The planned units, if the caller already has them (:func:`plan`).
 
@@ -265,7 +265,8 @@ def run_study(
         manifest = {
             **wanted,
             "command": sys.argv,
-            "engine": engine.describe(),
+            # The results format keeps its key name: older folders read alike.
+            "engine": backend.describe(),
             "provenance": provenance(),
             "started_at": datetime.now(UTC).isoformat(timespec="seconds"),
             "finished_at": None,
@@ -284,7 +285,7 @@ def run_study(
         attempt_units = todo
         for attempt in range(1, ATTEMPTS + 1):
             retry = []
-            with contextlib.closing(engine.run(attempt_units)) as outcomes:
+            with contextlib.closing(backend.run(attempt_units)) as outcomes:
                 for unit, outcome in outcomes:
                     if isinstance(outcome, UnitFailure):
                         failures[unit.key()] = outcome.error

@@ -44,8 +44,8 @@ from typing import Any
 import numpy as np
 
 from maps.grid import GridMap
-from planners.api import Search
-from planners.problem import Cell
+from planners.grid.problem import Cell
+from planners.query.search import Search
 
 logger = logging.getLogger(__name__)
 

@@ -17,11 +17,11 @@ from hypothesis import strategies as st
 
 import maps
 from planners import solve
-from planners.arcs import first_crossing, smooth_shortcut_arcs
-from planners.clearance import clearances, outside_end_cells, polyline_clearance
-from planners.polyline import menger_curvatures, resample
-from planners.smoothers import tight_turns
-from planners.traversal import colliding_segments, segment_is_free
+from planners.geometry.clearance import clearances, outside_end_cells, polyline_clearance
+from planners.geometry.polyline import menger_curvatures, resample
+from planners.geometry.traversal import colliding_segments, segment_is_free
+from planners.smoothing.arcs import first_crossing, smooth_shortcut_arcs
+from planners.smoothing.smoothers import tight_turns
 from study.metrics import path_metrics
 
 STEP = 0.1  # the common step on which turning and curvature are measured
@@ -115,7 +115,7 @@ def rebuilt_corner(vertices, k, radius):
 
 
 def check_promises(occ, cells, corner_cutting=False):
-    """Smooth ``cells`` and assert every promise of :mod:`planners.arcs`."""
+    """Smooth ``cells`` and assert every promise of :mod:`planners.smoothing.arcs`."""
     occ = np.ascontiguousarray(occ, dtype=bool)
     cells = np.asarray(cells)
     centres = cells + 0.5

@@ -11,13 +11,13 @@ from pathlib import Path
 
 import pytest
 
-from planners._cache_guard import closure_digests
+from planners.kernels.cache_guard import closure_digests
 
 REPO = Path(__file__).resolve().parents[2]
 
 INIT = """
 from pathlib import Path
-from planners._cache_guard import drop_stale_caches
+from planners.kernels.cache_guard import drop_stale_caches
 drop_stale_caches(Path(__file__).parent, __name__)
 """
 HELPER = '''
@@ -112,13 +112,29 @@ def test_the_planners_kernels_depend_on_what_they_compile_in(tmp_path):
     the hybrid's bidirectional JPS, not the smoothers; a docstring's change reaches nothing."""
     root = tmp_path / "planners"
     shutil.copytree(REPO / "planners", root, ignore=shutil.ignore_patterns("__pycache__"))
-    before = {path.stem: digest for path, digest in closure_digests(root, "planners").items()}
-    heap = root / "_heap.py"
+
+    def digests() -> dict[str, str]:
+        found = closure_digests(root, "planners")
+        return {path.relative_to(root).with_suffix("").as_posix(): d for path, d in found.items()}
+
+    before = digests()
+    heap = root / "kernels" / "heap.py"
     heap.write_text(heap.read_text().replace('"""', '"""Edited. ', 1))
-    after_docstring = {p.stem: d for p, d in closure_digests(root, "planners").items()}
-    assert after_docstring == before
+    assert digests() == before
     heap.write_text(heap.read_text() + "\nEXTRA = 1\n")
-    after = {path.stem: digest for path, digest in closure_digests(root, "planners").items()}
-    changed = {stem for stem in before if after[stem] != before[stem]}
-    assert {"_heap", "astar", "jps", "bidirectional_jps", "theta_star"} <= changed
-    assert not changed & {"arcs", "nav2_simple", "traversal", "clearance", "movement"}
+    after = digests()
+    changed = {module for module in before if after[module] != before[module]}
+    assert {
+        "kernels/heap",
+        "search/astar",
+        "search/jps/search",
+        "search/jps/bidirectional",
+        "search/theta_star",
+    } <= changed
+    assert not changed & {
+        "smoothing/arcs",
+        "smoothing/nav2_simple",
+        "geometry/traversal",
+        "geometry/clearance",
+        "grid/movement",
+    }

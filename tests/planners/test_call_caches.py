@@ -1,7 +1,7 @@
 """What :func:`planners.solve` keeps between calls must never give a stale answer.
 
 Per :class:`~maps.grid.GridMap` (immutable) and planner configuration the resolved parameters,
-the safety costs and the problem's query-independent part are kept (planners._prepared); per
+the safety costs and the problem's query-independent part are kept (planners.query.prepared); per
 planner and given parameters, their resolution. A plain array may change between two calls, so
 nothing of it is kept. And what solve() makes cheaper (no Search where nothing can interrupt
 the search, records without their __init__) must give the answer the plain way gives.
@@ -22,13 +22,13 @@ from planners import (
     QueryError,
     Search,
     SearchResult,
-    _prepared,
     solve,
     validate_path,
 )
-from planners._paths import trace
-from planners.problem import GridProblem, make_problem, pose, problem_template
-from planners.validation import validate_polyline
+from planners.geometry.validation import validate_polyline
+from planners.grid.problem import GridProblem, make_problem, pose, problem_template
+from planners.kernels.paths import trace
+from planners.query import prepared as _prepared
 
 from .reference import distances
 

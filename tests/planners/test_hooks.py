@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 from planners import PLANNERS, PlannerConfigError, validate_path
-from planners._paths import geometry
-from planners._state import FOUND
-from planners.problem import make_problem
+from planners.grid.problem import make_problem
+from planners.kernels.paths import geometry
+from planners.kernels.state import FOUND
 from tests.planners.reference import CELL_PATH_PLANNERS, distances
 
 ENTER_COST_PLANNERS = [

@@ -9,11 +9,11 @@ import pytest
 import maps
 import planners
 from planners import MOVEMENTS, PlannerConfigError
-from planners._grid_tables import SPARE_BITS, bit_lines
-from planners._jps_scans import direction_code, event_lines, jump, stepping_lines
-from planners.jps_plus import jump_table
-from planners.movement import MODEL_4, model_code
-from planners.problem import make_problem
+from planners.grid.movement import MODEL_4, model_code
+from planners.grid.problem import make_problem
+from planners.grid.tables import SPARE_BITS, bit_lines
+from planners.search.jps.plus import jump_table
+from planners.search.jps.scans import direction_code, event_lines, jump, stepping_lines
 
 _EIGHT = [(dx, dy) for dy in (-1, 0, 1) for dx in (-1, 0, 1) if dx or dy]
 

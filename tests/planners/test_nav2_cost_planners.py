@@ -14,7 +14,7 @@ from scipy.sparse.csgraph import dijkstra
 import planners
 from maps.grid import GridMap
 from planners import PlannerConfigError, validate_path, validate_polyline
-from planners.inflation import inflation_costs
+from planners.costs.inflation import inflation_costs
 
 SQRT2 = math.sqrt(2.0)
 

@@ -13,7 +13,7 @@ import pytest
 
 import maps
 from planners import solve
-from planners.nav2_simple import smooth_nav2_simple
+from planners.smoothing.nav2_simple import smooth_nav2_simple
 
 
 def reference_pass(occ, data, w_data=0.2, w_smooth=0.3, tol=1e-10, max_its=1000):

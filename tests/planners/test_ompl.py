@@ -15,9 +15,9 @@ from ompl import geometric as og
 import maps
 from planners import PLANNERS, PlannerConfigError, solve
 from planners.baselines import BASELINES
+from planners.geometry.traversal import colliding_segments
 from planners.lookup import planner_names, planner_spec, with_movement
 from planners.ompl import GridPlanner, make_ompl_planner, make_setup
-from planners.traversal import colliding_segments
 
 PAPER_MAPS = ["paper-10x10", "paper-20x20", "paper-50x50"]
 

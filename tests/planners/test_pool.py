@@ -8,14 +8,20 @@ import threading
 
 import numpy as np
 
-from planners import _state
-from planners._heap import UNSEEN
-from planners._state import NO_DIRECTION, acquire_blank, release_now, release_side, release_with
-from planners.astar import AStarEngine
-from planners.bidirectional import BidirectionalAStarEngine
-from planners.bidirectional_jps import BidirectionalJPSEngine
-from planners.jps import JPSEngine
-from planners.problem import make_problem
+from planners.grid.problem import make_problem
+from planners.kernels import state as _state
+from planners.kernels.heap import UNSEEN
+from planners.kernels.state import (
+    NO_DIRECTION,
+    acquire_blank,
+    release_now,
+    release_side,
+    release_with,
+)
+from planners.search.astar import AStarEngine
+from planners.search.bidirectional import BidirectionalAStarEngine
+from planners.search.jps.bidirectional import BidirectionalJPSEngine
+from planners.search.jps.search import JPSEngine
 
 
 def _is_blank(side: _state.Side) -> bool:

@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 import maps
 from maps import GridMap
 from planners import PLANNERS, PlannerConfigError, Search, solve, validate_path
-from planners.traversal import colliding_segments
+from planners.geometry.traversal import colliding_segments
 from study.metrics import path_metrics
 from tests.planners.reference import distances
 
@@ -239,8 +239,8 @@ def test_hybrid_never_raises_and_returns_valid_paths(seed, flags, stop, rule, mo
 
 
 def test_the_penalty_is_made_once_per_map():
-    from planners.hybrid import safety_costs
-    from planners.problem import make_problem
+    from planners.grid.problem import make_problem
+    from planners.methods.hybrid import safety_costs
 
     grid = maps.load("paper-50x50")
     params = PLANNERS["safe-astar"].resolve({})

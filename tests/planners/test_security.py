@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from maps import GridMap
-from planners.security import (
+from planners.costs.security import (
     basic_comparison_matrix,
     comparison_matrix,
     obstacle_influence,

@@ -13,12 +13,12 @@ from scipy.interpolate import CubicSpline
 
 import maps
 from planners import solve
-from planners.arcs import smooth_shortcut_arcs
 from planners.errors import PlannerConfigError
-from planners.nav2_simple import smooth_nav2_simple
-from planners.smoothers import tight_turns
-from planners.smoothing import smooth_cells, turning_indices
-from planners.traversal import colliding_segments
+from planners.geometry.traversal import colliding_segments
+from planners.smoothing.arcs import smooth_shortcut_arcs
+from planners.smoothing.nav2_simple import smooth_nav2_simple
+from planners.smoothing.smoothers import tight_turns
+from planners.smoothing.spline import smooth_cells, turning_indices
 from study.metrics import path_metrics
 from tests.planners.reference import SMOOTHING_PLANNERS
 

@@ -8,8 +8,8 @@ import pytest
 import maps
 import planners
 from planners import PLANNERS, PlannerConfigError, QueryError, solve, solve_many
-from planners import batch as batch_module
-from planners.validation import validate_path, validate_polyline
+from planners.geometry.validation import validate_path, validate_polyline
+from planners.query import batch as batch_module
 
 MOVEMENTS = ("4", "8", "8-corner-cutting")
 

@@ -1,6 +1,7 @@
 """The smoothed curve's tight turns, counted by a compiled pass, are those of the numpy form
-(:func:`planners.polyline.menger_curvatures` of :func:`planners.polyline.resample`): the same
-curvature at every vertex, bit for bit, so the same count at any bound."""
+(:func:`planners.geometry.polyline.menger_curvatures` of
+:func:`planners.geometry.polyline.resample`): the same curvature at every vertex, bit for bit, so
+the same count at any bound."""
 
 from __future__ import annotations
 
@@ -9,8 +10,8 @@ import pytest
 
 import maps
 from planners import solve
-from planners.polyline import menger_curvatures, resample
-from planners.smoothers import SAMPLE_STEP_CELLS, SMOOTHERS, _curvature_runs, tight_turns
+from planners.geometry.polyline import menger_curvatures, resample
+from planners.smoothing.smoothers import SAMPLE_STEP_CELLS, SMOOTHERS, _curvature_runs, tight_turns
 
 
 def runs_of_numpy_form(points: np.ndarray, bound: float) -> int:

@@ -11,7 +11,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from planners.traversal import colliding_segments, segment_is_free
+from planners.geometry.traversal import colliding_segments, segment_is_free
 
 
 def cells_met(p0, p1):

@@ -16,7 +16,7 @@ from study.cli import main
 from study.experiment import load_experiment
 from study.run.provenance import provenance
 from study.run.runner import run_study
-from tests.study.run.test_interrupts import EXPERIMENT, InProcessEngine, in_process_engine
+from tests.study.run.test_interrupts import EXPERIMENT, InProcessBackend, in_process_backend
 
 
 @pytest.fixture(scope="module")
@@ -30,13 +30,13 @@ def experiment_file(tmp_path_factory) -> Path:
 def finished(experiment_file, tmp_path_factory) -> Path:
     """A complete results folder of the small experiment."""
     out = tmp_path_factory.mktemp("finished") / "out"
-    assert not run_study(load_experiment(experiment_file), out, InProcessEngine()).failures
+    assert not run_study(load_experiment(experiment_file), out, InProcessBackend()).failures
     return out
 
 
 @pytest.fixture()
 def in_process(monkeypatch):
-    in_process_engine(monkeypatch)
+    in_process_backend(monkeypatch)
 
 
 def snapshot(folder: Path) -> dict[str, bytes]:

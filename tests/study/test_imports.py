@@ -11,7 +11,7 @@ PROBE = """
 import sys
 import {module}
 heavy = sorted(m for m in sys.modules if m.split(".")[0] in ("ompl", "numba"))
-compiled = sorted(m for m in sys.modules if m in ("planners.api", "planners.registry"))
+compiled = sorted(m for m in sys.modules if m in ("planners.query.search", "planners.registry"))
 print(heavy[:3], compiled)
 """
 

@@ -13,10 +13,10 @@ from hypothesis import strategies as st
 
 from maps import GridMap
 from planners import solve
-from planners.clearance import clearances
-from planners.polyline import resample, uniform_samples
-from planners.security import obstacle_influence
-from planners.smoothing import smooth_cells
+from planners.costs.security import obstacle_influence
+from planners.geometry.clearance import clearances
+from planners.geometry.polyline import resample, uniform_samples
+from planners.smoothing.spline import smooth_cells
 from study.metrics import METRIC_TOLERANCE, SAMPLE_STEP_CELLS, PathMetrics, path_metrics
 
 

@@ -18,8 +18,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from maps import GridMap
-from planners.security import obstacle_influence
-from planners.traversal import colliding_segments
+from planners.costs.security import obstacle_influence
+from planners.geometry.traversal import colliding_segments
 from study import metrics
 from study.figures import maps as map_figures
 from study.metrics import path_metrics
@@ -139,8 +139,8 @@ def test_by_hand():
 @given(seed=st.integers(0, 2**32 - 1), corner_cutting=st.booleans())
 @settings(max_examples=200, deadline=None)
 def test_a_path_is_free_exactly_when_the_cells_it_passes_are(seed, corner_cutting):
-    """The exact collision check (planners.traversal) and the cells agree, under both rules, on
-    grid moves between cell centres (through grid vertices) and on random pieces."""
+    """The exact collision check (planners.geometry.traversal) and the cells agree, under both
+    rules, on grid moves between cell centres (through grid vertices) and on random pieces."""
     rng = np.random.default_rng(seed)
     grid = random_grid(rng)
     start = rng.integers((0, 0), (grid.width, grid.height))

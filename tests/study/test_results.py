@@ -12,7 +12,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from study.results import ResultsError, ResultStore, _staged, convert_log, merge_unit
-from study.run.unit import run_unit
+from study.run.unit_benchmark import run_unit
 from study.units import PlannerConfig, Unit, UnitOutcome
 
 # Text that a type-inferring reader would take for a number.

@@ -190,7 +190,7 @@ def test_the_benchmarks_own_checks_are_separated_from_the_planners():
 def test_counting_leaves_verdicts_as_they_were():
     """``checkMotion`` (the compiled kernel called past numba's dispatcher) against
     ``segment_is_free`` (through it), on segments of every kind on random maps."""
-    from planners.traversal import segment_is_free
+    from planners.geometry.traversal import segment_is_free
 
     rng = np.random.default_rng(5)
     disagreements = 0

@@ -8,9 +8,9 @@ import pytest
 
 import maps
 from planners import PLANNERS, PlannerConfigError, solve
+from planners.geometry.traversal import colliding_segments
 from planners.ompl import make_ompl_planner, make_setup
 from planners.registry import OMPL_SIMPLIFIERS
-from planners.traversal import colliding_segments
 
 
 def _random_map(seed: int) -> np.ndarray:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 
-from planners import api
+from planners.query import warm
 from study import cli
 
 
@@ -15,15 +15,15 @@ def _solve(capsys) -> tuple[int, str]:
 
 
 def test_a_slow_compilation_is_announced_once(capsys, monkeypatch):
-    slow = api._run_each_movement
+    slow = warm._run_each_movement
 
     def compiling(spec, grid):
         time.sleep(0.5)
         slow(spec, grid)
 
-    monkeypatch.setattr(api, "COMPILE_NOTICE_S", 0.05)
-    monkeypatch.setattr(api, "_run_each_movement", compiling)
-    monkeypatch.setattr(api, "_warm", set())
+    monkeypatch.setattr(warm, "COMPILE_NOTICE_S", 0.05)
+    monkeypatch.setattr(warm, "_run_each_movement", compiling)
+    monkeypatch.setattr(warm, "_warm", set())
     status, err = _solve(capsys)
     assert status == 0
     assert err.splitlines() == [
@@ -33,9 +33,9 @@ def test_a_slow_compilation_is_announced_once(capsys, monkeypatch):
 
 
 def test_a_warm_cache_says_nothing(capsys, monkeypatch):
-    monkeypatch.setattr(api, "_warm", set())
+    monkeypatch.setattr(warm, "_warm", set())
     _solve(capsys)  # loads or compiles
-    monkeypatch.setattr(api, "_warm", set())
-    monkeypatch.setattr(api, "COMPILE_NOTICE_S", 30.0)
+    monkeypatch.setattr(warm, "_warm", set())
+    monkeypatch.setattr(warm, "COMPILE_NOTICE_S", 30.0)
     status, err = _solve(capsys)
     assert status == 0 and err == ""

@@ -19,7 +19,7 @@ from matplotlib.colors import to_rgb
 from matplotlib.figure import Figure
 
 import maps
-from planners.security import obstacle_influence
+from planners.costs.security import obstacle_influence
 from study import figures
 from study.columns import label
 from study.figures import style

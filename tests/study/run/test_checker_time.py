@@ -7,7 +7,7 @@ import itertools
 import pandas as pd
 
 import planners.ompl.setup as ompl_setup
-from study.run.unit import run_unit
+from study.run.unit_benchmark import run_unit
 from study.units import PlannerConfig
 from tests.study.run.test_unit import paper_unit
 

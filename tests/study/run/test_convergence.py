@@ -9,7 +9,7 @@ import pytest
 
 from study.columns import BUDGETS_MS, length_at
 from study.run.convergence import anytime_values, best_cost_series, single_solution_values
-from study.run.unit import run_unit
+from study.run.unit_benchmark import run_unit
 from study.units import PlannerConfig
 from tests.study.run.test_unit import paper_unit
 

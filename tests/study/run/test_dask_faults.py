@@ -1,9 +1,9 @@
-"""The Dask engine against a real cluster on loopback, and the faults it must survive.
+"""The Dask backend against a real cluster on loopback, and the faults it must survive.
 
 Each cluster is what the README starts: ``dask scheduler`` and ``dask worker ADDR --nthreads 1
 --nworkers 2``, here bound to 127.0.0.1. Every process a test starts is stopped by its id in a
 ``finally``; every wait is bounded. Results are checked unit by unit — the database and the
-Parquet table — against an uninterrupted run of the local engine.
+Parquet table — against an uninterrupted run of the local backend.
 
 The hung and the hogging planners exist only in the tests (:mod:`tests.fault_planners`): every
 process here is started with :func:`tests.fault_planners.environment`, which registers them,
@@ -37,7 +37,7 @@ from planners.ompl.baselines import FACTORIES
 from study.cli import main
 from study.experiment import load_experiment
 from study.results import ResultStore
-from study.run.engines import DaskEngine, LocalEngine, SchedulerLost, UnitFailure, _dask_task
+from study.run.backends import DaskBackend, LocalBackend, SchedulerLost, UnitFailure, _dask_task
 from study.run.runner import plan, run_study
 from study.units import PlannerConfig, Unit
 from tests import fault_planners
@@ -248,7 +248,7 @@ def experiment_file(tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="module")
 def reference(experiment_file, tmp_path_factory) -> ResultStore:
-    """The experiment run without interruption by the local engine."""
+    """The experiment run without interruption by the local backend."""
     out = tmp_path_factory.mktemp("reference") / "out"
     assert main(["run", str(experiment_file), "--out", str(out), "--workers", "2"]) == 0
     return ResultStore(out)
@@ -357,9 +357,14 @@ def test_a_lost_scheduler_is_one_line_and_the_run_resumes_on_a_new_cluster(
     print(f"scheduler loss reported {reported_s:.2f} s after the SIGKILL")
     assert driver.returncode == 1
     assert reported_s < 10
-    # Nothing but the one line (and the notice of compiling kernels): no unit reported as
-    # failed because its result could not be fetched from the lost scheduler.
-    lines = [line for line in stderr.splitlines() if not line.startswith("study: compiling")]
+    # Nothing but the one line (besides the notice of compiling kernels and the progress
+    # lines): no unit reported as failed because its result could not be fetched from the
+    # lost scheduler.
+    lines = [
+        line
+        for line in stderr.splitlines()
+        if not (line.startswith("study: compiling") or re.match(r"\d+/\d+ units, ", line))
+    ]
     assert len(lines) == 1, stderr
     (line,) = lines
     assert line.startswith(f"study run: the Dask scheduler at {first.address} is unreachable")
@@ -395,13 +400,13 @@ def test_a_result_lost_with_the_scheduler_is_the_loss_not_a_unit_failure(
         raise loss
 
     monkeypatch.setattr(Future, "result", lost)
-    engine = DaskEngine(shared_cluster.address)
+    backend = DaskBackend(shared_cluster.address)
     try:
         with caplog.at_level(logging.WARNING, logger="study.run.runner"):
             with pytest.raises(SchedulerLost, match=re.escape(shared_cluster.address)):
-                run_study(load_experiment(experiment_file), tmp_path / "out", engine)
+                run_study(load_experiment(experiment_file), tmp_path / "out", backend)
     finally:
-        engine.close()
+        backend.close()
     assert not [record for record in caplog.records if "failed" in record.getMessage()]
     assert not ResultStore(tmp_path / "out").committed_keys()
 
@@ -413,12 +418,12 @@ def faults_file(tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="module")
 def faults_local(faults_file, tmp_path_factory):
-    """The fault experiment on the local engine, uninterrupted."""
+    """The fault experiment on the local backend, uninterrupted."""
     out = tmp_path_factory.mktemp("faults-local") / "out"
-    engine = LocalEngine(2, deadline=faults_deadline)
+    backend = LocalBackend(2, deadline=faults_deadline)
     with pytest.MonkeyPatch.context() as patch:  # the unit processes need the test planners
         patch.setenv("PYTHONPATH", fault_planners.environment()["PYTHONPATH"])
-        summary = run_study(load_experiment(faults_file), out, engine)
+        summary = run_study(load_experiment(faults_file), out, backend)
     return summary, ResultStore(out)
 
 
@@ -440,7 +445,7 @@ def assert_faults_recorded(summary, out: Path, experiment_file: Path) -> None:
     assert ResultStore(out).committed_keys() == {units["paper-50x50"].key()}
 
 
-def test_hung_and_hogging_units_fail_alone_on_the_local_engine(faults_local, faults_file):
+def test_hung_and_hogging_units_fail_alone_on_the_local_backend(faults_local, faults_file):
     summary, store = faults_local
     assert_faults_recorded(summary, store.root, faults_file)
     assert summary.units_committed == 1
@@ -458,12 +463,12 @@ def test_hung_and_hogging_units_fail_alone_on_dask(
     _, local = faults_local
     out = tmp_path / "out"
     workers = shared_cluster.worker_pids()
-    engine = DaskEngine(shared_cluster.address, deadline=faults_deadline)
+    backend = DaskBackend(shared_cluster.address, deadline=faults_deadline)
     try:
         with caplog.at_level(logging.WARNING, logger="study.run.runner"):
-            summary = run_study(load_experiment(faults_file), out, engine)
+            summary = run_study(load_experiment(faults_file), out, backend)
     finally:
-        engine.close()
+        backend.close()
     assert_faults_recorded(summary, out, faults_file)
     retried = [r.getMessage() for r in caplog.records if "retrying" in r.getMessage()]
     assert len(retried) == 2  # each failing unit once, then recorded
@@ -512,9 +517,9 @@ def test_a_hung_unit_on_a_dask_worker_is_stopped_at_its_deadline_or_when_cancell
 
 def test_ompl_max_mem_stops_only_a_planner_that_polls(tmp_path):
     """What OMPL's ``maxMem`` enforces: a termination condition, seen only by a planner that
-    polls it, which then stops as for a time-out. The engines' own limit is tested above."""
+    polls it, which then stops as for a time-out. The backends' own limit is tested above."""
     script = (
-        "from study.run.unit import run_unit\n"
+        "from study.run.unit_benchmark import run_unit\n"
         "from study.units import PlannerConfig, Unit\n"
         "unit = Unit('t', 'paper-50x50', 'paper', (2, 47), (45, 3),\n"
         "            (PlannerConfig('hog', 'test-hog-polling'),), seed=1, time_limit_s=20.0,\n"

@@ -22,7 +22,7 @@ import pytest
 
 from study.cli import main
 from study.results import ResultStore
-from study.run.engines import DaskEngine, EngineError, _environment_variable
+from study.run.backends import BackendError, DaskBackend, _environment_variable
 from tests.study.run.test_dask_faults import RUN_S, cluster, write_experiment
 from tests.study.run.test_unit_isolation import TINY
 
@@ -110,8 +110,8 @@ def test_a_study_runs_on_a_tls_cluster_that_refuses_plain_tcp(
         # A plain client reaches the port, and the scheduler drops it.
         plain = address.replace("tls://", "tcp://", 1)
         refused = re.escape(f"cannot reach the Dask scheduler at {plain}: ")
-        with pytest.raises(EngineError, match=refused):
-            DaskEngine(plain, connect_timeout_s=5.0)
+        with pytest.raises(BackendError, match=refused):
+            DaskBackend(plain, connect_timeout_s=5.0)
     out = tmp_path / "out"
     command = ["run", str(tiny_file), "--out", str(out), "--scheduler", address]
     driver = subprocess.run(

@@ -21,10 +21,10 @@ from collections.abc import Callable
 import pandas as pd
 import pytest
 
-from study.run.engines import (
+from study.run.backends import (
     POLL_S,
     ForkServer,
-    LocalEngine,
+    LocalBackend,
     UnitFailure,
     UnitProcess,
     _UnitStarter,
@@ -104,8 +104,8 @@ def test_forked_units_give_the_rows_and_seeds_of_fresh_interpreters():
         Unit("fork", "paper-50x50", "paper", (2, 47), (45, 3), configs, seed=4, runs=2,
              time_limit_s=0.1),
     ]  # fmt: skip
-    forked = dict(LocalEngine(1).run(units))
-    fresh = dict(LocalEngine(1, fork_server=False).run(units))
+    forked = dict(LocalBackend(1).run(units))
+    fresh = dict(LocalBackend(1, fork_server=False).run(units))
     for unit in units:
         assert isinstance(forked[unit], UnitOutcome) and isinstance(fresh[unit], UnitOutcome)
         pd.testing.assert_frame_equal(
@@ -163,7 +163,7 @@ def wait_for(condition: Callable[[], object], what: str) -> None:
 
 
 def test_a_dead_server_fails_its_unit_and_a_new_one_forks_the_next(crash_site, tmp_path, caplog):
-    starter = _UnitStarter()  # what either engine starts its units with
+    starter = _UnitStarter()  # what either backend starts its units with
     try:
         hung = starter.start(HUNG, tmp_path, 300.0)  # only the server's death ends it
         (server,) = fork_servers({os.getpid()})
@@ -172,7 +172,7 @@ def test_a_dead_server_fails_its_unit_and_a_new_one_forks_the_next(crash_site, t
         assert failure == UnitFailure(
             HUNG.key(), "its fork server died, and the unit process with it"
         )
-        with caplog.at_level(logging.WARNING, logger="study.run.engines"):
+        with caplog.at_level(logging.WARNING, logger="study.run.backends"):
             outcome = finish(starter.start(NORMAL, tmp_path, 120.0))
         assert isinstance(outcome, UnitOutcome)
         replaced = f"the fork server (pid {server}) was killed by SIGKILL; starting a new one"
@@ -195,7 +195,7 @@ def test_a_server_that_still_looks_alive_when_it_is_gone_is_replaced(tmp_path, c
         alive = ForkServer.alive
         looks = iter([True])  # its first look: alive
         monkeypatch.setattr(ForkServer, "alive", lambda self: next(looks, None) or alive(self))
-        with caplog.at_level(logging.WARNING, logger="study.run.engines"):
+        with caplog.at_level(logging.WARNING, logger="study.run.backends"):
             outcome = finish(starter.start(NORMAL, tmp_path, 120.0))
         assert isinstance(outcome, UnitOutcome)
         replaced = f"the fork server (pid {server}) was killed by SIGKILL; starting a new one"

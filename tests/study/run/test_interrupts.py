@@ -20,7 +20,7 @@ from study.cli import main
 from study.columns import TIMING
 from study.experiment import load_experiment
 from study.results import ResultStore
-from study.run.engines import execute
+from study.run.backends import execute
 from study.run.runner import run_study
 
 # Two units (the map's own query and a random one), one run of two grid planners each.
@@ -44,12 +44,12 @@ VIEWS = {"bestPlannerConfigsPerExperiment", "bestPlannerConfigs"}
 CODE = {"commit", "dirty", "diff_sha256"}
 
 
-class InProcessEngine:
+class InProcessBackend:
     """Runs each unit in this process: the commit under test is the real one, without the
     seconds a fresh unit process takes to start."""
 
     def describe(self) -> str:
-        return "in-process test engine"
+        return "in-process test backend"
 
     def run(self, units):
         for unit in units:
@@ -82,20 +82,20 @@ def experiment_file(folder) -> Path:
 def reference(experiment_file, folder) -> ResultStore:
     """The experiment run without interruption."""
     out = folder / "reference"
-    summary = run_study(load_experiment(experiment_file), out, InProcessEngine())
+    summary = run_study(load_experiment(experiment_file), out, InProcessBackend())
     assert summary.units_committed == UNITS and not summary.failures
     return ResultStore(out)
 
 
-def in_process_engine(monkeypatch: pytest.MonkeyPatch) -> None:
-    """`study run` on the in-process engine."""
-    monkeypatch.setattr("study.commands.run.LocalEngine", lambda workers=None: InProcessEngine())
+def in_process_backend(monkeypatch: pytest.MonkeyPatch) -> None:
+    """`study run` on the in-process backend."""
+    monkeypatch.setattr("study.commands.run.LocalBackend", lambda workers=None: InProcessBackend())
 
 
 @pytest.fixture()
 def in_process(monkeypatch):
-    """`study run` on the in-process engine."""
-    in_process_engine(monkeypatch)
+    """`study run` on the in-process backend."""
+    in_process_backend(monkeypatch)
 
 
 def comparable(frame: pd.DataFrame) -> pd.DataFrame:
@@ -221,7 +221,7 @@ def run_interrupted(experiment_file: Path, out: Path, point: str, signum: int, u
         status = 1
         try:
             with pytest.MonkeyPatch.context() as monkeypatch:
-                in_process_engine(monkeypatch)
+                in_process_backend(monkeypatch)
                 arm(monkeypatch, point, signum, unit)
                 status = main(["run", str(experiment_file), "--out", str(out)])
         finally:
@@ -300,6 +300,6 @@ def test_a_signal_found_by_polling_is_finished_or_undone_by_resume(
             raise
         assert os.waitstatus_to_exitcode(status) in (130, -signal.SIGKILL)
         with pytest.MonkeyPatch.context() as monkeypatch:
-            in_process_engine(monkeypatch)
+            in_process_backend(monkeypatch)
             assert main(["run", str(experiment_file), "--out", str(out), "--resume"]) == 0
         assert_same_as(out, reference)

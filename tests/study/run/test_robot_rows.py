@@ -8,7 +8,7 @@ import sqlite3
 
 import maps
 from study.results import ResultStore
-from study.run.unit import run_unit
+from study.run.unit_benchmark import run_unit
 from study.units import PlannerConfig, Unit
 
 

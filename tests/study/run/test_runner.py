@@ -1,4 +1,4 @@
-"""The study runner: `study run`, local and Dask engines, commits that survive a kill, resume."""
+"""The study runner: `study run`, local and Dask backends, commits that survive a kill, resume."""
 
 from __future__ import annotations
 
@@ -23,8 +23,8 @@ from study.cli import main
 from study.columns import TIMING
 from study.experiment import load_experiment
 from study.results import ResultStore
-from study.run.engines import DaskEngine, EngineError, LocalEngine, UnitFailure, execute
-from study.run.progress import Progress
+from study.run.backends import BackendError, DaskBackend, LocalBackend, UnitFailure, execute
+from study.run.progress_bar import Progress
 from study.run.runner import Narrowing, plan, run_study
 from study.units import PlannerConfig, Unit
 
@@ -53,7 +53,7 @@ def experiment_file(tmp_path):
 
 @pytest.fixture(scope="module")
 def reference(tmp_path_factory):
-    """The small experiment run without interruption by the local engine."""
+    """The small experiment run without interruption by the local backend."""
     folder = tmp_path_factory.mktemp("reference")
     path = folder / "small.yaml"
     path.write_text(EXPERIMENT)
@@ -104,11 +104,11 @@ def test_dask_cluster_gives_the_same_rows(reference, tmp_path):
     with LocalCluster(
         n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
     ) as cluster:
-        engine = DaskEngine(cluster)
+        backend = DaskBackend(cluster)
         try:
-            summary = run_study(experiment, tmp_path / "dask", engine)
+            summary = run_study(experiment, tmp_path / "dask", backend)
         finally:
-            engine.close()
+            backend.close()
     assert summary.units_committed == 6 and not summary.failures
     ours = comparable(ResultStore(tmp_path / "dask").read_runs())
     theirs = comparable(store.read_runs())
@@ -145,8 +145,8 @@ def test_bad_options_are_one_line_errors(experiment_file, tmp_path, capsys):
     assert "nope" in capsys.readouterr().err
     with pytest.raises(SystemExit):
         main(["run", str(experiment_file), "--runs", "0"])
-    with pytest.raises(EngineError, match=r"cannot reach the Dask scheduler at tcp://127\.0"):
-        DaskEngine("tcp://127.0.0.1:9", connect_timeout_s=1.0)
+    with pytest.raises(BackendError, match=r"cannot reach the Dask scheduler at tcp://127\.0"):
+        DaskBackend("tcp://127.0.0.1:9", connect_timeout_s=1.0)
 
 
 def test_narrowing_is_applied_and_recorded(experiment_file, tmp_path, capsys):
@@ -167,7 +167,7 @@ class FlakyEngine:
         self.attempts: dict[str, int] = {}
 
     def describe(self) -> str:
-        return "flaky test engine"
+        return "flaky test backend"
 
     def run(self, units):
         for unit in units:
@@ -189,9 +189,9 @@ def test_a_failed_unit_is_retried_once_then_recorded(tmp_path):
         )
     )
     experiment = load_experiment(path)
-    engine = FlakyEngine({"paper-10x10": 1, "paper-20x20": 2})
-    summary = run_study(experiment, tmp_path / "out", engine)
-    assert engine.attempts == {"paper-10x10": 2, "paper-20x20": 2}
+    backend = FlakyEngine({"paper-10x10": 1, "paper-20x20": 2})
+    summary = run_study(experiment, tmp_path / "out", backend)
+    assert backend.attempts == {"paper-10x10": 2, "paper-20x20": 2}
     assert summary.units_committed == 1 and summary.units_failed == 1
     (failure,) = summary.failures
     assert failure["benchmark"] == "small/paper-20x20/paper" and failure["error"] == "worker lost"
@@ -213,7 +213,7 @@ def test_a_unit_past_its_deadline_is_stopped():
         time_limit_s=2.0,
     )
     t0 = time.monotonic()
-    ((_, failure),) = list(LocalEngine(1, deadline=lambda u: 1.0).run([unit]))
+    ((_, failure),) = list(LocalBackend(1, deadline=lambda u: 1.0).run([unit]))
     assert isinstance(failure, UnitFailure) and "no result within 1 s" in failure.error
     assert time.monotonic() - t0 < 8
 

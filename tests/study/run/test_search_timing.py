@@ -8,7 +8,7 @@ import numpy as np
 
 import maps
 from maps.grid import GridMap
-from planners.api import Search
+from planners.query.search import Search
 from study.run import search_timing
 from study.run.search_timing import floor_goal, time_searches
 

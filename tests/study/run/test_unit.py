@@ -1,4 +1,4 @@
-"""Units as OMPL Benchmarks: our columns in the log, the database, the Parquet table, engines."""
+"""Units as OMPL Benchmarks: our columns in the log, the database, the Parquet table, backends."""
 
 from __future__ import annotations
 
@@ -21,9 +21,11 @@ from study.cli import main
 from study.columns import TIMING
 from study.experiment import load_experiment
 from study.results import ResultStore, load_results, runs_frame
-from study.run.engines import LocalEngine, UnitFailure, _exit_reason
+from study.run.backends import LocalBackend, UnitFailure, _exit_reason
+from study.run.log_rows import STATUS_NAMES
+from study.run.log_text import benchmark_name, log_text, utf8_text
 from study.run.runner import plan
-from study.run.unit import STATUS_NAMES, benchmark_name, log_text, run_unit, utf8_text
+from study.run.unit_benchmark import run_unit
 from study.units import PlannerConfig, Unit
 
 PAPER_MAPS = ["paper-10x10", "paper-20x20", "paper-50x50"]
@@ -40,11 +42,11 @@ def paper_unit(map_name: str, planners=GRID_CONFIGS, **kwargs) -> Unit:
 
 @pytest.fixture(scope="module")
 def paper_store(tmp_path_factory):
-    """The grid planners and two baselines on the three paper maps, run by the local engine."""
+    """The grid planners and two baselines on the three paper maps, run by the local backend."""
     store = ResultStore(tmp_path_factory.mktemp("results"))
     configs = (*GRID_CONFIGS, PlannerConfig("rrtc", "ompl-rrtconnect"))
     units = [paper_unit(name, configs) for name in PAPER_MAPS]
-    outcomes = dict(LocalEngine(2).run(units))
+    outcomes = dict(LocalBackend(2).run(units))
     for unit in units:
         assert not isinstance(outcomes[unit], UnitFailure), outcomes[unit]
         store.commit(outcomes[unit])
@@ -114,7 +116,7 @@ def test_every_baseline_returns_only_exactly_valid_paths():
     )
     # in worker processes: BIT* leaves a C++ reference cycle that nanobind reports at exit
     units = [paper_unit(name, configs, runs=1, time_limit_s=0.2) for name in PAPER_MAPS]
-    for _, outcome in LocalEngine(2).run(units):
+    for _, outcome in LocalBackend(2).run(units):
         rows = pd.DataFrame(outcome.rows)
         assert set(rows["planner_config"]) == set(BASELINES)
         exact = rows[rows["status"] == "exact solution"]
@@ -147,11 +149,11 @@ def test_time_limit_in_benchmark_is_a_prompt_timeout(tmp_path):
 
 
 def test_a_crashing_planner_is_a_crash_row_and_the_others_still_run():
-    def factory(name, si, grid, *, config_name, **params):
-        if config_name == "broken":
+    def factory(name, si, grid, *, display_name, **params):
+        if display_name == "broken":
             # the goal lies off this 1 x 1 map, so the search raises inside solve
-            return GridPlanner(si, np.zeros((1, 1), bool), name, name=config_name)
-        return make_ompl_planner(name, si, grid, config_name=config_name, **params)
+            return GridPlanner(si, np.zeros((1, 1), bool), name, display_name=display_name)
+        return make_ompl_planner(name, si, grid, display_name=display_name, **params)
 
     configs = (PlannerConfig("astar", "astar"), PlannerConfig("broken", "astar"))
     rows = pd.DataFrame(run_unit(paper_unit("paper-10x10", configs), planner_factory=factory).rows)
@@ -218,7 +220,7 @@ def test_database_opens_in_planner_arena_and_agrees_with_parquet(paper_store):
 def test_parallel_equals_sequential_and_seeds_reproduce(paper_store):
     store, units = paper_store
     unit = units[1]
-    again = runs_frame(dict(LocalEngine(1).run([unit]))[unit].rows)
+    again = runs_frame(dict(LocalBackend(1).run([unit]))[unit].rows)
     first = store.read_runs()
     first = first[first["unit_key"] == unit.key()].reset_index(drop=True)
     columns = [c for c in first.columns if c not in TIMING and not c.startswith("simplif")]
@@ -226,9 +228,9 @@ def test_parallel_equals_sequential_and_seeds_reproduce(paper_store):
     pd.testing.assert_frame_equal(first[columns], again[columns])
 
 
-def test_engine_reports_failures_per_unit():
+def test_backend_reports_failures_per_unit():
     bad = Unit("test", "no-such-map.map", "q", (0, 0), (1, 1), GRID_CONFIGS[:1], seed=1)
-    ((unit, failure),) = list(LocalEngine(1).run([bad]))
+    ((unit, failure),) = list(LocalBackend(1).run([bad]))
     assert unit == bad and isinstance(failure, UnitFailure)
     assert failure.error.startswith("MapFormatError: no-such-map.map")
     assert _exit_reason(-9) == "the worker process was killed by SIGKILL"
@@ -237,7 +239,7 @@ def test_engine_reports_failures_per_unit():
 def test_a_benchmark_run_leaves_nothing_on_stderr(tmp_path):
     script = textwrap.dedent(
         f"""
-        from study.run.engines import LocalEngine
+        from study.run.backends import LocalBackend
         from study.results import ResultStore
         from study.units import PlannerConfig, Unit
 
@@ -248,7 +250,7 @@ def test_a_benchmark_run_leaves_nothing_on_stderr(tmp_path):
             unit = Unit("t", "paper-50x50", "paper", (2, 47), (45, 3), configs, seed=3,
                         time_limit_s=0.1)
             store = ResultStore({str(tmp_path)!r})
-            for _, outcome in LocalEngine(1).run([unit]):
+            for _, outcome in LocalBackend(1).run([unit]):
                 store.commit(outcome)
             print(len(store.read_runs()))
 
@@ -300,7 +302,7 @@ def test_a_stochastic_planner_does_not_depend_on_the_other_planners():
         time_limit_s=0.2,
     )
     lengths = {}
-    for unit, outcome in LocalEngine(2).run([alone, crowded]):
+    for unit, outcome in LocalBackend(2).run([alone, crowded]):
         rows = [r for r in outcome.rows if r["planner_config"] == "rrtc"]
         lengths[len(unit.planners)] = [(r["run_seed"], r["length_cells"]) for r in rows]
     assert lengths[1] == lengths[3]

@@ -1,4 +1,4 @@
-"""Unit processes import nothing from the working directory, on either engine.
+"""Unit processes import nothing from the working directory, on either backend.
 
 ``study run`` (or ``dask worker``) is started in a folder that holds a decoy: a ``uuid.py``
 (which every unit process imports early) that records who imported it and then behaves as the
@@ -18,7 +18,7 @@ import pytest
 import study
 from study.cli import main
 from study.experiment import load_experiment
-from study.run.engines import execute
+from study.run.backends import execute
 from study.run.runner import plan
 from tests.study.run.test_dask_faults import cluster, write_experiment
 
@@ -74,10 +74,10 @@ def plant_study(folder: Path) -> None:
     )
     with open(decoy / "__init__.py", "a") as init:
         init.write(record_import(folder))
-    engines = decoy / "run" / "engines.py"
-    source = engines.read_text()
+    backends = decoy / "run" / "backends.py"
+    source = backends.read_text()
     assert source.count(SHADOWED) == 1, "the decoy's execute() must falsify the rows"
-    engines.write_text(source.replace(SHADOWED, FALSIFIED))
+    backends.write_text(source.replace(SHADOWED, FALSIFIED))
 
 
 DECOYS = {"uuid.py": plant_uuid, "study/": plant_study}

@@ -6,14 +6,15 @@ import multiprocessing
 
 import pandas as pd
 
-import planners.api
-import study.run.unit as unit_module
+import planners.query.search
+import study.run.measure as unit_module
 from planners.ompl import GridPlanner
-from study.run.unit import run_unit
+from planners.smoothing.smoothers import SMOOTHERS as SMOOTHER_TABLE
+from study.run.unit_benchmark import run_unit
 from study.units import PlannerConfig
 from tests.study.run.test_unit import paper_unit
 
-SMOOTHERS = ("shortcut-arcs", "paper", "nav2-simple")
+SMOOTHERS = tuple(SMOOTHER_TABLE)
 CONFIGS = (
     *(PlannerConfig(f"astar-{s}", "astar", {"smooth": True, "smoother": s}) for s in SMOOTHERS),
     PlannerConfig("astar-max", "astar", {"ompl_simplifier": "simplify-max"}),
@@ -26,8 +27,8 @@ def test_smoothers_simplifiers_and_metrics_run_on_the_map_before_the_first_run(m
     read-only array among them): only a call on the unit's own grid keeps that out of the
     first run's smoothing time (58–66 ms against 0.19 ms later, seconds with a cold cache)."""
     calls: list[tuple[str, tuple[int, ...]]] = []
-    smooth_path, simplify = planners.api.smooth_path, GridPlanner._simplify
-    path_metrics, before = unit_module.path_metrics, unit_module._RunCollector.before
+    smooth_path, simplify = planners.query.search.smooth_path, GridPlanner._simplify
+    path_metrics, before = unit_module.path_metrics, unit_module.RunCollector.before
 
     def smoothing(smoother, occupancy, *args, **kwargs):
         calls.append((smoother, occupancy.shape))
@@ -45,10 +46,10 @@ def test_smoothers_simplifiers_and_metrics_run_on_the_map_before_the_first_run(m
         calls.append(("run", ()))
         return before(self, planner)
 
-    monkeypatch.setattr(planners.api, "smooth_path", smoothing)
+    monkeypatch.setattr(planners.query.search, "smooth_path", smoothing)
     monkeypatch.setattr(GridPlanner, "_simplify", simplifying)
     monkeypatch.setattr(unit_module, "path_metrics", measuring)
-    monkeypatch.setattr(unit_module._RunCollector, "before", starting_a_run)
+    monkeypatch.setattr(unit_module.RunCollector, "before", starting_a_run)
     rows = pd.DataFrame(run_unit(paper_unit("paper-20x20", CONFIGS, runs=2)).rows)
     assert len(rows) == 2 * len(CONFIGS) and rows["error"].isna().all()
     untimed = calls[: calls.index(("run", ()))]

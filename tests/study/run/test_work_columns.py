@@ -6,7 +6,7 @@ import math
 import sqlite3
 
 from study.results import ResultStore
-from study.run.unit import run_unit
+from study.run.unit_benchmark import run_unit
 from study.units import PlannerConfig
 from tests.study.run.test_unit import paper_unit
 

@@ -1,0 +1,5 @@
+"""The searches: A* (and Dijkstra), bidirectional A*, Theta* and its lazy and Nav2 variants, and
+Jump Point Search with its scans, JPS+ and bidirectional JPS (:mod:`planners.search.jps`).
+Each is a compiled kernel and an engine class that implements
+:class:`planners.kernels.engine.Engine`.
+"""
