@@ -23,7 +23,7 @@ search. Ours: ``astar``, ``jps``, ``improved-hybrid-astar`` with ``smooth=False`
 ``bidirectional-astar``, on a :class:`maps.GridMap` (``--array`` passes the raw ndarray
 instead, for which nothing per map can be cached).
 
-Then whether each of ours meets issue 11's target of a fixed cost of at most 10 µs on the
+Then whether each of ours meets the target of a fixed cost of at most 10 µs on the
 10×10 one-step query (with pyastar2d's whole call there beside it), and where the fixed cost
 goes on that query: one call of
 :func:`planners.solve` taken apart into the stages ``planners.query.search.solve_at_once`` runs (the
@@ -62,7 +62,7 @@ OURS: dict[str, dict[str, Any]] = {
     "bidirectional-astar": {},
 }
 PEER = "pyastar2d"
-# Issue 11's target for the part of a call that is not the search, and where it is read.
+# The target for the part of a call that is not the search, and where it is read.
 TARGET_FIXED_US = 10.0
 TARGET_QUERY = (10, "one-step")
 
@@ -234,7 +234,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 )
             sys.stdout.flush()
     print(
-        f"\nTarget (issue 11): fixed cost ≤ {TARGET_FIXED_US:g} µs on the {TARGET_QUERY[0]}x"
+        f"\nTarget: fixed cost ≤ {TARGET_FIXED_US:g} µs on the {TARGET_QUERY[0]}x"
         f"{TARGET_QUERY[0]} {TARGET_QUERY[1]} query; pyastar2d's whole call there "
         f"{1e6 * target[PEER]['call']:.1f} µs"
     )

@@ -23,23 +23,17 @@ SUB_PACKAGES = sorted(
     if path.parent != ROOT
 )
 # Which rooms a room may not import from.
+_ABOVE_THE_GROUND_FLOOR = (
+    "planners.search",
+    "planners.methods",
+    "planners.smoothing",
+    "planners.query",
+    "planners.ompl",
+    "planners.registry",
+)
 FORBIDDEN = {
-    "planners.geometry": (
-        "planners.search",
-        "planners.methods",
-        "planners.smoothing",
-        "planners.query",
-        "planners.ompl",
-        "planners.registry",
-    ),
-    "planners.costs": (
-        "planners.search",
-        "planners.methods",
-        "planners.smoothing",
-        "planners.query",
-        "planners.ompl",
-        "planners.registry",
-    ),
+    "planners.geometry": _ABOVE_THE_GROUND_FLOOR,
+    "planners.costs": _ABOVE_THE_GROUND_FLOOR,
     "planners.grid": ("planners.search", "planners.methods", "planners.query", "planners.ompl"),
     "planners.kernels": ("planners.search", "planners.methods", "planners.query", "planners.ompl"),
     "planners.search": ("planners.methods", "planners.query", "planners.ompl"),
