@@ -22,7 +22,32 @@ resolution_m: 0.1
 # (the same page's minimum travel width of 70 cm leaves it room). The Nav2 planners inflate
 # obstacles around it with Nav2's defaults (0.55 m, cost_scaling_factor 10); every row records
 # the robot, and the report compares each path's clearance with its radius.
-robot: {name: Pudu BellaBot, radius_m: 0.27, inflation_radius_m: 0.55, cost_scaling_factor: 10}
+robot:
+  name: Pudu BellaBot
+  radius_m: 0.27
+  inflation_radius_m: 0.55
+  cost_scaling_factor: 10
+  # Its body: the 565 x 537 mm rectangle of the same page's robot dimensions, long along its
+  # direction of travel, centred on the point it turns about (the page gives no axle position:
+  # centred is an assumption).
+  footprint_m: [[0.2825, 0.2685], [-0.2825, 0.2685], [-0.2825, -0.2685], [0.2825, -0.2685]]
+  # The page names no drive; a differential drive (it turns on the spot) is an assumption,
+  # that of the delivery robots Nav2 is set up for.
+  drive: differential
+  limits:
+    # Published: "Cruise speed 0.2-1.2 m/s (adjustable)", the same page's specifications.
+    max_speed_mps: 1.2
+    # Not published; assumptions for a robot carrying open drinks on trays. 0.5 m/s^2 is a
+    # fifth of the Nav2 velocity smoother's default (2.5 m/s^2, for small research bases),
+    # reaching the top speed in 2.4 s; the tray does not care which way it is pushed, so the
+    # sideways (lateral) limit is the same 0.5 m/s^2.
+    max_acceleration_mps2: 0.5
+    max_lateral_acceleration_mps2: 0.5
+    # Not published; assumptions: 1 rad/s moves the body's corners (0.39 m out) at 0.39 m/s,
+    # a third of its top speed, and 1 rad/s^2 reaches it in 1 s; the Nav2 velocity smoother's
+    # defaults (2.5 rad/s, 3.2 rad/s^2) are for small research bases.
+    max_angular_speed_radps: 1.0
+    max_angular_acceleration_radps2: 1.0
 # The paper's security matrix: the robot's radius plus a 3 cm margin, 3 cells on the 0.1 m grid.
 safety: {distance_m: 0.3, d: 5, penalty: paper}
 maps:

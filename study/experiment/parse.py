@@ -46,6 +46,7 @@ from study.experiment.spec import (
     SafetySettings,
     ScenSample,
 )
+from study.robot.body import DRIVES, LIMIT_NAMES, Footprint, Limits, RobotError
 from study.units import (
     DEFAULT_SAFETY_DISTANCE_CELLS,
     DEFAULT_SAFETY_FACTOR,
@@ -395,9 +396,11 @@ class _Parser:
         data = self.mapping(raw, "robot", ROBOT_KEYS, "a mapping of " + ", ".join(ROBOT_KEYS))
         if data is None:
             return None
-        if "radius_m" not in data:
+        footprint, drive, limits = self.body(data)
+        if "radius_m" not in data and "footprint_m" not in data:
             self.add("robot.radius_m", "missing (the robot's inscribed radius in metres)")
-        radius = self.number(data, "radius_m", above=0.0, default=None, where="robot.radius_m")
+        derived = None if footprint is None else footprint.inscribed_radius_m
+        radius = self.number(data, "radius_m", above=0.0, default=derived, where="robot.radius_m")
         defaults = RobotSettings(radius_m=0.0)
         inflation, scaling = (
             self.number(data, key, above=0.0, default=getattr(defaults, key), where=f"robot.{key}")
@@ -409,6 +412,13 @@ class _Parser:
             name = ""
         if radius is None:
             return None
+        if footprint is not None and radius > footprint.circumscribed_radius_m:
+            self.add(
+                "robot.radius_m",
+                f"{radius:g} m is more than the footprint reaches from the robot's centre "
+                f"({footprint.circumscribed_radius_m:.4g} m)",
+            )
+            return None
         if inflation < radius:
             self.add(
                 "robot.inflation_radius_m",
@@ -417,8 +427,51 @@ class _Parser:
             )
             return None
         return RobotSettings(
-            radius_m=radius, name=name, inflation_radius_m=inflation, cost_scaling_factor=scaling
+            radius_m=radius,
+            name=name,
+            inflation_radius_m=inflation,
+            cost_scaling_factor=scaling,
+            footprint=footprint,
+            drive=drive,
+            limits=limits,
         )
+
+    def body(self, data: Mapping) -> tuple[Footprint | None, str, Limits | None]:
+        """The robot's footprint, drive and limits; the drive and limits need a footprint."""
+        footprint = None
+        if "footprint_m" in data:
+            try:
+                footprint = Footprint(data["footprint_m"])
+            except RobotError as exc:
+                self.add("robot.footprint_m", str(exc))
+        else:
+            for key in ("drive", "limits"):
+                if key in data:
+                    self.add(
+                        f"robot.{key}",
+                        "needs robot.footprint_m: the drive and limits are of the robot's body "
+                        "(without a footprint the robot is the disc of radius_m)",
+                    )
+        drive = data.get("drive", "differential")
+        if drive not in DRIVES:
+            valid = ", ".join(DRIVES)
+            self.add("robot.drive", f"unknown drive {short_repr(drive)}; valid: {valid}")
+            drive = "differential"
+        limits = None
+        if "limits" in data:
+            what = "a mapping of " + ", ".join(LIMIT_NAMES)
+            raw = self.mapping(data["limits"], "robot.limits", LIMIT_NAMES, what)
+            if raw is not None:
+                missing = [k for k in LIMIT_NAMES if k not in raw]
+                if missing:
+                    self.add("robot.limits", f"missing {', '.join(missing)}")
+                values = [
+                    self.number(raw, k, above=0.0, default=None, where=f"robot.limits.{k}")
+                    for k in LIMIT_NAMES
+                ]
+                if None not in values:
+                    limits = Limits(*values)
+        return footprint, drive, limits
 
     def maps(self, raw: Any) -> tuple[MapRef, ...]:
         if raw is _MISSING:

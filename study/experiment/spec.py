@@ -14,6 +14,7 @@ from planners.movement import DEFAULT_MOVEMENT
 from planners.security import safety_distance_cells
 from study.columns import METRICS
 from study.experiment.expand import expand
+from study.robot.body import Body, Footprint, Limits
 from study.units import (
     DEFAULT_SAFETY_DISTANCE_CELLS,
     DEFAULT_SAFETY_FACTOR,
@@ -43,7 +44,15 @@ TOP_LEVEL_KEYS = (
 SAFETY_KEYS = ("distance_cells", "distance_m", "d", "penalty")
 
 
-ROBOT_KEYS = ("name", "radius_m", "inflation_radius_m", "cost_scaling_factor")
+ROBOT_KEYS = (
+    "name",
+    "radius_m",
+    "inflation_radius_m",
+    "cost_scaling_factor",
+    "footprint_m",
+    "drive",
+    "limits",
+)
 
 
 PENALTIES = ("paper", "cost")
@@ -91,7 +100,8 @@ class SafetySettings:
 
 @dataclass(frozen=True)
 class RobotSettings:
-    """The robot an experiment plans for: its size, and Nav2's inflation of obstacles around it.
+    """The robot an experiment plans for: its size, Nav2's inflation of obstacles around it, and
+    optionally its real body (footprint, drive, limits).
 
     Every planner with a parameter of the same name (the Nav2 planners' ``robot_radius_m``,
     ``inflation_radius_m``, ``cost_scaling_factor``) gets these values unless its configuration
@@ -108,12 +118,28 @@ class RobotSettings:
         How far the inflation cost reaches from obstacles, in metres (Nav2's default 0.55).
     cost_scaling_factor : float
         The inflation cost's decay per metre (Nav2's default 10).
+    footprint : Footprint or None
+        The body's polygon in metres; without it the robot is the disc of ``radius_m``, and
+        ``radius_m`` is the footprint's inscribed radius where the file gives no radius.
+    drive : str
+        ``"differential"`` (turns in place; the default) or ``"car-like"`` (does not).
+    limits : Limits or None
+        Speed and acceleration limits, for the trip.
     """
 
     radius_m: float
     name: str = ""
     inflation_radius_m: float = NAV2_INFLATION_RADIUS_M
     cost_scaling_factor: float = NAV2_COST_SCALING_FACTOR
+    footprint: Footprint | None = None
+    drive: str = "differential"
+    limits: Limits | None = None
+
+    def body(self) -> Body | None:
+        """The robot's body for the sweep and the trip, or ``None`` for a disc robot."""
+        if self.footprint is None:
+            return None
+        return Body(self.footprint, self.drive, self.limits, self.name)
 
     def planner_params(self) -> dict[str, float]:
         """The planner parameters the robot sets, by name."""
