@@ -150,9 +150,8 @@ def final_points(result: SearchResult) -> list:
 
 def _body_lines(body: Body, checked: Sweep, timed: Trip | None) -> list[str]:
     name = body.name or "the robot"
-    turns = (
-        f"{checked.turns_in_place} turns in place ({math.degrees(checked.turn_in_place_rad):.1f}°)"
-    )
+    degrees = math.degrees(checked.turn_in_place_rad)
+    turns = f"turns in place {checked.turns_in_place} ({degrees:.1f}°)"
     if checked.feasible:
         head = f"body ({name}): clear, least clearance {checked.min_clearance_m:.3f} m"
     else:

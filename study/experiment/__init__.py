@@ -21,6 +21,15 @@ The format::
       distance_m: 0.3            # metres, rounded up to whole cells on each map
       d: 5                       # the paper's safety factor (default 5)
       penalty: paper             # "paper" (default) or "cost"
+    robot:                       # optional: the robot the Nav2 planners and the report use
+      name: Pudu BellaBot        # text, for the report
+      radius_m: 0.27             # inscribed radius (m); optional with a footprint (derived)
+      inflation_radius_m: 0.55   # Nav2's inflation (default 0.55 m), >= radius_m
+      cost_scaling_factor: 10    # Nav2's decay per metre (default 10)
+      footprint_m: [[0.28, 0.27], [-0.28, 0.27], [-0.28, -0.27], [0.28, -0.27]]
+      drive: differential        # "differential" (default; turns in place) or "car-like"
+      limits: {max_speed_mps: 1.2, max_acceleration_mps2: 0.5, max_angular_speed_radps: 1,
+               max_angular_acceleration_radps2: 1, max_lateral_acceleration_mps2: 0.5}
     maps:                        # catalogue names, globs over them or over files, map files
       - paper-*
       - {map: ../hotel.building.yaml, options: {level: L2, resolution_m: 0.1}}
@@ -48,6 +57,12 @@ Rules worth knowing:
   apart: ``min_distance_cells``, ``min_distance_m`` or ``min_distance_fraction`` (of the map's
   shorter side); none of them means any two different cells. Its ``seed`` and ``scen``'s
   default to the experiment's.
+* A ``robot`` without ``footprint_m`` is a disc of ``radius_m`` (``drive`` and ``limits``
+  need a footprint). A footprint is a simple polygon in metres in the robot's frame (``x``
+  forward), at least 3 corners, with the point it turns about, ``(0, 0)``, inside; without
+  ``radius_m`` the radius is its inscribed one, and a given ``radius_m`` (what the Nav2
+  planners inflate by) may not exceed the footprint's reach. ``limits`` gives all five values
+  or none (:mod:`study.robot`).
 * Query ids: a map's own queries keep their names (``paper``, ``arena.map.scen:12``), sampled
   ``.scen`` queries are ``scen-<line>``, random ones ``random-<i>``, pairs their ``id``.
   ``.scen`` optimal lengths become :attr:`Unit.reference_length` only for movement ``"8"``,

@@ -191,7 +191,7 @@ def _checked_points(raw: Any) -> tuple[tuple[float, float], ...]:
     if len(points) < 3:
         raise RobotError(f"{what}, got {len(points)}")
     polygon = shapely.Polygon(points)
-    if polygon.area <= 0.0:
+    if np.linalg.matrix_rank(np.subtract(points, points[0])) < 2:
         raise RobotError("the corners enclose no area (they lie on one line or repeat)")
     if not polygon.is_valid:
         raise RobotError(

@@ -198,8 +198,8 @@ def sweep(
     tree = shapely.STRtree(shrunk)
     hit_part, hit_cell = tree.query(parts, predicate="intersects")
     worst = 0.0
-    # Per motion, only its parts that meet a cell and the cells they meet matter (its steps
-    # overlap each other, so the parts are united before the blocked area is measured).
+    # Per motion, only its parts that meet a cell and the cells they meet matter (the steps of a
+    # rotation overlap each other, so the parts are united before the blocked area is measured).
     by_motion = owner[hit_part]
     for motion_id in np.unique(by_motion):
         mine = by_motion == motion_id

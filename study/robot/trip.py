@@ -103,12 +103,17 @@ def trip(points_m, body: Body) -> Trip:
     if motion.turns_in_place and not body.turns_in_place:
         nan = math.nan
         return Trip(False, nan, nan, motion.turns_in_place, nan)
+    if not len(motion.lengths):  # a path that never moves
+        return Trip(True, 0.0, 0.0, 0, 0.0)
     a, top = limits.max_acceleration_mps2, limits.max_speed_mps
     with np.errstate(divide="ignore"):
         arc_speed = np.sqrt(limits.max_lateral_acceleration_mps2 / motion.curvature)
     cap = np.concatenate([[0.0], np.minimum(arc_speed, top), [0.0]])
     # on a piece of an arc the robot is on the arc: its tighter end's limit holds all along
     piece_cap = np.where(motion.arc_piece, np.minimum(cap[:-1], cap[1:]), top)
+    # ... and so at its ends: the robot enters the arc at the arc's speed
+    cap[:-1] = np.minimum(cap[:-1], piece_cap)
+    cap[1:] = np.minimum(cap[1:], piece_cap)
     kappa = np.concatenate([[0.0], motion.curvature, [0.0]])
     piece_kappa = np.where(motion.arc_piece, np.maximum(kappa[:-1], kappa[1:]), 0.0)
     speed = cap.copy()
