@@ -184,9 +184,11 @@ def test_a_disc_footprint_gives_the_inscribed_radius_answer(seed):
 
 
 def test_a_path_off_the_map_is_blocked_and_a_long_way_from_walls_is_measured():
-    grid = GridMap(np.zeros((200, 200), dtype=bool), resolution_m=0.1)
-    far = sweep(grid, BELLABOT, [(10.0, 10.0), (10.5, 10.0)])
-    # the nearest obstacle is the map's right edge, 9 m away, far beyond the first search
-    assert far.feasible and far.min_clearance_m == pytest.approx(20.0 - 10.5 - 0.2825, abs=1e-9)
-    off = sweep(grid, BELLABOT, [(10.0, 10.0), (30.0, 10.0)])
+    occ = np.zeros((200, 200), dtype=bool)
+    occ[100, 140] = True  # one blocked cell, 3.5 m ahead (the square [14, 14.1] x [9.9, 10])
+    grid = GridMap(occ, resolution_m=0.1)
+    far = sweep(grid, BELLABOT, [(10.0, 9.95), (10.2, 9.95)])
+    # far beyond the first search: found by the second, nearer than the map's edge (9.7 m)
+    assert far.feasible and far.min_clearance_m == pytest.approx(14.0 - 10.2 - 0.2825, abs=1e-9)
+    off = sweep(grid, BELLABOT, [(1.0, 1.0), (30.0, 1.0)])
     assert not off.feasible and off.min_clearance_m == 0.0
