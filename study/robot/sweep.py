@@ -197,15 +197,7 @@ def sweep(
     cells, shrunk = _blocked_near(grid, motion.vertices, reach + NEAR_M)
     tree = shapely.STRtree(shrunk)
     hit_part, hit_cell = tree.query(parts, predicate="intersects")
-    worst = 0.0
-    # Per motion, only its parts that meet a cell and the cells they meet matter (the steps of a
-    # rotation overlap each other, so the parts are united before the blocked area is measured).
-    by_motion = owner[hit_part]
-    for motion_id in np.unique(by_motion):
-        mine = by_motion == motion_id
-        swept = shapely.union_all(parts[np.unique(hit_part[mine])])
-        blocked = shapely.union_all(shrunk[np.unique(hit_cell[mine])])
-        worst = max(worst, float(shapely.intersection(swept, blocked).area))
+    worst = _worst_overlap(parts, owner, shrunk, hit_part, hit_cell)
     feasible = hit_part.size == 0
     clearance = 0.0
     if feasible:
@@ -220,6 +212,38 @@ def sweep(
         turns_in_place=motion.turns_in_place,
         turn_in_place_rad=motion.turn_in_place_rad,
     )
+
+
+def _worst_overlap(
+    parts: np.ndarray,
+    owner: np.ndarray,
+    cells: np.ndarray,
+    hit_part: np.ndarray,
+    hit_cell: np.ndarray,
+) -> float:
+    """The largest blocked area one motion sweeps: the area of the union of its parts within
+    the union of the cells they meet.
+
+    A motion's blocked area is at most the area of the cells it meets (they do not overlap),
+    so motions are measured in decreasing order of that bound, until it falls to the largest
+    area found: most of a long path's colliding motions are never united.
+    """
+    if not hit_part.size:
+        return 0.0
+    by_motion = owner[hit_part]
+    pairs = np.unique(np.stack([by_motion, hit_cell], axis=1), axis=0)
+    upper = np.bincount(pairs[:, 0], shapely.area(cells[pairs[:, 1]]))
+    order = np.argsort(by_motion, kind="stable")
+    first = np.searchsorted(by_motion[order], np.arange(len(upper) + 1))
+    worst = 0.0
+    for motion_id in np.argsort(-upper, kind="stable"):
+        if upper[motion_id] <= worst:
+            break
+        mine = order[first[motion_id] : first[motion_id + 1]]
+        swept = shapely.union_all(parts[np.unique(hit_part[mine])])
+        blocked = shapely.union_all(cells[np.unique(hit_cell[mine])])
+        worst = max(worst, float(shapely.intersection(swept, blocked).area))
+    return worst
 
 
 def _posed(corners: np.ndarray, position: np.ndarray, angle: np.ndarray) -> np.ndarray:
