@@ -201,15 +201,7 @@ def max_curvature(points) -> float:
         return 0.0
     circle = menger_curvatures(vertices)
     legs = np.hypot(*np.diff(vertices, axis=0).T)
-    # on a circle of curvature κ a chord of length l spans 2 arcsin(l κ / 2) of arc
-    resolves = np.maximum(legs[:-1], legs[1:]) * circle <= 2.0 * math.sin(MAX_ARC_GAP_RAD / 2)
-    # ... and a vertex on an arc turns by half its two gaps: no more than one gap may span
-    # (the chord test alone passes a reversal, whose three points lie on a line)
-    resolves &= np.abs(turn) <= MAX_ARC_GAP_RAD * (1.0 + 1e-9)
-    same_arc = resolves[:-1] & resolves[1:] & (np.sign(turn[:-1]) == np.sign(turn[1:]))
-    on_arc = np.zeros(len(turn), dtype=bool)
-    on_arc[:-1] |= same_arc
-    on_arc[1:] |= same_arc
+    on_arc, _ = arc_bends(legs, circle, turn)
     corner = 2.0 * np.sin(0.5 * np.abs(turn)) / SAMPLE_STEP_CELLS
     return float(np.where(on_arc, circle, corner).max())
 
@@ -283,3 +275,40 @@ def path_metrics(
         safety_cost=safety_cost,
         unsafe_cells=len(unsafe),
     )
+
+
+def arc_bends(
+    legs: np.ndarray, circle: np.ndarray, turn: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Which bends of a path lie on an arc, by the rule of :func:`max_curvature`.
+
+    A bend *resolves* an arc when the circle through it and its two neighbours (curvature
+    ``circle``) puts each neighbour at most :data:`MAX_ARC_GAP_RAD` away on it and the bend turns
+    by no more; two consecutive bends that both resolve an arc and turn the same way lie on one.
+
+    Parameters
+    ----------
+    legs : ndarray, shape (n + 1,)
+        The lengths of the pieces between the path's vertices.
+    circle : ndarray, shape (n,)
+        The Menger curvature at each bend (interior vertex).
+    turn : ndarray, shape (n,)
+        The signed turn at each bend, in radians.
+
+    Returns
+    -------
+    on_arc : ndarray of bool, shape (n,)
+        The bends that lie on an arc.
+    same_arc : ndarray of bool, shape (n - 1,)
+        For each piece between two bends, whether both lie on one arc.
+    """
+    # on a circle of curvature κ a chord of length l spans 2 arcsin(l κ / 2) of arc
+    resolves = np.maximum(legs[:-1], legs[1:]) * circle <= 2.0 * math.sin(MAX_ARC_GAP_RAD / 2)
+    # ... and a vertex on an arc turns by half its two gaps: no more than one gap may span
+    # (the chord test alone passes a reversal, whose three points lie on a line)
+    resolves &= np.abs(turn) <= MAX_ARC_GAP_RAD * (1.0 + 1e-9)
+    same_arc = resolves[:-1] & resolves[1:] & (np.sign(turn[:-1]) == np.sign(turn[1:]))
+    on_arc = np.zeros(len(turn), dtype=bool)
+    on_arc[:-1] |= same_arc
+    on_arc[1:] |= same_arc
+    return on_arc, same_arc

@@ -3,7 +3,7 @@
 A path is a polyline of points in metres in the map's frame (:func:`map_metres` converts a
 planner's points in cell units). The robot's centre follows it exactly: along each piece it
 heads along the piece; at each bend (a vertex where the heading changes,
-:func:`planners.polyline.bends`) it turns from the one heading to the next, standing on the
+:func:`planners.geometry.polyline.bends`) it turns from the one heading to the next, standing on the
 vertex. Points on straight pieces and repeated points change nothing. The query gives no start
 or goal heading, so the robot starts heading along the first piece and ends along the last.
 
@@ -23,8 +23,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from maps.grid import GridMap
-from planners.polyline import bends, menger_curvatures
-from study.metrics import MAX_ARC_GAP_RAD
+from planners.geometry.polyline import bends, menger_curvatures
+from study.metrics import arc_bends
 
 
 @dataclass(frozen=True)
@@ -104,14 +104,8 @@ def path_motion(points_m) -> Motion:
         vertices, lengths = vertices[:1], np.zeros(0)
     headings = np.arctan2(steps[:, 1], steps[:, 0]) if len(lengths) else np.zeros(0)
     circle = menger_curvatures(vertices)
-    # As study.metrics.max_curvature: a bend resolves an arc when the circle through it and its
-    # neighbours puts each of them at most MAX_ARC_GAP_RAD away on it, and turns by no more.
-    resolves = np.maximum(lengths[:-1], lengths[1:]) * circle <= 2.0 * np.sin(MAX_ARC_GAP_RAD / 2)
-    resolves &= np.abs(turn) <= MAX_ARC_GAP_RAD * (1.0 + 1e-9)
-    same_arc = resolves[:-1] & resolves[1:] & (np.sign(turn[:-1]) == np.sign(turn[1:]))
-    on_arc = np.zeros(len(turn), dtype=bool)
-    on_arc[:-1] |= same_arc
-    on_arc[1:] |= same_arc
+    # The path metrics' rule for telling arcs from corners.
+    on_arc, same_arc = arc_bends(lengths, circle, turn)
     arc_piece = np.zeros(len(lengths), dtype=bool)
     arc_piece[1:-1] = same_arc
     return Motion(

@@ -34,7 +34,7 @@ from scipy import ndimage
 from scipy.optimize import brentq
 
 from maps.grid import GridMap
-from planners.polyline import resample
+from planners.geometry.polyline import resample
 from study.robot.body import Body, RobotError
 from study.robot.motion import Motion, path_motion
 

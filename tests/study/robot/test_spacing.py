@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from maps.grid import GridMap
-from planners.polyline import resample
+from planners.geometry.polyline import resample
 from study.robot import Body, Footprint, Limits, sweep, trip
 
 BOT = Body(Footprint.rectangle(0.565, 0.537), limits=Limits(1.2, 0.5, 1.0, 1.0, 0.5))

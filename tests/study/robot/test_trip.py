@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from planners.polyline import resample
+from planners.geometry.polyline import resample
 from study.robot import Body, Footprint, Limits, RobotError, trip
 from study.robot.trip import ramp_time
 
