@@ -41,10 +41,12 @@ class Column:
         ``"grid"`` (a grid planner's own search), ``"progress"`` (how a run's solution came
         and improved), ``"work"`` (the checks a run asked of our Python checkers),
         ``"metric"`` (:mod:`study.metrics`, every planner alike), ``"check"`` (the exact path
-        check), ``"simplified"`` (OMPL's simplifier, when an experiment asks) or
+        check), ``"simplified"`` (OMPL's simplifier, when an experiment asks), ``"body"`` (the
+        robot's footprint and trip, when the experiment's robot has a footprint) or
         ``"derived"`` (computed when results are read).
     unit : str
-        ``"s"``, ``"cells"``, ``"m"``, ``"rad"``, ``"1/cell"``, ``"1/m"``, ``"count"`` or empty.
+        ``"s"``, ``"cells"``, ``"m"``, ``"m2"``, ``"m/s2"``, ``"rad"``, ``"1/cell"``, ``"1/m"``,
+        ``"count"`` or empty.
     label : str
         The axis label, with the unit.
     description : str
@@ -409,6 +411,95 @@ _ALL = (
         log_name="simplification time",
         timing=True,
     ),
+    # The robot's body along the path and the trip it makes (the experiment's robot has a
+    # footprint: study.robot.sweep and study.robot.trip), every planner alike.
+    Column(
+        "footprint_feasible",
+        dtype="bool",
+        group="body",
+        description="the robot's footprint, swept along the path, enters no blocked cell",
+        log_name="footprint feasible",
+    ),
+    Column(
+        "body_clearance_m",
+        dtype="float",
+        group="body",
+        unit="m",
+        label="body clearance (m)",
+        description="least distance between the swept footprint and a blocked cell (m)",
+        better="higher",
+        log_name="body clearance m",
+    ),
+    Column(
+        "worst_overlap_m2",
+        dtype="float",
+        group="body",
+        unit="m2",
+        label="worst overlap (m²)",
+        description="the largest blocked area the footprint sweeps in one motion (m²)",
+        better="lower",
+        log_name="worst overlap m2",
+    ),
+    Column(
+        "turns_in_place",
+        dtype="int",
+        group="body",
+        unit="count",
+        label="turns in place",
+        description="corners where the robot turns on the spot",
+        better="lower",
+        log_name="turns in place",
+    ),
+    Column(
+        "turn_in_place_rad",
+        dtype="float",
+        group="body",
+        unit="rad",
+        label="turning in place (rad)",
+        description="the total angle turned on the spot (rad)",
+        better="lower",
+        log_name="turn in place rad",
+    ),
+    Column(
+        "travel_time_s",
+        dtype="float",
+        group="body",
+        unit="s",
+        label="travel time (s)",
+        description="the trip's time from rest to rest under the robot's limits (s)",
+        better="lower",
+        log_name="travel time s",
+    ),
+    Column(
+        "peak_lateral_acceleration_mps2",
+        dtype="float",
+        group="body",
+        unit="m/s2",
+        label="peak lateral acceleration (m/s²)",
+        description="the largest sideways acceleration of the trip (m/s²)",
+        better="lower",
+        log_name="peak lateral acceleration mps2",
+    ),
+    Column(
+        "stops",
+        dtype="int",
+        group="body",
+        unit="count",
+        label="stops",
+        description="times the robot comes to rest between start and goal",
+        better="lower",
+        log_name="stops",
+    ),
+    Column(
+        "turning_time_s",
+        dtype="float",
+        group="body",
+        unit="s",
+        label="turning time (s)",
+        description="the trip's time spent turning in place (s)",
+        better="lower",
+        log_name="turning time s",
+    ),
     # OMPL's own columns whose database names hide a unit or collide with ours.
     Column(
         "ompl_time_s",
@@ -517,7 +608,7 @@ REPORT_METRICS: tuple[str, ...] = (
 # Log property name -> type, per group of the columns our runs write into OMPL's log.
 LOG_TYPES: dict[str, dict[str, str]] = {
     group: {c.log_name: c.log_type for c in _ALL if c.group == group and c.log_name}
-    for group in ("grid", "metric", "check", "simplified", "progress", "work")
+    for group in ("grid", "metric", "check", "simplified", "progress", "work", "body")
 }
 # Database name (the log's, spaces as _) -> Parquet name, where they differ.
 PARQUET_RENAMES: dict[str, str] = {

@@ -113,6 +113,13 @@ class Unit:
     robot_radius_m, inflation_radius_m, cost_scaling_factor : float or None
         That robot's inscribed radius and Nav2's inflation around it (the experiment's
         ``robot``); ``None`` without one.
+    robot_footprint_m : tuple of (float, float)
+        The robot's footprint polygon in metres, empty for a disc robot (no body to sweep).
+    robot_drive : str
+        Its drive (:data:`study.robot.body.DRIVES`), with a footprint.
+    robot_limits : tuple of float
+        Its motion limits in the order of :data:`study.robot.body.LIMIT_NAMES`, empty without
+        them (no trip to time).
     reference_length : float or None
         A known optimal length in cells (a Moving AI ``.scen`` query's), recorded with the runs.
     metrics : tuple of str
@@ -140,6 +147,9 @@ class Unit:
     robot_radius_m: float | None = None
     inflation_radius_m: float | None = None
     cost_scaling_factor: float | None = None
+    robot_footprint_m: tuple[tuple[float, float], ...] = ()
+    robot_drive: str = ""
+    robot_limits: tuple[float, ...] = ()
     reference_length: float | None = None
     metrics: tuple[str, ...] = ()
 
@@ -149,6 +159,21 @@ class Unit:
         object.__setattr__(self, "planners", tuple(self.planners))
         object.__setattr__(self, "metrics", tuple(self.metrics))
         object.__setattr__(self, "map_options", _frozen_params(self.map_options))
+        footprint = tuple((float(x), float(y)) for x, y in self.robot_footprint_m)
+        object.__setattr__(self, "robot_footprint_m", footprint)
+        object.__setattr__(self, "robot_limits", tuple(float(v) for v in self.robot_limits))
+
+    def robot_body(self):
+        """The robot's body for the footprint's sweep and the trip (a
+        :class:`study.robot.body.Body`), or ``None`` for a disc robot."""
+        if not self.robot_footprint_m:
+            return None
+        from study.robot.body import LIMIT_NAMES, Body, Footprint, Limits
+
+        limits = None
+        if self.robot_limits:
+            limits = Limits(**dict(zip(LIMIT_NAMES, self.robot_limits, strict=True)))
+        return Body(Footprint(self.robot_footprint_m), self.robot_drive, limits, self.robot)
 
     @property
     def benchmark_name(self) -> str:

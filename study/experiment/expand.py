@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import astuple
 from typing import TYPE_CHECKING, Any
 
 import maps
@@ -143,6 +144,7 @@ def expand(
                     cost_scaling_factor=(
                         experiment.robot.cost_scaling_factor if experiment.robot else None
                     ),
+                    **_robot_body(experiment.robot),
                     reference_length=reference,
                     metrics=experiment.metrics,
                 )
@@ -209,3 +211,15 @@ def _configure(experiment: Experiment, config: PlannerConfig, cells: int) -> Pla
         config.planner, config.param_dict, experiment.safety, cells, experiment.robot
     )
     return PlannerConfig(config.name, config.planner, params)
+
+
+def _robot_body(robot: RobotSettings | None) -> dict[str, Any]:
+    """The unit's fields for the robot's body (none for a disc robot)."""
+    if robot is None or robot.footprint is None:
+        return {}
+    limits = robot.limits
+    return {
+        "robot_footprint_m": robot.footprint.points_m,
+        "robot_drive": robot.drive,
+        "robot_limits": () if limits is None else tuple(astuple(limits)),
+    }

@@ -25,6 +25,9 @@ from planners.ompl import GridPlanner, reset_checker_counts
 from planners.ompl.setup import run_check_counts, stop_watch, watch_best_cost
 from study.columns import LOG_TYPES, METRICS
 from study.metrics import path_metrics
+from study.robot.motion import map_metres
+from study.robot.sweep import sweep
+from study.robot.trip import trip
 from study.run.convergence import (
     BEST_COST_KEYS,
     anytime_values,
@@ -38,10 +41,10 @@ from study.units import (
     run_seed,
 )
 
-# The least time between two polls of an anytime planner's best cost (planners.ompl.setup.
-# watch_best_cost): a poll costs about 2 µs, so at most 2 % of the planner's time.
 logger = logging.getLogger(__name__)
 
+# The least time between two polls of an anytime planner's best cost (planners.ompl.setup.
+# watch_best_cost): a poll costs about 2 µs, so at most 2 % of the planner's time.
 WATCH_PERIOD_S = 1e-4
 
 
@@ -69,6 +72,10 @@ class RunCollector:
         self.paths: list[dict[str, Any]] = []
         self._anytime = {c.name: planner_spec(c.planner).anytime for c in unit.planners}
         self._watched = False
+        self._body = unit.robot_body()
+        # The body's values of each path measured so far: a deterministic planner's runs repeat
+        # the same path, and its sweep is the dearest measurement.
+        self._body_values_of: dict[bytes, dict[str, Any]] = {}
 
     def before(self, planner: ob.Planner) -> None:
         # Each run's samplers are created in it, from OMPL's global generator: reseeding it
@@ -98,6 +105,8 @@ class RunCollector:
         }
         if self._unit.simplify:
             typed.update(LOG_TYPES["simplified"])
+        if self._body is not None:
+            typed.update(LOG_TYPES["body"])
         if isinstance(planner, GridPlanner):
             typed["graph states"] = "INTEGER"  # OMPL recorded 0: it cannot ask a Python planner
         try:
@@ -219,7 +228,35 @@ class RunCollector:
             if name in self._metrics
         }
         out["path valid"] = self._is_valid(points)
+        if self._body is not None:
+            out.update(self._body_values(points))
         return out
+
+    def _body_values(self, points: np.ndarray) -> dict[str, Any]:
+        """The robot's footprint swept along the path and its trip (study.robot), in metres."""
+        key = points.tobytes()
+        if key not in self._body_values_of:
+            metres = map_metres(self._grid, points)
+            swept = sweep(self._grid, self._body, metres)
+            values: dict[str, Any] = {
+                "footprint feasible": swept.feasible,
+                "body clearance m": swept.min_clearance_m,
+                "worst overlap m2": swept.worst_overlap_m2,
+                "turns in place": swept.turns_in_place,
+                "turn in place rad": swept.turn_in_place_rad,
+            }
+            if self._body.limits is not None:
+                timed = trip(metres, self._body)
+                values.update(
+                    {
+                        "travel time s": timed.time_s,
+                        "peak lateral acceleration mps2": timed.peak_lateral_acceleration_mps2,
+                        "stops": timed.stops if timed.drivable else None,
+                        "turning time s": timed.turning_time_s,
+                    }
+                )
+            self._body_values_of[key] = values
+        return self._body_values_of[key]
 
     def _simplified_values(self, path: og.PathGeometric | None) -> dict[str, Any]:
         if path is None:

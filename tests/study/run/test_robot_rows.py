@@ -9,7 +9,7 @@ import sqlite3
 import maps
 from study.results import ResultStore
 from study.run.unit_benchmark import run_unit
-from study.units import PlannerConfig, Unit
+from study.units import PlannerConfig, Unit, load_unit_map
 
 
 def _unit(**robot) -> Unit:
@@ -90,3 +90,43 @@ def test_the_database_carries_odd_map_and_query_names_whole_but_for_the_log_s_se
     with sqlite3.connect(store.database) as con:
         got = con.execute("SELECT study, map, query_id FROM experiments").fetchone()
     assert got == ("odd - study", str(path).replace(" = ", " - ").replace(";", ","), "q - 1")
+
+
+def test_a_robot_with_a_body_gets_the_footprint_and_the_trip_of_each_run_s_path():
+    from study.robot.body import Body, Footprint, Limits
+    from study.robot.motion import map_metres
+    from study.robot.sweep import sweep
+    from study.robot.trip import trip
+
+    limits = (0.8, 0.5, 1.0, 1.0, 0.4)
+    footprint = ((0.2, 0.15), (-0.2, 0.15), (-0.2, -0.15), (0.2, -0.15))
+    unit = _unit(
+        robot="box",
+        robot_radius_m=0.15,
+        inflation_radius_m=0.3,
+        cost_scaling_factor=10.0,
+        robot_footprint_m=footprint,
+        robot_drive="differential",
+        robot_limits=limits,
+    )
+    outcome = run_unit(unit)
+    body = Body(Footprint(footprint), "differential", Limits(*limits), "box")
+    grid = load_unit_map(unit)
+    by_config = {path["planner_config"]: path for path in outcome.paths}
+    for row in outcome.rows:
+        path = by_config[row["planner_config"]]
+        metres = map_metres(grid, list(zip(path["points_x"], path["points_y"], strict=True)))
+        swept, timed = sweep(grid, body, metres), trip(metres, body)
+        assert row["footprint_feasible"] == swept.feasible
+        assert math.isclose(row["body_clearance_m"], swept.min_clearance_m)
+        assert row["turns_in_place"] == swept.turns_in_place
+        assert math.isclose(row["travel_time_s"], timed.time_s)
+        assert row["stops"] == timed.stops
+        assert row["travel_time_s"] > row["length_cells"] * 0.25 / 0.8  # never above top speed
+
+
+def test_a_disc_robot_has_no_body_columns():
+    disc = {"inflation_radius_m": 0.6, "cost_scaling_factor": 4.0}
+    (row, _) = run_unit(_unit(robot="disc", robot_radius_m=0.3, **disc)).rows
+    assert "footprint_feasible" not in row or row["footprint_feasible"] is None
+    assert math.isnan(row.get("travel_time_s", math.nan))
