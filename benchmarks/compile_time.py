@@ -8,9 +8,8 @@ folder, so that numba compiles everything it needs and loads nothing:
   movement model, as ``warm_up`` does it), then the seconds the rest of
   ``planners.warm_up([name])`` adds (the smoothers, for a planner that smooths; not with
   ``--kernels-only``), and the process's peak resident memory (``ru_maxrss``) after each;
-* one process for the smoothers alone (``planners.query.warm.ensure_smoother_compiled`` in both
-corner
-  rules, as ``warm_up`` calls it);
+* one process for the smoothers alone (``planners.query.warm.ensure_smoother_compiled`` in
+  both corner rules, as ``warm_up`` calls it);
 * one process for the whole ``planners.warm_up()`` (every planner and the smoothers);
 * one process for the first ``planners.solve("jps", …)`` on a shipped map (``--map``, its
   longest scenario): what a newcomer waits for before a first result, imports and map loading
