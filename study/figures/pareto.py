@@ -1,4 +1,12 @@
-"""The planner-choice view: time to solution against path quality, every planner of one map."""
+"""The planner-choice view: time to solution against path quality, every planner of one map.
+
+A map's thirty-odd configurations share a handful of hues (one family per group), so the
+figures name on the plot itself the ones a reader looks for: the front (the configurations that
+no other beats on both axes) and those the report names (the paper's method, the fastest, the
+shortest …); the legend says only what labels cannot: the groups' markers, hollow, the front's
+line. :mod:`study.figures.interactive` draws the same points for the HTML report, where hovering
+names every one.
+"""
 
 from __future__ import annotations
 
@@ -6,6 +14,7 @@ from collections.abc import Sequence
 
 import numpy as np
 import pandas as pd
+from adjustText import adjust_text
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
@@ -15,9 +24,12 @@ from study.columns import HIGHER_IS_BETTER, label
 from study.figures.layout import _frozen, _legend_below
 from study.figures.style import (
     FONT_PT,
+    GROUPS,
     PAGE_IN,
     REFERENCE_LINE,
     SMALL_PT,
+    TINY_PT,
+    PlannerStyle,
     budget_bound,
     configurations,
     planner_styles,
@@ -28,6 +40,17 @@ TIME_METRIC = "ompl_time_s"
 
 
 QUALITY_METRICS = ("length_cells", "min_clearance_cells")
+
+# The robot figure's axes (columns of :func:`study.report.robot.robot_frame`): shorter (lower
+# x) and clearer (higher y) is better.
+ROBOT_AXES = ("length_ratio", "min_clearance_m")
+
+# Between the names of configurations drawn at the same point, which share a label.
+LABEL_SEPARATOR = ", "
+
+# Label placement: a fixed number of iterations (not adjustText's default time limit), so that
+# the same figure gets the same labels on a loaded machine as on an idle one.
+_ADJUST_ITERATIONS = 500
 
 
 def pareto_points(runs: pd.DataFrame, metrics: Sequence[str]) -> pd.DataFrame:
@@ -59,14 +82,43 @@ def frontier(x: np.ndarray, y: np.ndarray, *, higher_is_better: bool) -> np.ndar
     return np.array(kept, dtype=int)
 
 
-def pareto_figure(runs: pd.DataFrame, map_name: str, *, title: str | None = None) -> Figure:
+def front_of(
+    points: pd.DataFrame, x: str, y: str, *, excluded: frozenset[str] = frozenset()
+) -> list[str]:
+    """The configurations of ``points`` (indexed by configuration) on the front of ``x``
+    (lower is better) against ``y`` (`study.columns.HIGHER_IS_BETTER` says which way), in
+    order of ``x``, with every configuration that ties a front point exactly; those in
+    ``excluded`` (budget-bound times) neither join it nor push others off it.
+
+    >>> points = pd.DataFrame({"t": [1.0, 2, 3, 2], "length_cells": [5.0, 3, 4, 3]},
+    ...                       index=list("abcd"))
+    >>> front_of(points, "t", "length_cells")
+    ['a', 'b', 'd']
+    """
+    kept = points[~points.index.isin(excluded)]
+    if kept.empty:
+        return []
+    xs, ys = kept[x].to_numpy(float), kept[y].to_numpy(float)
+    corners = {(xs[i], ys[i]) for i in frontier(xs, ys, higher_is_better=y in HIGHER_IS_BETTER)}
+    on = [i for i in np.argsort(xs, kind="stable") if (xs[i], ys[i]) in corners]
+    return [kept.index[i] for i in on]
+
+
+def pareto_figure(
+    runs: pd.DataFrame,
+    map_name: str,
+    *,
+    title: str | None = None,
+    named: Sequence[str] = (),
+) -> Figure:
     """Time to solution against path length and against minimum clearance, every planner.
 
     One point per configuration (the medians over the map's queries of its per-query values),
     in its colour and marker (`style.planner_styles`); a hollow marker where the time is
     budget-bound (`style.budget_bound`: an anytime planner runs to its limit, so its time is
     the budget, not a time to solution). The dashed line joins the configurations that no other
-    beats on both axes (the Pareto front). The time axis is logarithmic.
+    beats on both axes (the Pareto front); those and ``named`` are labelled with their names,
+    placed clear of each other. The time axis is logarithmic.
 
     Parameters
     ----------
@@ -76,11 +128,14 @@ def pareto_figure(runs: pd.DataFrame, map_name: str, *, title: str | None = None
         The map (or map family, in a family view) whose runs are drawn.
     title : str, optional
         The figure's title; by default the map's name.
+    named : sequence of str, optional
+        Configurations to label besides the front (those the text names); any not drawn on
+        this map are left out.
 
     Returns
     -------
     matplotlib.figure.Figure
-        Two axes, a legend below them.
+        Two axes, a legend of the groups and marks below them.
     """
     looks = planner_styles(configurations(runs))
     on_map = runs[runs["map"] == map_name]
@@ -89,43 +144,126 @@ def pareto_figure(runs: pd.DataFrame, map_name: str, *, title: str | None = None
     points = pareto_points(on_map, (TIME_METRIC, *QUALITY_METRICS))
     bound = budget_bound(on_map)
     names = [n for n in looks if n in points.index]
-    fig = Figure(figsize=(PAGE_IN, 2.3 + 0.16 * -(-len(names) // 4)), layout="constrained")
+    points = points.loc[names]
+    fig = Figure(figsize=(PAGE_IN, 3.6), layout="constrained")
     axes = fig.subplots(1, len(QUALITY_METRICS), squeeze=False)[0]
+    fronts = {}
     for ax, metric in zip(axes, QUALITY_METRICS, strict=True):
-        _panel(ax, points.loc[names], metric, looks, bound)
-    _legend_below(fig, _handles(names, looks, bound))
-    fig.suptitle(
-        title or f"{map_name}: median over queries; hollow = time is the budget",
-        fontsize=FONT_PT,
+        fronts[metric] = front_of(points, TIME_METRIC, metric, excluded=bound)
+        _panel(ax, points, metric, looks, bound, fronts[metric])
+    _legend_below(fig, _legend(names, looks, bound, front=True))
+    fig.suptitle(title or f"{map_name}: median over queries", fontsize=FONT_PT)
+    _frozen(fig)
+    # Labels are placed once the layout has fixed the axes: placement works in display units.
+    for ax, metric in zip(axes, QUALITY_METRICS, strict=True):
+        shown = _labelled(names, fronts[metric], named)
+        x = points[TIME_METRIC].to_numpy(float) * 1e3
+        _label(ax, points.loc[shown], x, points[metric].to_numpy(float), looks, TIME_METRIC, metric)
+    return fig
+
+
+def _labelled(names: Sequence[str], front: Sequence[str], named: Sequence[str]) -> list[str]:
+    """The configurations to label: the front and ``named``, in the order of ``names``."""
+    wanted = set(front) | set(named)
+    return [n for n in names if n in wanted]
+
+
+def _label(
+    ax: Axes,
+    shown: pd.DataFrame,
+    x_all: np.ndarray,
+    y_all: np.ndarray,
+    looks: dict[str, PlannerStyle],
+    x: str,
+    y: str,
+) -> None:
+    """Name each of ``shown``'s configurations beside its point (configurations on the same
+    point share one label, their names joined by commas), the names pushed apart from each
+    other and from every point drawn (``x_all``, ``y_all``, in the axes' units)."""
+    scale = 1e3 if x == TIME_METRIC else 1.0
+    at: dict[tuple[float, float], list[str]] = {}
+    for name, row in shown.iterrows():
+        at.setdefault((row[x] * scale, row[y]), []).append(name)
+    texts = [
+        ax.text(
+            xi,
+            yi,
+            LABEL_SEPARATOR.join(names),
+            fontsize=TINY_PT,
+            color=looks[names[0]].colour if len(names) == 1 else REFERENCE_LINE,
+            zorder=4,
+            # Readable over the markers it may have to pass.
+            bbox={"boxstyle": "round,pad=0.1", "fc": "white", "ec": "none", "alpha": 0.75},
+        )
+        for (xi, yi), names in at.items()
+    ]
+    if not texts:
+        return
+    adjust_text(
+        texts,
+        x=x_all,
+        y=y_all,
+        ax=ax,
+        iter_lim=_ADJUST_ITERATIONS,
+        # Markers are several points wide: keep the names further off them and each other.
+        expand=(1.3, 1.8),
+        force_static=(0.3, 0.6),
+        force_text=(0.5, 1.0),
+        arrowprops={"arrowstyle": "-", "color": REFERENCE_LINE, "lw": 0.4},
     )
-    return _frozen(fig)
 
 
-def _handles(names: Sequence[str], looks: dict, bound: frozenset[str]) -> list[Line2D]:
-    """The legend's entry of each configuration: its marker, hollow where budget-bound."""
-    return [
+def _legend(
+    names: Sequence[str], looks: dict[str, PlannerStyle], bound: frozenset[str], *, front: bool
+) -> list[Line2D]:
+    """What the labels do not say: each group's marker and hues, hollow, the front's line."""
+    present = {looks[n].group.key for n in names}
+    handles = [
         Line2D(
             [],
             [],
             ls="none",
-            marker=looks[n].marker,
+            marker=group.marker,
             ms=4.5,
-            color=looks[n].colour,
-            markerfacecolor="none" if n in bound else looks[n].colour,
-            label=f"{n} (budget-bound)" if n in bound else n,
+            color=group.colours[0],
+            label=f"{group.title} ({sum(looks[n].group is group for n in names)})",
         )
-        for n in names
+        for group in GROUPS
+        if group.key in present
     ]
+    if bound & set(names):
+        handles.append(
+            Line2D(
+                [],
+                [],
+                ls="none",
+                marker="o",
+                ms=4.5,
+                color=REFERENCE_LINE,
+                markerfacecolor="none",
+                label="hollow: the time is the budget",
+            )
+        )
+    if front:
+        handles.append(
+            Line2D([], [], ls="--", lw=0.8, color=REFERENCE_LINE, label="front (labelled)")
+        )
+    return handles
 
 
-def _panel(ax: Axes, points: pd.DataFrame, metric: str, looks: dict, bound: frozenset[str]) -> None:
-    x = points[TIME_METRIC].to_numpy(float) * 1e3
-    y = points[metric].to_numpy(float)
-    for name, xi, yi in zip(points.index, x, y, strict=True):
+def _panel(
+    ax: Axes,
+    points: pd.DataFrame,
+    metric: str,
+    looks: dict[str, PlannerStyle],
+    bound: frozenset[str],
+    front: Sequence[str],
+) -> None:
+    for name, row in points.iterrows():
         look = looks[name]
         ax.plot(
-            xi,
-            yi,
+            row[TIME_METRIC] * 1e3,
+            row[metric],
             ls="none",
             marker=look.marker,
             ms=5,
@@ -134,11 +272,17 @@ def _panel(ax: Axes, points: pd.DataFrame, metric: str, looks: dict, bound: froz
             zorder=3,
         )
     # The front of the planners whose time is a time to solution.
-    timed = np.array([n not in bound for n in points.index])
-    if timed.sum() > 1:
-        front = frontier(x[timed], y[timed], higher_is_better=metric in HIGHER_IS_BETTER)
-        ax.plot(x[timed][front], y[timed][front], ls="--", lw=0.8, color=REFERENCE_LINE, zorder=2)
+    if len(front) > 1:
+        ax.plot(
+            points.loc[front, TIME_METRIC] * 1e3,
+            points.loc[front, metric],
+            ls="--",
+            lw=0.8,
+            color=REFERENCE_LINE,
+            zorder=2,
+        )
     ax.set_xscale("log")
+    ax.margins(x=0.06, y=0.12)  # room for the names of the points at the edges
     ax.set_xlabel("time to solution, OMPL's clock (ms)", fontsize=SMALL_PT)
     ax.set_ylabel(label(metric), fontsize=SMALL_PT)
     better = "higher" if metric in HIGHER_IS_BETTER else "lower"
@@ -168,6 +312,7 @@ def robot_figure(
     bound: frozenset[str],
     *,
     title: str,
+    named: Sequence[str] = (),
 ) -> Figure:
     """Length against least clearance for one robot, every configuration of one map.
 
@@ -176,6 +321,7 @@ def robot_figure(
     area growing with the logarithm of its median time to solution (hollow where that time is
     budget-bound). The robot's inscribed radius is a horizontal line: below it the robot's
     body meets an obstacle; the dashed line joins the configurations no other beats on both.
+    The front's configurations and ``named`` are labelled with their names.
 
     Parameters
     ----------
@@ -190,6 +336,8 @@ def robot_figure(
         The budget-bound configurations.
     title : str
         The figure's title.
+    named : sequence of str, optional
+        Configurations to label besides the front (those the text names).
 
     Returns
     -------
@@ -198,10 +346,11 @@ def robot_figure(
     looks = planner_styles(planners)
     names = [n for n in looks if n in points.index]
     points = points.loc[names]
-    fig = Figure(figsize=(PAGE_IN, 3.2 + 0.16 * -(-len(names) // 4)), layout="constrained")
+    fig = Figure(figsize=(PAGE_IN, 4.0), layout="constrained")
     ax = fig.subplots()
-    x = points["length_ratio"].to_numpy(float)
-    y = points["min_clearance_m"].to_numpy(float)
+    x_name, y_name = ROBOT_AXES
+    x = points[x_name].to_numpy(float)
+    y = points[y_name].to_numpy(float)
     areas = marker_areas(points["ompl_time_s"].to_numpy(float))
     for name, xi, yi, area in zip(names, x, y, areas, strict=True):
         look = looks[name]
@@ -214,10 +363,16 @@ def robot_figure(
             facecolors="none" if name in bound else look.colour,
             zorder=3,
         )
-    if len(names) > 1:
-        # Shorter (lower x) and clearer (higher y) is better.
-        front = frontier(x, y, higher_is_better=True)
-        ax.plot(x[front], y[front], ls="--", lw=0.8, color=REFERENCE_LINE, zorder=2)
+    front = front_of(points, x_name, y_name)
+    if len(front) > 1:
+        ax.plot(
+            points.loc[front, x_name],
+            points.loc[front, y_name],
+            ls="--",
+            lw=0.8,
+            color=REFERENCE_LINE,
+            zorder=2,
+        )
     ax.axhline(radius_m, color="#b2182b", lw=0.9, zorder=1)
     ax.annotate(
         f"robot's radius {radius_m:g} m: below it the robot meets an obstacle",
@@ -228,10 +383,17 @@ def robot_figure(
         fontsize=SMALL_PT,
         color="#b2182b",
     )
+    ax.margins(x=0.06, y=0.12)
     ax.set_xlabel("path length / shortest found on the query (median)", fontsize=SMALL_PT)
     ax.set_ylabel(f"{label('min_clearance_m')}, median", fontsize=SMALL_PT)
     ax.tick_params(which="both", labelsize=SMALL_PT)
     ax.grid(color="#e5e5e5", lw=0.5)
-    _legend_below(fig, _handles(names, looks, bound))
+    handles = _legend(names, looks, bound, front=True)
+    handles.append(
+        Line2D([], [], ls="none", marker="o", ms=2, color=REFERENCE_LINE, label="smaller: faster")
+    )
+    _legend_below(fig, handles)
     fig.suptitle(title, fontsize=FONT_PT)
-    return _frozen(fig)
+    _frozen(fig)
+    _label(ax, points.loc[_labelled(names, front, named)], x, y, looks, x_name, y_name)
+    return fig

@@ -22,6 +22,7 @@ import pandas as pd
 
 from study import figures, stats
 from study.columns import BUDGETS_MS, REPORT_METRICS, label, length_at, words
+from study.figures import interactive
 from study.figures.convergence import convergence_curves
 from study.figures.pareto import QUALITY_METRICS, TIME_METRIC, pareto_points
 from study.figures.style import budget_bound, configurations, planner_styles
@@ -100,14 +101,24 @@ def claims_table(runs: pd.DataFrame, rule: Rule = Rule()) -> tuple[pd.DataFrame,
     return pd.DataFrame(rows), checks
 
 
+def pareto_named(points: pd.DataFrame, bound: frozenset[str]) -> dict[str, str | None]:
+    """The configurations one map's time-against-quality figure names: the fastest whose
+    time is a time to solution (``None``: none is), the shortest path and the largest minimum
+    clearance (``points``: :func:`study.figures.pareto.pareto_points`)."""
+    timed = points[~points.index.isin(bound)]
+    return {
+        "fastest": timed[TIME_METRIC].idxmin() if len(timed) else None,
+        "shortest": points["length_cells"].idxmin(),
+        "widest": points["min_clearance_cells"].idxmax(),
+    }
+
+
 def pareto_words(points: pd.DataFrame, bound: frozenset[str], res: float | None) -> str:
     """What one map's time-against-quality figure shows, in numbers: the fastest planner
     whose time is a time to solution, the shortest path and the largest minimum clearance
     (``points``: :func:`study.figures.pareto.pareto_points`; ``res``: metres per cell)."""
-    timed = points[~points.index.isin(bound)]
-    fastest = timed[TIME_METRIC].idxmin() if len(timed) else None
-    shortest = points["length_cells"].idxmin()
-    widest = points["min_clearance_cells"].idxmax()
+    named = pareto_named(points, bound)
+    fastest, shortest, widest = named["fastest"], named["shortest"], named["widest"]
 
     def budget(name: str) -> str:
         return " — its time is its budget" if name in bound else ""
@@ -116,7 +127,7 @@ def pareto_words(points: pd.DataFrame, bound: frozenset[str], res: float | None)
     if fastest is not None:
         parts.append(
             f"fastest to a solution: `{fastest}` "
-            f"({human.duration(timed.loc[fastest, TIME_METRIC])})"
+            f"({human.duration(points.loc[fastest, TIME_METRIC])})"
         )
     parts.append(
         f"shortest path: `{shortest}` ({human.cells(points.loc[shortest, 'length_cells'], res)}"
@@ -129,13 +140,20 @@ def pareto_words(points: pd.DataFrame, bound: frozenset[str], res: float | None)
     return "Medians over queries: " + "; ".join(parts) + "."
 
 
+# The configurations every figure labels where they are drawn: the paper's method and the
+# search it improves on.
+ALWAYS_NAMED = (IMPROVED, TRADITIONAL)
+
+
 def _pareto_section(doc: Document, grouped: pd.DataFrame, unit: str) -> None:
     doc.heading("Which planner: time against path quality")
     doc.paragraph(
         f"Per {unit}: every configuration's median time to solution (OMPL's clock, the same "
         "for every planner) against its median path length and minimum clearance; a hollow "
         "marker is a budget-bound time (an anytime planner runs to its time limit), the dashed "
-        "line the front of the others."
+        "line the front of the others (no other configuration is both faster and better). "
+        "The front and the configurations named below are labelled; in report.html, hovering "
+        "any point names it."
     )
     bound = budget_bound(grouped)
     metres = resolutions(grouped)
@@ -144,10 +162,12 @@ def _pareto_section(doc: Document, grouped: pd.DataFrame, unit: str) -> None:
         points = pareto_points(on_map, (TIME_METRIC, *QUALITY_METRICS))
         if points.empty:
             continue
+        named = [*ALWAYS_NAMED, *filter(None, pareto_named(points, bound).values())]
         doc.figure(
             f"pareto-{map_name}",
             f"{map_name}: time to solution against path length and minimum clearance",
-            partial(figures.pareto_figure, grouped, map_name),
+            partial(figures.pareto_figure, grouped, map_name, named=named),
+            interactive=partial(interactive.pareto_plot, grouped, map_name),
         )
         doc.paragraph(pareto_words(points, bound, metres.get(map_name)))
 
@@ -162,6 +182,11 @@ def _robot_section(doc: Document, runs: pd.DataFrame, rule: Rule) -> None:
     doc.table(robot_table(frame))
     planners = configurations(runs)
     bound = budget_bound(runs)
+    # The recommendation's safest configuration and its shortest paths' one.
+    solved = frame[frame["solved"] > 0]
+    named = [*ALWAYS_NAMED, *frame["planner_config"].iloc[:1]]
+    if len(solved):
+        named.append(solved.loc[solved["length_ratio"].idxmin(), "planner_config"])
     for map_name in map_order(runs):
         points = robot_frame(runs[runs["map"] == map_name], robot).set_index("planner_config")
         points = points[points["solved"] > 0]
@@ -171,7 +196,18 @@ def _robot_section(doc: Document, runs: pd.DataFrame, rule: Rule) -> None:
         doc.figure(
             f"robot-{map_name}",
             f"{title}; marker area by time to solution",
-            partial(figures.robot_figure, points, robot.radius_m, planners, bound, title=title),
+            partial(
+                figures.robot_figure,
+                points,
+                robot.radius_m,
+                planners,
+                bound,
+                title=title,
+                named=named,
+            ),
+            interactive=partial(
+                interactive.robot_plot, points, robot.radius_m, planners, bound, title=title
+            ),
         )
 
 

@@ -3,7 +3,9 @@
 The same blocks give both files, so they never disagree; the HTML embeds its figures (PNG,
 base64), so it can be mailed or archived as one file. A figure is a block with a name and a
 function that draws it: building a document draws nothing, so its text can be made and read
-alone; :meth:`Document.figures` lists what a writer must draw into ``figures/<name>.png``.
+alone; :meth:`Document.figures` lists what a writer must draw into ``figures/<name>.png``. A
+figure may also have an interactive version (:mod:`study.figures.interactive`), which the HTML
+shows in its place, the static figure kept below it; the Markdown links the static one.
 
 >>> doc = Document("Demo")
 >>> doc.paragraph("Two numbers.")
@@ -43,6 +45,8 @@ class FigureBlock:
     name: str
     caption: str
     draw: Callable[[], Figure] = field(repr=False)
+    # What makes the interactive version (a Bokeh model), for the HTML only.
+    interactive: Callable[[], object] | None = field(default=None, repr=False)
 
     @property
     def png(self) -> str:
@@ -105,9 +109,16 @@ class Document:
         """A table; its builder formats the numbers (missing values are shown as —)."""
         self._blocks.append(("table", frame.reset_index(drop=True)))
 
-    def figure(self, name: str, caption: str, draw: Callable[[], Figure]) -> None:
-        """A figure, drawn only by a writer: linked from the Markdown, embedded in the HTML."""
-        self._blocks.append(("figure", FigureBlock(name, caption, draw)))
+    def figure(
+        self,
+        name: str,
+        caption: str,
+        draw: Callable[[], Figure],
+        interactive: Callable[[], object] | None = None,
+    ) -> None:
+        """A figure, drawn only by a writer: linked from the Markdown, embedded in the HTML;
+        ``interactive`` makes the model the HTML shows in its place (the PNG below it)."""
+        self._blocks.append(("figure", FigureBlock(name, caption, draw, interactive)))
 
     def details(self, summary: str) -> None:
         """Open a collapsible section (``<details>`` in the HTML) until :meth:`end_details`."""
@@ -178,20 +189,45 @@ class Document:
             elif kind == "end_details":
                 body.append("</details>")
             else:
-                data = base64.b64encode((Path(folder) / value.png).read_bytes()).decode()
-                caption = html.escape(value.caption)
-                body.append(
-                    f'<figure><img src="data:image/png;base64,{data}" alt="{caption}">'
-                    f"<figcaption>{caption}</figcaption></figure>"
-                )
+                body.append(_html_figure(value, Path(folder)))
+        interactive = any(block.interactive for block in self.figures())
         return (
             "<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'>"
             "<meta name='viewport' content='width=device-width, initial-scale=1'>"
             f"<title>{html.escape(self.title)}</title><style>{_CSS}</style>"
-            f"<script>{_PRINT_OPENS_DETAILS}</script></head><body>"
+            f"<script>{_PRINT_OPENS_DETAILS}</script>"
+            + (_interactive_library() if interactive else "")
+            + "</head><body>"
             + "\n".join(body)
             + "</body></html>\n"
         )
+
+
+def _html_figure(block: FigureBlock, folder: Path) -> str:
+    """A figure's HTML: its PNG embedded; with an interactive version, that version and the
+    PNG below it in a collapsed section (opened for print)."""
+    data = base64.b64encode((folder / block.png).read_bytes()).decode()
+    caption = html.escape(block.caption)
+    image = f'<img src="data:image/png;base64,{data}" alt="{caption}">'
+    if block.interactive is None:
+        return f"<figure>{image}<figcaption>{caption}</figcaption></figure>"
+    # Bokeh is imported only for a document that has interactive figures.
+    from study.figures.interactive import embed
+
+    return (
+        f'<figure class="interactive" data-figure="{html.escape(block.name)}">'
+        f"{embed(block.interactive())}"
+        f"<figcaption>{caption} (hover a point for its configuration and numbers; drag to "
+        "pan, scroll to zoom, click a legend entry to hide it)</figcaption>"
+        f"<details><summary>The static figure (as in report.md)</summary>{image}</details>"
+        "</figure>"
+    )
+
+
+def _interactive_library() -> str:
+    from study.figures.interactive import library
+
+    return library()
 
 
 def _markdown_table(frame: pd.DataFrame) -> list[str]:

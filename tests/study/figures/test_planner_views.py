@@ -63,7 +63,7 @@ def test_an_anytime_planner_is_budget_bound_and_hollow(runs):
     ]
     assert hollow == ["none"]
     legend = [t.get_text() for t in fig.legends[0].get_texts()]
-    assert "ompl-rrtstar (budget-bound)" in legend
+    assert "hollow: the time is the budget" in legend
 
 
 @given(st.lists(st.tuples(st.integers(0, 20), st.integers(0, 20)), min_size=1, max_size=30))
