@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import shlex
 from pathlib import Path
 
 from study.commands import COMMANDS
@@ -38,6 +39,32 @@ def rule_from(args: argparse.Namespace) -> Rule:
     return Rule(alpha=args.alpha, threshold=args.threshold)
 
 
+def add_page_option(parser: argparse.ArgumentParser, default: str) -> None:
+    """``--page FILE``: the results page of the documentation to write as well."""
+    parser.add_argument(
+        "--page",
+        type=Path,
+        metavar="FILE",
+        help="also write FILE, a results page for the documentation (MyST Markdown: the "
+        "report's first part under a header naming the code, run, machine and command), its "
+        f"figures copied into FILE's stem + '-figures/' beside it ({default})",
+    )
+
+
+def command_words(args: argparse.Namespace, *words: object) -> str:
+    """The command as a reader would type it again: ``study``, ``words``, and the options of
+    :func:`add_rule_options` and :func:`add_page_option` that were given."""
+    default = Rule()
+    words = ["study", *words]
+    if args.alpha != default.alpha:
+        words += ["--alpha", f"{args.alpha:g}"]
+    if args.threshold != default.threshold:
+        words += ["--threshold", f"{args.threshold:g}"]
+    if args.page is not None:
+        words += ["--page", args.page]
+    return shlex.join(str(w) for w in words)
+
+
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add ``study report``."""
     parser = subparsers.add_parser(
@@ -55,15 +82,21 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--out", type=Path, metavar="DIR", help="where to write (default: RESULTS_DIR)"
     )
+    add_page_option(parser, "default: none; the indoor study's is docs/results/indoor.md")
     add_rule_options(parser)
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Write the report; prints the files written."""
-    if args.out is not None:
-        utf8_path(args.out, "--out", "choose a folder whose name is UTF-8")
-    for path in write_report(args.results, args.out, rule_from(args)):
+    for option, path in (("--out", args.out), ("--page", args.page)):
+        if path is not None:
+            utf8_path(path, option, "choose a path whose name is UTF-8")
+    extra = ["--out", args.out] if args.out is not None else []
+    command = command_words(args, "report", args.results, *extra)
+    for path in write_report(
+        args.results, args.out, rule_from(args), page=args.page, command=command
+    ):
         print(path)
     return 0
 

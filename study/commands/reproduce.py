@@ -7,11 +7,12 @@ import time
 from pathlib import Path
 
 from study.commands import COMMANDS
-from study.commands._args import positive_int
-from study.commands.report import add_rule_options, rule_from
+from study.commands._args import positive_int, utf8_path
+from study.commands.report import add_page_option, add_rule_options, command_words, rule_from
 from study.errors import UsageError
 from study.experiment import load_experiment
 from study.report import write_report
+from study.report.page import SUMMARY_END, SUMMARY_START, has_summary_markers
 from study.results import ResultsError
 from study.run.engines import LocalEngine
 from study.run.folder_lock import writer_lock
@@ -20,6 +21,13 @@ from study.run.runner import Narrowing, identity, run_study, stored_identity
 
 # --quick: the paper query and two random queries per map, one run each (about a minute).
 QUICK = Narrowing(max_queries=3, runs=1)
+
+# A checkout's results page and README, relative to the folder the command runs in: written by
+# default when the full study is reported from its default folder there.
+PAGE = Path("docs") / "results" / "paper.md"
+
+
+README = Path("README.md")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -32,7 +40,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
             "write into DIR: the results (OMPL logs, results.db, runs.parquet), table2.csv, "
             "table2.md, figures/fig1..fig9 and more (PNG and PDF), report.md and report.html. "
             "Units already in DIR from the same experiment are kept, so an interrupted "
-            "reproduction continues where it stopped."
+            "reproduction continues where it stopped. Run in a checkout (a folder with docs/) "
+            f"without --quick or --out, it also writes the results page {PAGE.as_posix()} and "
+            f"the summary between the results-summary markers of {README}, if it has them."
         ),
     )
     parser.add_argument(
@@ -47,12 +57,22 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--out", type=Path, metavar="DIR", help="default: results/paper (or results/paper-quick)"
     )
     parser.add_argument("--workers", type=positive_int, metavar="N", help="local worker processes")
+    add_page_option(parser, f"default: {PAGE.as_posix()} as the description says")
+    parser.add_argument(
+        "--readme",
+        type=Path,
+        metavar="FILE",
+        help="rewrite the results' summary between FILE's <!-- results-summary:start --> and "
+        f"<!-- results-summary:end --> lines (default: {README} as the description says)",
+    )
     add_rule_options(parser)
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Run (unless --reuse) and report; prints a summary and the files written."""
+    # Where the page and the summary go is checked before the run, not after it.
+    page, readme = targets(args)
     experiment = load_experiment("paper")
     narrowing = QUICK if args.quick else Narrowing()
     out = args.out or Path("results") / ("paper-quick" if args.quick else "paper")
@@ -80,9 +100,44 @@ def run(args: argparse.Namespace) -> int:
             f"paper: {summary.units_committed} units run, {summary.units_already_done} kept "
             f"from before, {summary.units_failed} failed -> {out}"
         )
-    for path in write_report(out, rule=rule_from(args)):
+    for path in write_report(
+        out, rule=rule_from(args), page=page, summary=readme, command=_command(args)
+    ):
         print(path)
     return 1 if not args.reuse and summary.failures else 0
+
+
+def targets(args: argparse.Namespace) -> tuple[Path | None, Path | None]:
+    """The results page and the README to write: those given, or, for the full study reported
+    from its default folder in a checkout (a folder with ``docs/``), :data:`PAGE` and
+    :data:`README` (the README only where it has the summary's markers)."""
+    for option, path in (("--page", args.page), ("--readme", args.readme)):
+        if path is not None:
+            utf8_path(path, option, "choose a path whose name is UTF-8")
+    checkout = not args.quick and args.out is None and PAGE.parents[1].is_dir()
+    page = args.page or (PAGE if checkout else None)
+    readme = args.readme
+    if readme is not None and not has_summary_markers(readme):
+        raise UsageError(
+            f"--readme {readme}: not a readable file with the lines {SUMMARY_START} and "
+            f"{SUMMARY_END}, between which the summary goes"
+        )
+    if readme is None and checkout and has_summary_markers(README):
+        readme = README
+    return page, readme
+
+
+def _command(args: argparse.Namespace) -> str:
+    words = [
+        "reproduce",
+        *(["--quick"] if args.quick else []),
+        *(["--reuse"] if args.reuse else []),
+    ]
+    if args.out is not None:
+        words += ["--out", args.out]
+    if args.readme is not None:
+        words += ["--readme", args.readme]
+    return command_words(args, *words)
 
 
 def check_reusable(out: Path, stored: dict | None, wanted: dict) -> None:

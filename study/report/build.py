@@ -65,11 +65,13 @@ _NO_PROGRESS = pd.DataFrame(
 @dataclass
 class Report:
     """A built report: the document and, where the results hold the paper's maps, Table II
-    (its numbers, and the document of ``table2.md``)."""
+    (its numbers, and the document of ``table2.md``) and the claims' table."""
 
     document: Document
     table2: pd.DataFrame | None = None
     table2_document: Document | None = None
+    # The paper's claims, one line each (:func:`claims_table`), where the results hold them.
+    claims: pd.DataFrame | None = None
 
 
 def _grouping(runs: pd.DataFrame) -> tuple[pd.DataFrame, str]:
@@ -386,7 +388,7 @@ def _appendix(
     against: dict[str, pd.DataFrame],
     rule: Rule,
 ) -> None:
-    doc.heading("Appendix: every table and figure")
+    doc.appendix("Appendix: every table and figure")
     metrics = [m for m in REPORT_METRICS if m in grouped.columns]
     summary = summary_frame(grouped, metrics)
     links = [
@@ -502,6 +504,7 @@ def build_report(
     )
     if is_paper:
         claims, checks = claims_table(runs, rule)
+        report.claims = claims
         doc.heading("The paper's claims")
         doc.table(claims)
         # How to read it after the table: the verdicts stay on the first screen.

@@ -87,11 +87,19 @@ class Document:
     _blocks: list[tuple[str, object]] = field(default_factory=list)
     # Files written beside the report (name → CSV table, or what makes it), linked from it.
     attachments: dict[str, pd.DataFrame | Callable[[], pd.DataFrame]] = field(default_factory=dict)
+    # Where the appendix begins (the number of blocks before it; None: it has none).
+    _appendix_at: int | None = None
 
     def heading(self, text: str, level: int = 2) -> None:
         """A section heading (level 2 and below; the title is level 1); level 2 headings
         make the table of contents."""
         self._blocks.append(("heading", (level, text)))
+
+    def appendix(self, text: str) -> None:
+        """The appendix's heading (level 2): what follows it is the report's detail, which a
+        results page (:meth:`body_markdown`) leaves to the report."""
+        self._appendix_at = len(self._blocks)
+        self.heading(text)
 
     def contents(self) -> None:
         """The table of contents here: a link to every level-2 heading."""
@@ -135,17 +143,30 @@ class Document:
         self.attachments[name] = frame
         return f"[{name}]({name})"
 
-    def figures(self) -> list[FigureBlock]:
-        """The figures, in order."""
-        return [value for kind, value in self._blocks if kind == "figure"]
+    def figures(self, *, body: bool = False) -> list[FigureBlock]:
+        """The figures, in order (``body``: only those before the appendix)."""
+        blocks = self._body() if body else self._blocks
+        return [value for kind, value in blocks if kind == "figure"]
+
+    def _body(self) -> list[tuple[str, object]]:
+        return self._blocks[: self._appendix_at]
 
     def _headings(self) -> list[str]:
         return [v[1] for k, v in self._blocks if k == "heading" and v[0] == 2]
 
     def markdown(self) -> str:
         """The report as Markdown."""
-        out = [f"# {self.title}", ""]
-        for kind, value in self._blocks:
+        return self._markdown([f"# {self.title}", ""], self._blocks, FIGURE_DIR)
+
+    def body_markdown(self, figures: str) -> str:
+        """What comes before the appendix, for a page of its own (a results page of the
+        documentation): no title and no table of contents (the page has its own), the figures
+        linked under the folder ``figures``, relative to the page."""
+        body = [(kind, value) for kind, value in self._body() if kind != "contents"]
+        return self._markdown([], body, figures)
+
+    def _markdown(self, out: list[str], blocks: list[tuple[str, object]], figures: str) -> str:
+        for kind, value in blocks:
             if kind == "heading":
                 level, text = value
                 out += ["#" * level + " " + text, ""]
@@ -160,7 +181,8 @@ class Document:
             elif kind == "details":
                 out += [f"### {value}", ""]
             elif kind == "figure":
-                out += [f"![{value.caption}]({value.png})", "", f"*{value.caption}*", ""]
+                link = f"{figures}/{value.name}.png"
+                out += [f"![{value.caption}]({link})", "", f"*{value.caption}*", ""]
         return "\n".join(out)
 
     def html(self, folder: Path) -> str:

@@ -1,15 +1,18 @@
 """Writing a report: Table II as CSV and Markdown, every figure as PNG and PDF, ``report.md``
-and a self-contained ``report.html``."""
+and a self-contained ``report.html``; on request, the results page of the documentation and
+the summary in a README (:mod:`study.report.page`)."""
 
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 from study.errors import UsageError
 from study.figures import save_figure
 from study.report.build import build_report
 from study.report.document import FIGURE_DIR
+from study.report.page import apply_summary, summary_markdown, write_page
 from study.report.progress import load_progress
 from study.results import atomic_write_text, load_results
 from study.stats import Rule
@@ -20,23 +23,49 @@ MARKER = ".study-report.json"
 
 
 def write_report(
-    folder: str | Path, out: str | Path | None = None, rule: Rule = Rule()
+    folder: str | Path,
+    out: str | Path | None = None,
+    rule: Rule = Rule(),
+    *,
+    page: str | Path | None = None,
+    summary: str | Path | None = None,
+    command: str = "study report",
 ) -> list[Path]:
     """Write the report of the results folder ``folder`` into ``out`` (default: ``folder``).
 
     An ``out`` other than ``folder`` must be new, empty, or a folder that an earlier report of
     the same results folder wrote: the report marks it with ``.study-report.json``.
 
-    Returns every file written: ``.study-report.json`` in such an ``out``, ``table2.csv`` and
-    ``table2.md`` for results of the paper's maps, the report's CSV tables (``tables/*.csv``),
-    ``figures/<name>.png`` and ``.pdf``, ``report.md`` and ``report.html``.
+    Parameters
+    ----------
+    folder, out : str or pathlib.Path
+        The results folder, and where the report goes.
+    rule : Rule
+        When a difference is called real.
+    page : str or pathlib.Path, optional
+        A results page to write as well (:func:`study.report.page.write_page`), its figures
+        copied beside it.
+    summary : str or pathlib.Path, optional
+        A Markdown file whose summary block to rewrite
+        (:func:`study.report.page.apply_summary`), linking ``page`` where there is one.
+    command : str
+        The command that writes the report, as the page and the summary name it.
+
+    Returns
+    -------
+    list of pathlib.Path
+        Every file written: ``.study-report.json`` in such an ``out``, ``table2.csv`` and
+        ``table2.md`` for results of the paper's maps, the report's CSV tables
+        (``tables/*.csv``), ``figures/<name>.png`` and ``.pdf``, ``report.md`` and
+        ``report.html``; then the page and its figures, and ``summary``.
 
     Raises
     ------
     ResultsError
         ``folder`` is not a study's results, or holds no committed runs.
     UsageError
-        ``out`` is a file, or holds files this report did not write.
+        ``out`` is a file, or holds files this report did not write; the page cannot be
+        written; ``summary`` lacks the markers.
     """
     runs, paths, manifest = load_results(folder)
     out = Path(out or folder)
@@ -55,7 +84,22 @@ def write_report(
         written += save_figure(block.draw(), out / FIGURE_DIR, block.name)
     (out / "report.md").write_text(report.document.markdown())
     (out / "report.html").write_text(report.document.html(out))
-    return [*written, out / "report.md", out / "report.html"]
+    written += [out / "report.md", out / "report.html"]
+    if page is not None:
+        written += write_page(report, manifest, out, Path(page), command=command)
+    if summary is not None:
+        summary = Path(summary)
+        link = None
+        if page is not None:
+            link = Path(os.path.relpath(Path(page).resolve(), summary.resolve().parent))
+        apply_summary(
+            summary,
+            summary_markdown(
+                report, runs, manifest, command=command, link=link and link.as_posix()
+            ),
+        )
+        written.append(summary)
+    return written
 
 
 def _prepare_out(folder: Path, out: Path) -> list[Path]:
