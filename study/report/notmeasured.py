@@ -80,7 +80,7 @@ def _machine_bullet(runs: pd.DataFrame, manifest: dict) -> str:
     warm = runs.drop_duplicates("unit_key")["unit_warm_up_s"] if "unit_warm_up_s" in runs else None
     text = (
         f"One machine ({', '.join(f'`{h}`' for h in hosts)}: {first.get('cpu')}, "
-        f"{first.get('cpu_count')} CPUs, {first.get('platform')}), engine "
+        f"{first.get('cpu_count')} CPUs, {first.get('platform')}), backend "
         f"{manifest.get('engine')}. Its load from other work during the run was not recorded: "
         "times are comparable within this run (each unit runs its planners side by side), "
         "not with another machine's or another run's."

@@ -149,7 +149,7 @@ def run_unit(
 
     Notes
     -----
-    Run it in a fresh process per unit (:mod:`study.run.engines` does) for the log's seed line
+    Run it in a fresh process per unit (:mod:`study.run.backends` does) for the log's seed line
     to be right and for stochastic runs to be reproducible from the recorded seed.
     """
     t0 = time.perf_counter()
