@@ -1,10 +1,14 @@
 """The robot's question: for a robot of this size, which planner keeps it clear of obstacles, at
 what cost in path length and time.
 
-A path keeps a round robot of inscribed radius r clear of every obstacle cell when its minimum
-clearance (the exact least distance from the path to a blocked cell, in metres) is at least r;
-below r the robot's body certainly meets one. For a robot that is not round, r is the inscribed
-radius and the test is necessary, not sufficient. Every number is per query: a query's value
+Where the experiment's robot has a footprint, a path keeps it clear when the footprint swept
+along the path (turning in place at its corners; :mod:`study.robot.sweep`) enters no blocked
+cell, and its trip under the robot's limits is timed (:mod:`study.robot.trip`). Beside it
+stands the reading Nav2's 2D planners use, and the only one for a robot without a footprint: a
+path keeps a round robot of inscribed radius r clear when its minimum clearance (the exact least
+distance from the path to a blocked cell, in metres) is at least r; below r the robot's body
+certainly meets one; for a robot that is not round it is necessary, not sufficient. Every
+number is per query: a query's value
 is the median of its solved runs, and a configuration's figure is over the queries (maps
 pooled) it solved; a length is compared with the shortest path any configuration found on the
 same query.
@@ -15,6 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import pandas as pd
+from scipy import stats as scipy_stats
 
 from study import stats
 from study.figures.style import budget_bound
@@ -33,10 +38,12 @@ RANKING = {"clear": False, "unclear": True, "length_ratio": True, "ompl_time_s":
 
 @dataclass(frozen=True)
 class Robot:
-    """The robot that results were planned for (the rows' ``robot`` and ``robot_radius_m``)."""
+    """The robot that results were planned for (the rows' ``robot`` and ``robot_radius_m``;
+    ``body``: whether the rows hold its footprint's sweep and its trip)."""
 
     name: str
     radius_m: float
+    body: bool = False
 
     @property
     def title(self) -> str:
@@ -49,7 +56,7 @@ def robot_of(runs: pd.DataFrame) -> Robot | None:
     """The robot of the results, or ``None`` where they name none or several.
 
     >>> robot_of(pd.DataFrame({"robot": ["Bot", "Bot"], "robot_radius_m": [0.27, 0.27]}))
-    Robot(name='Bot', radius_m=0.27)
+    Robot(name='Bot', radius_m=0.27, body=False)
     >>> robot_of(pd.DataFrame({"robot": [""], "robot_radius_m": [float("nan")]})) is None
     True
     """
@@ -58,21 +65,32 @@ def robot_of(runs: pd.DataFrame) -> Robot | None:
     pairs = runs[["robot", "robot_radius_m"]].drop_duplicates()
     if len(pairs) != 1 or human.missing(pairs["robot_radius_m"].iloc[0]):
         return None
-    return Robot(str(pairs["robot"].iloc[0]), float(pairs["robot_radius_m"].iloc[0]))
+    body = "footprint_feasible" in runs and bool(runs["footprint_feasible"].notna().any())
+    return Robot(str(pairs["robot"].iloc[0]), float(pairs["robot_radius_m"].iloc[0]), body)
 
 
 def per_query_view(runs: pd.DataFrame, robot: Robot) -> pd.DataFrame:
     """One row per solved (map, query, configuration): the medians of its solved runs' least
     clearance (m), length (cells) and time to solution, the length over the shortest any
-    configuration found on the query, and whether the path keeps the robot clear."""
+    configuration found on the query, whether the path keeps the robot clear (``clear``: its
+    footprint's sweep where the robot has a body, on most of the query's solved runs; else the
+    disc) and whether it keeps the disc of the inscribed radius clear (``disc_clear``); with a
+    body, the median travel time too."""
     keys = ["map", "query_id", "planner_config"]
-    frames = [stats.per_query(runs, m) for m in ("min_clearance_m", "length_cells", "ompl_time_s")]
-    view = frames[0].merge(frames[1], on=keys).merge(frames[2], on=keys)
+    metrics = ["min_clearance_m", "length_cells", "ompl_time_s"]
+    if robot.body:
+        metrics.append("travel_time_s")
+        runs = runs.assign(footprint_share=runs["footprint_feasible"].astype(float))
+        metrics.append("footprint_share")
+    view = stats.per_query(runs, metrics[0])
+    for metric in metrics[1:]:
+        view = view.merge(stats.per_query(runs, metric), on=keys)
     shortest = view.groupby(["map", "query_id"])["length_cells"].transform("min")
-    return view.assign(
-        length_ratio=view["length_cells"] / shortest,
-        clear=view["min_clearance_m"] >= robot.radius_m - _TOLERANCE_M,
-    )
+    disc = view["min_clearance_m"] >= robot.radius_m - _TOLERANCE_M
+    view = view.assign(length_ratio=view["length_cells"] / shortest, disc_clear=disc)
+    if not robot.body:
+        return view.assign(clear=disc)
+    return view.assign(clear=view.pop("footprint_share") > 0.5)
 
 
 def robot_frame(runs: pd.DataFrame, robot: Robot) -> pd.DataFrame:
@@ -95,12 +113,16 @@ def _frame(runs: pd.DataFrame, view: pd.DataFrame) -> pd.DataFrame:
             "queries": queries,
             "solved": grouped.size(),
             "clear": grouped["clear"].sum(),
+            "disc_clear": grouped["disc_clear"].sum(),
             "min_clearance_m": grouped["min_clearance_m"].median(),
             "length_ratio": grouped["length_ratio"].median(),
             "ompl_time_s": grouped["ompl_time_s"].median(),
         }
     )
-    frame[["solved", "clear"]] = frame[["solved", "clear"]].fillna(0).astype(int)
+    if "travel_time_s" in view:
+        frame["travel_time_s"] = grouped["travel_time_s"].median()
+    counts = ["solved", "clear", "disc_clear"]
+    frame[counts] = frame[counts].fillna(0).astype(int)
     frame["unclear"] = frame["solved"] - frame["clear"]
     frame["budget_bound"] = frame.index.isin(budget_bound(runs))
     frame = frame.sort_values(list(RANKING), ascending=list(RANKING.values()), kind="stable")
@@ -173,11 +195,15 @@ def recommendation(runs: pd.DataFrame, robot: Robot, rule: Rule = Rule()) -> str
     n = int(runs[["map", "query_id"]].drop_duplicates().shape[0])
     best = frame.index[0]
     top = frame.loc[best]
+    how = (
+        "its footprint, swept along the path and turning in place at its corners"
+        if robot.body
+        else f"minimum clearance at least {human.sig(robot.radius_m)} m"
+    )
     sentences = [
         f"For {robot.title}, over {n} queries on {runs['map'].nunique()} maps, "
-        f"`{best}` keeps the robot clear of every obstacle (minimum clearance at least "
-        f"{human.sig(robot.radius_m)} m) on the most queries: {int(top['clear'])} of "
-        f"{int(top['queries'])}"
+        f"`{best}` keeps the robot clear of every obstacle ({how}) on the most queries: "
+        f"{int(top['clear'])} of {int(top['queries'])}"
         + (
             f" (it finds no path on {int(top['queries'] - top['solved'])})"
             if top["solved"] < top["queries"]
@@ -185,8 +211,16 @@ def recommendation(runs: pd.DataFrame, robot: Robot, rule: Rule = Rule()) -> str
         )
         + f", with a median least clearance of {human.sig(top['min_clearance_m'])} m, paths a "
         f"median {human.ratio(top['length_ratio'])} the shortest found on each query, in a "
-        f"median {_time(top)}."
+        f"median {_time(top)}"
+        + (
+            f", and trips of a median {human.duration(top['travel_time_s'])} under the robot's "
+            "limits."
+            if robot.body
+            else "."
+        )
     ]
+    if robot.body:
+        sentences.append(_disc_reading(frame, best))
     if len(frame) > 1:
         sentences.append(_against_next(runs, view, frame, rule))
     solved = frame[frame["solved"] > 0]
@@ -205,7 +239,57 @@ def recommendation(runs: pd.DataFrame, robot: Robot, rule: Rule = Rule()) -> str
             "or goal is closer to an obstacle than the robot's radius, the free space between "
             "them is narrower than the robot, or every planner cuts too close."
         )
+    if robot.body:
+        sentences.append(_rankings_words(view))
     return " ".join(sentences)
+
+
+def _disc_reading(frame: pd.DataFrame, best: str) -> str:
+    """What the inscribed radius alone, as Nav2's 2D planners check a path, says beside the
+    footprint."""
+    top = frame.loc[best]
+    passed = int((frame["disc_clear"] - frame["clear"]).clip(lower=0).sum())
+    return (
+        f"By the inscribed radius alone, the reading of Nav2's 2D planners, `{best}` would keep "
+        f"it clear on {int(top['disc_clear'])} of {int(top['queries'])}; over every "
+        f"configuration that reading passes {passed} query paths whose footprint meets an "
+        "obstacle."
+    )
+
+
+def rank_agreement(view: pd.DataFrame) -> dict[str, float]:
+    """Per map, Kendall's τ between the configurations ranked by median path length and by
+    median travel time (``view``: :func:`per_query_view` of a robot with a body); NaN where
+    fewer than two configurations solved a query of the map.
+
+    >>> view = pd.DataFrame({"map": ["m"] * 3, "planner_config": ["a", "b", "c"],
+    ...                      "length_cells": [1.0, 2.0, 3.0], "travel_time_s": [3.0, 2.0, 1.0]})
+    >>> rank_agreement(view)
+    {'m': -1.0}
+    """
+    taus = {}
+    for map_name, rows in view.groupby("map", sort=True):
+        medians = rows.groupby("planner_config")[["length_cells", "travel_time_s"]].median()
+        medians = medians.dropna()
+        if len(medians) < 2:
+            taus[str(map_name)] = float("nan")
+            continue
+        tau = scipy_stats.kendalltau(medians["length_cells"], medians["travel_time_s"])
+        taus[str(map_name)] = float(tau.statistic)
+    return taus
+
+
+def _rankings_words(view: pd.DataFrame) -> str:
+    """How far ranking by travel time departs from ranking by length, per map."""
+    taus = rank_agreement(view)
+    parts = [
+        f"{name} {'n/a' if human.missing(tau) else f'{tau:.2f}'}" for name, tau in taus.items()
+    ]
+    return (
+        "Ranked by median travel time instead of median length, the configurations keep "
+        f"their order with Kendall's τ of {', '.join(parts)} (1: the same order; turns in place "
+        "and curves taken slowly make a shorter path a slower trip)."
+    )
 
 
 def robot_table(frame: pd.DataFrame) -> pd.DataFrame:
@@ -219,6 +303,17 @@ def robot_table(frame: pd.DataFrame) -> pd.DataFrame:
             "solved": [
                 f"{s} of {q}" for s, q in zip(frame["solved"], frame["queries"], strict=True)
             ],
+            **(
+                {
+                    "inscribed radius clear on": [
+                        f"{c} of {q}"
+                        for c, q in zip(frame["disc_clear"], frame["queries"], strict=True)
+                    ],
+                    "travel time, median": [human.duration(v) for v in frame["travel_time_s"]],
+                }
+                if "travel_time_s" in frame
+                else {}
+            ),
             "least clearance (m), median": [human.sig(v) for v in frame["min_clearance_m"]],
             "length / shortest found, median": [human.ratio(v) for v in frame["length_ratio"]],
             "time to solution, median": [_time(row) for _, row in frame.iterrows()],

@@ -17,6 +17,13 @@ def _clear_counts(runs: pd.DataFrame, radius: float) -> pd.Series:
     return (per_query >= radius - 1e-9).groupby("planner_config").sum()
 
 
+def _footprint_counts(runs: pd.DataFrame) -> pd.Series:
+    """Queries on which most of a configuration's solved runs keep the footprint clear."""
+    solved = runs[runs["solved"]].assign(share=lambda r: r["footprint_feasible"].astype(float))
+    per_query = solved.groupby(["map", "query_id", "planner_config"])["share"].median()
+    return (per_query > 0.5).groupby("planner_config").sum()
+
+
 def test_the_indoor_report_answers_for_its_robot(study_results):
     runs, paths, manifest = load_results(study_results / "indoor")
     assert set(runs["robot"]) == {"Pudu BellaBot"} and set(runs["robot_radius_m"]) == {0.27}
@@ -25,13 +32,23 @@ def test_the_indoor_report_answers_for_its_robot(study_results):
     text = doc.markdown()
     assert "## For this robot: which planner keeps it clear, at what cost" in text
     found = re.search(
-        r"`([^`]+)` keeps the robot clear of every obstacle .*?: (\d+) of (\d+)", text
+        r"`([^`]+)` keeps the robot clear of every obstacle \(its footprint, swept along the "
+        r"path.*?: (\d+) of (\d+)",
+        text,
     )
     assert found, text
     best, clear, queries = found.group(1), int(found.group(2)), int(found.group(3))
-    counts = _clear_counts(runs, 0.27)
+    counts = _footprint_counts(runs)
     assert clear == counts.get(best, 0) == counts.max()
     assert queries == runs[["map", "query_id"]].drop_duplicates().shape[0]
+    # ... and the inscribed radius's reading beside it, for the same configuration.
+    disc = re.search(
+        rf"By the inscribed radius alone.*?`{re.escape(best)}` would keep it "
+        r"clear on (\d+) of",
+        text,
+    )
+    assert disc and int(disc.group(1)) == _clear_counts(runs, 0.27).get(best, 0)
+    assert "Kendall's τ" in text
     names = {figure.name for figure in doc.figures()}
     assert {f"robot-{m}" for m in set(runs.loc[runs["solved"], "map"])} <= names
 
