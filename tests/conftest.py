@@ -2,12 +2,16 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import os
 import shutil
+import subprocess
+import sys
 import tempfile
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
@@ -18,10 +22,9 @@ collect_ignore = ["faultsite"]
 
 # The xdist group of every test that reads `study_results`.
 RESULTS_GROUP = "study_results"
-# The README's figures, which the notebook tests regenerate.
-README_FIGURES = Path(__file__).resolve().parents[1] / "docs" / "figures"
+ROOT = Path(__file__).resolve().parents[1]
 # A folder of the main process that its xdist workers write to (they inherit the variable):
-# the staged README figures, and each worker's test groups for the scheduler.
+# each worker's test groups for the scheduler.
 SHARED_VARIABLE = "STUDY_TESTS_SHARED"
 
 
@@ -43,7 +46,7 @@ def pytest_configure(config: pytest.Config) -> None:
     if _is_worker(config):
         return
     os.environ[SHARED_VARIABLE] = tempfile.mkdtemp(prefix="study-tests-")
-    (_shared() / "readme-figures").mkdir()
+    config.stash[TREE_AT_START] = _tree_state()
     if config.getoption("numprocesses", None):
         import planners
 
@@ -52,26 +55,53 @@ def pytest_configure(config: pytest.Config) -> None:
         print(f"conftest: kernels ready in {seconds:.1f} s")
 
 
-@pytest.fixture
-def readme_figures() -> Path:
-    """The folder for regenerated README figures; copied to ``docs/figures/`` at the end.
-
-    Not written there at once: a tracked file that changes while the suite runs changes the
-    code's provenance, and a test resuming a run in the other worker would then be refused it
-    as "a run of a different code".
-    """
-    return _shared() / "readme-figures"
-
-
 def pytest_sessionfinish(session: pytest.Session) -> None:
-    """In the main process, once every worker is done: the staged figures into place."""
+    """In the main process, once every worker is done: the shared folder removed, and the
+    session failed if it changed the checkout (`_tree_state`)."""
     if _is_worker(session.config) or SHARED_VARIABLE not in os.environ:
         return
-    shared = Path(os.environ.pop(SHARED_VARIABLE))
-    for figure in sorted((shared / "readme-figures").glob("*.png")):
-        README_FIGURES.mkdir(parents=True, exist_ok=True)
-        shutil.copyfile(figure, README_FIGURES / figure.name)
-    shutil.rmtree(shared, ignore_errors=True)
+    shutil.rmtree(os.environ.pop(SHARED_VARIABLE), ignore_errors=True)
+    before, after = session.config.stash.get(TREE_AT_START, None), _tree_state()
+    if before is None or after is None or before == after:
+        return
+    changed = sorted(set(before[0]) ^ set(after[0])) or ["(the contents of tracked files)"]
+    reporter = session.config.pluginmanager.get_plugin("terminalreporter")
+    message = (
+        "the test session changed the checkout (git status differs from its start): "
+        + ", ".join(changed)
+        + "; a test must write into temporary folders or ignored build outputs only"
+    )
+    if reporter is not None:
+        reporter.write_line(f"conftest: {message}", red=True, bold=True)
+    session.exitstatus = pytest.ExitCode.TESTS_FAILED
+
+
+# The checkout as git sees it when the session starts (main process only).
+TREE_AT_START = pytest.StashKey["tuple[tuple[str, ...], str] | None"]()
+
+
+def _tree_state() -> tuple[tuple[str, ...], str] | None:
+    """``git status`` of the checkout (every untracked file listed) and a hash of its diff
+    against HEAD, or ``None`` outside a git checkout.
+
+    Taken in the main process at the start and end of the session, so that it sees what every
+    xdist worker wrote; the diff's hash catches a file that was already modified and is
+    written again.
+    """
+    try:
+        status = subprocess.run(
+            ["git", "status", "--porcelain=v1", "--untracked-files=all"],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout
+        diff = subprocess.run(
+            ["git", "diff", "--binary", "HEAD"], cwd=ROOT, capture_output=True, check=True
+        ).stdout
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    return tuple(status.splitlines()), hashlib.sha256(diff).hexdigest()
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
@@ -201,3 +231,55 @@ def no_large_security_matrix(monkeypatch):
         return made(k)
 
     monkeypatch.setattr(planners.security, "comparison_matrix", bounded)
+
+
+@dataclass(frozen=True)
+class DocsBuild:
+    """The documentation site built once per session by `make docs-html`.
+
+    Attributes
+    ----------
+    html : pathlib.Path
+        The built site.
+    returncode : int
+        The build's exit status (warnings are errors).
+    log : str
+        What the build printed.
+    seconds : float
+        How long it took.
+    """
+
+    html: Path
+    returncode: int
+    log: str
+    seconds: float
+
+    def require(self) -> Path:
+        """The built site; fails the calling test if the build did not succeed."""
+        if self.returncode != 0:
+            pytest.fail(f"the docs build failed ({self.returncode}):\n{self.log[-6000:]}")
+        return self.html
+
+
+# The executed notebooks the docs build renders (docs/_ext/notebooks.py).
+EXECUTED_NOTEBOOKS = ROOT / "docs" / "tutorials" / "notebooks"
+
+
+@pytest.fixture(scope="session")
+def docs_site(study_results: Path, tmp_path_factory: pytest.TempPathFactory) -> DocsBuild:
+    """The docs built with ``make docs-html`` (warnings as errors) into a temporary folder, the
+    notebooks executed against `study_results`; built once per session (with the
+    `study_results` tests, on one worker under xdist)."""
+    html = tmp_path_factory.mktemp("docs") / "html"
+    started = time.perf_counter()
+    build = subprocess.run(
+        # PY: the Python running the tests (the venv's, with the project and its docs extra).
+        ["make", "-s", "docs-html", f"DOCS_OUT={html}", f"PY={sys.executable}"],
+        cwd=ROOT,
+        env={**os.environ, "STUDY_RESULTS": str(study_results)},
+        capture_output=True,
+        text=True,
+    )
+    seconds = time.perf_counter() - started
+    print(f"docs_site: built in {seconds:.0f} s (exit status {build.returncode})")
+    return DocsBuild(html, build.returncode, build.stdout + build.stderr, seconds)

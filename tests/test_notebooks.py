@@ -1,4 +1,9 @@
-"""The analysis notebooks: saved clean, and run top to bottom on a small results tree."""
+"""The analysis notebooks: saved clean, and run top to bottom on a small results tree.
+
+The docs build executes them (``docs/_ext/notebooks.py``, against the `study_results` tree) and
+renders the executed copies as its tutorial pages; these tests check those copies, so that each
+notebook runs once per session.
+"""
 
 from __future__ import annotations
 
@@ -8,27 +13,25 @@ from pathlib import Path
 
 import nbformat
 import pytest
-from nbclient import NotebookClient
+
+from tests.conftest import EXECUTED_NOTEBOOKS
 
 NOTEBOOKS_DIR = Path(__file__).resolve().parents[1] / "notebooks"
-# The README shows one figure of each notebook: the first image of its cell tagged
-# "readme-figure", regenerated here from the run on the small results (into docs/figures/ when
-# the session ends, see the `readme_figures` fixture).
+# The docs show one figure of each notebook: the first image of its cell tagged
+# "readme-figure", drawn by the docs build from the executed notebook.
 README_TAG = "readme-figure"
 NOTEBOOKS = ["01-paper-reproduction.ipynb", "02-planner-comparison.ipynb"]
-# Appended to the executed copy only: which Python the kernel runs.
-PREFIX_PROBE = "import sys\nprint(sys.prefix)"
 
 
-def read(name: str) -> nbformat.NotebookNode:
-    nb = nbformat.read(NOTEBOOKS_DIR / name, as_version=4)
+def read(path: Path) -> nbformat.NotebookNode:
+    nb = nbformat.read(path, as_version=4)
     nbformat.validate(nb)
     return nb
 
 
 @pytest.mark.parametrize("name", NOTEBOOKS)
 def test_notebook_is_saved_without_outputs(name):
-    nb = read(name)
+    nb = read(NOTEBOOKS_DIR / name)
     assert nb.nbformat == 4
     code = [cell for cell in nb.cells if cell.cell_type == "code"]
     assert code, "a notebook without code"
@@ -41,18 +44,13 @@ def test_notebook_is_saved_without_outputs(name):
 
 
 @pytest.mark.parametrize("name", NOTEBOOKS)
-def test_notebook_runs_on_the_small_results(name, study_results, readme_figures, monkeypatch):
-    nb = read(name)
-    nb.cells.append(nbformat.v4.new_code_cell(PREFIX_PROBE))
-    # The kernel inherits the environment when it starts; monkeypatch restores it afterwards.
-    monkeypatch.setenv("STUDY_RESULTS", str(study_results))
-    client = NotebookClient(
-        nb,
-        timeout=600,
-        kernel_name="python3",
-        resources={"metadata": {"path": str(NOTEBOOKS_DIR)}},
-    )
-    client.execute()  # raises CellExecutionError on the first cell that fails
+def test_notebook_runs_on_the_small_results(name, docs_site, study_results):
+    docs_site.require()
+    nb = read(EXECUTED_NOTEBOOKS / name)
+    # This session's execution, not an earlier build's copy.
+    assert nb.metadata["study_results"] == str(study_results.resolve())
+    source = read(NOTEBOOKS_DIR / name)
+    assert [c.source for c in nb.cells] == [c.source for c in source.cells]
     outputs = [out for cell in nb.cells if cell.cell_type == "code" for out in cell.outputs]
     assert not [out for out in outputs if out.output_type == "error"]
     images = [out for out in outputs if "image/png" in out.get("data", {})]
@@ -61,10 +59,7 @@ def test_notebook_runs_on_the_small_results(name, study_results, readme_figures,
     shown = [
         out["data"]["image/png"] for out in tagged.outputs if "image/png" in out.get("data", {})
     ]
-    assert shown, "the README's figure was not drawn"
-    png = base64.b64decode(shown[0])
-    assert png.startswith(b"\x89PNG")
-    (readme_figures / name.replace(".ipynb", ".png")).write_bytes(png)
+    assert shown, "the docs' figure was not drawn"
+    assert base64.b64decode(shown[0]).startswith(b"\x89PNG")
     # The kernel ran the Python running the tests (the venv's, with the project installed).
-    probe = nb.cells[-1].outputs
-    assert probe and probe[0]["text"].strip() == sys.prefix
+    assert nb.metadata["kernel_prefix"] == sys.prefix
