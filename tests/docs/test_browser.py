@@ -15,11 +15,14 @@ from tests.browser import Browser, needs_chromium
 
 pytestmark = needs_chromium
 
-# One evaluation per page: the article's text, how far the page scrolls sideways and the
-# images that do not decode (each made eager first: a lazy image off screen never loads).
+# One evaluation per page: the article's text, how far the page (or its article column)
+# scrolls sideways and the images that do not decode (each made eager first: a lazy image
+# off screen never loads).
 PAGE_CHECK = """
 (async () => {
   const article = document.querySelector("main article, main .bd-article, article");
+  // The theme's article column scrolls by itself: a page wider than it scrolls there.
+  const container = document.querySelector(".bd-article-container");
   const images = [...document.images];
   images.forEach((image) => { image.loading = "eager"; });
   const failed = await Promise.all(images.map((image) =>
@@ -27,7 +30,8 @@ PAGE_CHECK = """
                         () => image.getAttribute("src"))));
   return {
     text: article ? article.innerText.trim().length : 0,
-    overflow: document.documentElement.scrollWidth - window.innerWidth,
+    overflow: Math.max(document.documentElement.scrollWidth - window.innerWidth,
+                       container ? container.scrollWidth - container.clientWidth : 0),
     images: images.length,
     failed: failed.filter((src) => src !== null),
   };

@@ -39,7 +39,7 @@ def test_docs_build_with_warnings_as_errors(docs_site):
 def test_every_page_is_built(docs_site):
     html = docs_site.require()
     missing = [page for page in PAGES if not (html / f"{page}.html").is_file()]
-    assert not missing
+    assert not missing, missing
 
 
 class _Page(HTMLParser):
@@ -69,16 +69,22 @@ def _parse(path: Path) -> _Page:
 
 
 def test_internal_links_resolve(docs_site):
-    html = docs_site.require()
-    pages = {path: _parse(path) for path in html.rglob("*.html")}
+    html = docs_site.require().resolve()
+    # The site's pages: not the theme's templates that Sphinx copies into _static/.
+    pages = {
+        path.resolve(): _parse(path)
+        for path in html.rglob("*.html")
+        if not path.relative_to(html).parts[0].startswith("_")
+    }
     broken = []
     for path, page in pages.items():
         for link in page.links:
             target, fragment = urldefrag(link)
+            target = urlsplit(target).path  # a static file's ?digest= is no part of its name
             file = (path.parent / unquote(target)).resolve() if target else path
             if file.is_dir():
                 file = file / "index.html"
-            if not file.is_file() or html.resolve() not in file.parents:
+            if not file.is_file() or html not in file.parents:
                 broken.append(f"{path.relative_to(html)}: {link} (no such file)")
             elif fragment and file.suffix == ".html":
                 ids = pages[file].ids if file in pages else _parse(file).ids

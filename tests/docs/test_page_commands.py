@@ -54,7 +54,7 @@ def test_quick_start_runs_as_shown(checkout_copy):
     run_lines(lines, checkout_copy)
     # What the page tells the reader to open.
     report = checkout_copy / "results" / "first" / "report.html"
-    assert report.is_file() and "The paper's claims" in report.read_text(encoding="utf-8")
+    assert report.is_file() and 'id="the-paper-s-claims"' in report.read_text(encoding="utf-8")
 
 
 def test_own_building_walkthrough_checks_as_shown(checkout_copy):
