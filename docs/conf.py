@@ -42,7 +42,7 @@ myst_heading_anchors = 3
 nb_execution_mode = "off"
 nb_merge_streams = True
 
-exclude_patterns = ["_build", "_ext", "_templates", "**/.ipynb_checkpoints"]
+exclude_patterns = ["_build", "_ext", "_static", "_templates", "**/.ipynb_checkpoints"]
 templates_path = ["_templates"]
 
 # The API reference: one page per module of the packages, found by walking them, so that a
@@ -88,6 +88,8 @@ html_theme_options = {
 }
 html_sidebars = {"index": [], "getting-started/*": []}
 html_show_sourcelink = False
+html_static_path = ["_static"]
+html_css_files = ["site.css"]
 
 
 def _mend_smoothers_table(app, what, name, obj, options, lines):

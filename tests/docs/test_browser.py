@@ -21,8 +21,12 @@ pytestmark = needs_chromium
 PAGE_CHECK = """
 (async () => {
   const article = document.querySelector("main article, main .bd-article, article");
-  // The theme's article column scrolls by itself: a page wider than it scrolls there.
-  const container = document.querySelector(".bd-article-container");
+  // The theme's article column, and each table's box, scroll by themselves: content wider
+  // than them scrolls there (a code block may: its lines are not wrapped).
+  const boxes = [document.documentElement, ...document.querySelectorAll(
+    ".bd-article-container, .pst-scrollable-table-container, .table-wrapper")];
+  const widest = Math.max(...boxes.map((box) =>
+    box.scrollWidth - (box === document.documentElement ? window.innerWidth : box.clientWidth)));
   const images = [...document.images];
   images.forEach((image) => { image.loading = "eager"; });
   const failed = await Promise.all(images.map((image) =>
@@ -30,8 +34,7 @@ PAGE_CHECK = """
                         () => image.getAttribute("src"))));
   return {
     text: article ? article.innerText.trim().length : 0,
-    overflow: Math.max(document.documentElement.scrollWidth - window.innerWidth,
-                       container ? container.scrollWidth - container.clientWidth : 0),
+    overflow: widest,
     images: images.length,
     failed: failed.filter((src) => src !== null),
   };
