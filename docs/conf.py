@@ -61,6 +61,17 @@ autodoc_typehints = "none"
 # numpydoc: the members are listed by autosummary's module pages, not again in each class.
 numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False
+# A documented object without a docstring fails the build, except the methods OMPL calls on
+# our subclasses (OMPL documents them) and, until they have docstrings, `study.stats.IntervalKind`
+# and `study.commands.arena.run`.
+numpydoc_validation_checks = {"GL08"}
+numpydoc_validation_exclude = {
+    r"\.GridPlanner\.(clear|setup|solve)$",
+    r"\.GridValidityChecker\.(clearance|isValid)$",
+    r"\.GridMotionValidator\.checkMotion$",
+    r"^study\.stats\.IntervalKind$",
+    r"^study\.commands\.arena\.run$",
+}
 # Types in "Parameters" are prose ("tuple of ParamSpec", "callable"), not cross-references.
 numpydoc_xref_param_type = False
 
