@@ -66,12 +66,13 @@ def _allowed(param: Any) -> str:
     """A parameter's allowed values or range, in words."""
     if param.choices is not None:
         return ", ".join(_value(c) for c in param.choices)
+    words = "true, false" if param.type is bool else "any"
     if param.bounds is not None:
         low, high = param.bounds
-        return f"[{'-∞' if low is None else low}, {'∞' if high is None else high}]"
-    if param.type is bool:
-        return "true, false"
-    return "any"
+        words = f"[{'-∞' if low is None else low}, {'∞' if high is None else high}]"
+    if param.map_length is not None:
+        words += f"; at most the map's diagonal ({param.map_length})"
+    return words
 
 
 def _guarantee(spec: Any) -> str:
