@@ -101,6 +101,7 @@ def _check_port_free(port: int) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """``study arena``: serve a results folder's database in Planner Arena on this machine."""
     # Planner Arena opens the database by a name in text.
     utf8_path(args.results, "RESULTS_DIR", "Planner Arena cannot open it; rename the folder")
     database = arena_database(args.results)
