@@ -3,6 +3,8 @@ is a fresh A*'s on the current map and its path is legal; the interface's rules 
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -12,6 +14,7 @@ import planners
 from maps.catalog import entry, load
 from planners import MOVEMENTS, QueryError, validate_path
 from planners.errors import PlannerConfigError
+from planners.grid.movement import moves
 from planners.grid.problem import make_problem
 from planners.kernels.engine import Engine
 from planners.kernels.paths import cells_of
@@ -92,6 +95,144 @@ def random_episode(engine_kind, movement, occ, start, goal, rng, n_events):
     return statuses
 
 
+class PaperSearch:
+    """LPA* / D* Lite as the paper writes them (optimised D* Lite, Fig. 4; LPA* is the same
+    with ``k_m = 0`` and the root at the start), in plain Python on ``(x, y)`` cells with a
+    dictionary for the open list, uniform move costs and the engines' stop rule
+    (``g = rhs`` at the target) and key order (``(k1, k2)``, rounded to the heap's tie quantum,
+    then the cell in row-major order): an independent oracle for the number of expansions."""
+
+    def __init__(self, occ, root, target, movement):
+        self.occ, self.root, self.target, self.movement = occ.copy(), root, target, movement
+        self.g, self.rhs, self.open, self.km = {}, {root: 0.0}, {}, 0.0
+        self.update(root)
+
+    def h(self, a, b):
+        dx, dy = abs(a[0] - b[0]), abs(a[1] - b[1])
+        if self.movement == "4":
+            return float(dx + dy)
+        return dx + (math.sqrt(2) - 1) * dy if dx > dy else dy + (math.sqrt(2) - 1) * dx
+
+    def free(self, c):
+        h, w = self.occ.shape
+        return 0 <= c[0] < w and 0 <= c[1] < h and not self.occ[c[1], c[0]]
+
+    def edges(self, s):
+        """``(neighbour, cost)`` of every legal move between ``s`` and a neighbour."""
+        for dx, dy in moves(self.movement):
+            n = (s[0] + dx, s[1] + dy)
+            if not (self.free(s) and self.free(n)):
+                continue
+            if dx and dy and self.movement == "8":
+                if not (self.free((s[0] + dx, s[1])) and self.free((s[0], s[1] + dy))):
+                    continue
+            yield n, math.sqrt(2) if dx and dy else 1.0
+
+    def key(self, s):
+        m = min(self.g.get(s, math.inf), self.rhs.get(s, math.inf))
+        return tuple(
+            v if v == math.inf else math.floor(v * 2.0**24 + 0.5) * 2.0**-24
+            for v in (m + self.h(s, self.target) + self.km, m)
+        )
+
+    def update(self, s):
+        if self.g.get(s, math.inf) != self.rhs.get(s, math.inf):
+            self.open[s] = self.key(s)
+        else:
+            self.open.pop(s, None)
+
+    def recompute(self, s):
+        if s != self.root:
+            self.rhs[s] = min(
+                (c + self.g.get(n, math.inf) for n, c in self.edges(s)), default=math.inf
+            )
+
+    def search(self):
+        """ComputeShortestPath; returns the number of expansions."""
+        expansions = 0
+        inf = (math.inf, math.inf)
+        t = self.target
+        while True:
+            u = min(self.open, key=lambda s: (*self.open[s], s[1], s[0]), default=None)
+            top = inf if u is None else self.open[u]
+            if not (top < self.key(t) or self.rhs.get(t, math.inf) != self.g.get(t, math.inf)):
+                return expansions
+            if top < self.key(u):
+                self.open[u] = self.key(u)
+                continue
+            expansions += 1
+            g_old = self.g.get(u, math.inf)
+            if g_old > self.rhs[u]:
+                self.g[u] = self.rhs[u]
+                del self.open[u]
+                for s, c in self.edges(u):
+                    if s != self.root:
+                        self.rhs[s] = min(self.rhs.get(s, math.inf), c + self.g[u])
+                    self.update(s)
+            else:
+                self.g[u] = math.inf
+                for s, c in [*self.edges(u), (u, math.inf)]:
+                    if self.rhs.get(s, math.inf) == c + g_old:
+                        self.recompute(s)
+                    self.update(s)
+
+    def change(self, cells, blocked):
+        for x, y in cells:
+            self.occ[y, x] = blocked
+        for x, y in cells:
+            for s in [(x, y), *((x + dx, y + dy) for dx, dy in moves("8"))]:
+                self.recompute(s)
+                self.update(s)
+
+    def move(self, cell):
+        self.km += self.h(self.target, cell)
+        self.target = cell
+
+
+@settings(max_examples=40, deadline=None)  # each example replays one episode in plain Python
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    movement=st.sampled_from(MOVEMENTS),
+    engine_kind=st.sampled_from(sorted(ENGINES)),
+)
+def test_expansions_are_those_of_the_papers_algorithm(seed, movement, engine_kind):
+    rng = np.random.default_rng(seed)
+    h, w = int(rng.integers(3, 14)), int(rng.integers(3, 14))
+    occ = rng.random((h, w)) < 0.25
+    start, goal = (0, 0), (w - 1, h - 1)
+    occ[0, 0] = occ[h - 1, w - 1] = False
+    engine = ENGINES[engine_kind](make_problem(occ, start, goal, movement))
+    dstar = engine_kind == "dstar-lite"
+    paper = (
+        PaperSearch(occ, goal, start, movement)
+        if dstar
+        else PaperSearch(occ, start, goal, movement)
+    )
+    restarted = True
+    for _ in range(6):
+        # A call that changed nothing leaves the counters of the last repair in place.
+        before = 0 if restarted else int(engine.counters[EXPANSIONS])
+        status = engine.advance(UNLIMITED)
+        assert int(engine.counters[EXPANSIONS]) - before == paper.search()
+        g = paper.g.get(paper.target, math.inf)
+        assert status == (FOUND if g < math.inf else NO_PATH)
+        restarted = False
+        if status == FOUND:
+            assert engine.route()[2] == g
+            if dstar:
+                path = path_of(engine)
+                robot = path[min(2, len(path) - 1)]
+                restarted = robot != paper.target
+                engine.move_start(robot)
+                paper.move(robot)
+        cells = {(int(rng.integers(0, w)), int(rng.integers(0, h))) for _ in range(3)}
+        cells -= {paper.target, paper.root}
+        blocked = bool(rng.random() < 0.6)
+        changed = engine.change_cells(**{"blocked" if blocked else "freed": sorted(cells)})
+        restarted = restarted or changed > 0
+        paper.change(sorted(cells), blocked)
+
+
 @SETTINGS
 @given(
     seed=st.integers(0, 2**32 - 1),
@@ -144,6 +285,7 @@ def test_a_closed_door_is_repaired_with_fewer_expansions_than_a_fresh_astar(driv
     goal = (36, 25)
     engine = DStarLiteEngine(make_problem(building(), (5, 5), goal, "8"))
     assert engine.advance(UNLIMITED) == FOUND
+    initial = int(engine.counters[EXPANSIONS])
     assert (2, 11) in path_of(engine)  # the short way
     robot = path_of(engine)[driven]  # the robot has driven a few cells towards the door
     engine.move_start(robot)
@@ -155,6 +297,7 @@ def test_a_closed_door_is_repaired_with_fewer_expansions_than_a_fresh_astar(driv
     repair = int(engine.counters[EXPANSIONS])
     # A node may be expanded twice in one repair: raised (under-consistent), then lowered.
     assert 0 < engine.expanded().size <= repair < fresh.expansions
+    assert repair < initial  # the repair's own count, not added to the first search's
 
 
 @pytest.mark.parametrize("engine_kind", sorted(ENGINES))
