@@ -50,8 +50,8 @@ templates_path = ["_templates"]
 autosummary_generate = True
 autosummary_imported_members = False
 # A package documents what it defines: its `__all__` re-exports are documented where they are
-# defined (`planners.solve` in `planners.query.search`; `_ext/code_refs.py` resolves references to the
-# public names), and `maps.catalog` the function would clash with `maps.catalog` the module.
+# defined (`planners.solve` in `planners.query.search`; `_ext/code_refs.py` resolves references to
+# the public names), and `maps.catalog` the function would clash with `maps.catalog` the module.
 autodoc_default_options = {"members": True, "show-inheritance": True, "ignore-module-all": True}
 autodoc_member_order = "bysource"
 # Signatures without annotations: the parameters' types are in the numpydoc sections, and the

@@ -5,7 +5,7 @@ Examples
 >>> list(PLANNERS)  # doctest: +NORMALIZE_WHITESPACE
 ['dijkstra', 'astar', 'bidirectional-astar', 'jps', 'jps-plus', 'bidirectional-jps',
  'safe-astar', 'improved-hybrid-astar', 'theta-star', 'lazy-theta-star', 'nav2-smac-2d',
- 'nav2-theta-star']
+ 'nav2-theta-star', 'lpa-star', 'dstar-lite']
 >>> PLANNERS["theta-star"].any_angle, PLANNERS["theta-star"].cost_model
 (True, 'Euclidean length')
 >>> spec = PLANNERS["bidirectional-jps"]
@@ -45,6 +45,7 @@ from planners.methods.hybrid import (
 from planners.params import ParamSpec, PlannerParams
 from planners.search.astar import AStarEngine
 from planners.search.bidirectional import BidirectionalAStarEngine
+from planners.search.incremental import DStarLiteEngine, LPAStarEngine
 from planners.search.jps.bidirectional import BidirectionalJPSEngine
 from planners.search.jps.search import JPSEngine
 from planners.search.theta_star import ThetaStarEngine
@@ -502,6 +503,18 @@ PLANNERS: dict[str, PlannerSpec] = {
             cost_model="sum over segments of (w_euc_cost + w_traversal_cost * (c / 252)^2) * "
             "length inside each cell; cells of cost >= 253 not entered",
             any_angle=True,
+        ),
+        PlannerSpec(
+            "lpa-star",
+            "LPA* (Koenig & Likhachev 2002): A* that repairs its search after map changes",
+            (MOVEMENT, SMOOTH, KEEP_CLEARANCE),
+            LPAStarEngine,
+        ),
+        PlannerSpec(
+            "dstar-lite",
+            "D* Lite (Koenig & Likhachev 2002): backward LPA* whose start, the robot, moves",
+            (MOVEMENT, SMOOTH, KEEP_CLEARANCE),
+            DStarLiteEngine,
         ),
     )
 }

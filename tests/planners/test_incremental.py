@@ -16,16 +16,11 @@ from planners import MOVEMENTS, QueryError, validate_path
 from planners.errors import PlannerConfigError
 from planners.grid.movement import moves
 from planners.grid.problem import make_problem
-from planners.kernels.engine import Engine
+from planners.kernels.engine import Engine, IncrementalEngine, MovingStartEngine
 from planners.kernels.paths import cells_of
 from planners.kernels.state import EXPANSIONS, FOUND, NO_PATH, RUNNING, STATUS, UNLIMITED
 from planners.search.astar import AStarEngine
-from planners.search.incremental import (
-    DStarLiteEngine,
-    IncrementalEngine,
-    LPAStarEngine,
-    MovingStartEngine,
-)
+from planners.search.incremental import DStarLiteEngine, LPAStarEngine
 
 ENGINES = {"lpa-star": LPAStarEngine, "dstar-lite": DStarLiteEngine}
 # Each example is an episode of up to eight events, each checked against a fresh A*: 60

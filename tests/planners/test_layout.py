@@ -75,6 +75,7 @@ def test_the_rooms_are_the_sub_packages():
         "planners.ompl",
         "planners.query",
         "planners.search",
+        "planners.search.incremental",
         "planners.search.jps",
         "planners.smoothing",
     ]

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from planners.kernels.heap import UNSEEN, pop, push_or_decrease, tie_rounded
+from planners.kernels.heap import UNSEEN, pop, push_or_decrease, remove, requeue, tie_rounded
 from planners.kernels.heuristic import heuristic
 from planners.kernels.jit import jit
 from planners.kernels.state import (
@@ -38,7 +38,6 @@ from planners.kernels.state import (
     STATUS,
     mark_reached,
 )
-from planners.search.incremental.queue import remove, requeue
 
 
 @jit
@@ -98,7 +97,7 @@ def _less(a1, a2, b1, b2):
 def update_vertex(hmode, wp, tx, ty, km, st, rhs, nodes, keys, gs, touched, n_touched, size, s):
     """Put ``s`` on the open list with its key if it is inconsistent, else take it off;
     returns ``(size, generated)``. The open list stores ``k1`` as the key and ``-k2`` as the
-    tie value (see :mod:`planners.search.incremental.queue`)."""
+    tie value (see :mod:`planners.kernels.heap`)."""
     node = st[s]
     if node.g != rhs[s]:
         k1, k2 = key_of(hmode, wp, tx, ty, km, st, rhs, s)

@@ -35,7 +35,7 @@ from planners.search.incremental.engine import IncrementalSearch
 
 class DStarLiteEngine(IncrementalSearch):
     """A resumable D* Lite search of one query that takes map changes and robot moves
-    (:class:`planners.search.incremental.protocol.MovingStartEngine`)."""
+    (:class:`planners.kernels.engine.MovingStartEngine`)."""
 
     forward = False
     planner = "D* Lite"

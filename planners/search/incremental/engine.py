@@ -10,6 +10,7 @@ import numpy as np
 
 from planners.errors import PlannerConfigError, QueryError
 from planners.grid.problem import GridProblem
+from planners.kernels.engine import Cells
 from planners.kernels.state import (
     EXPANSIONS,
     GENERATED,
@@ -20,14 +21,13 @@ from planners.kernels.state import (
     release_with,
 )
 from planners.search.incremental.core import repair_cells, search
-from planners.search.incremental.protocol import Cells
 
 _NO_CELLS = np.zeros(0, dtype=np.int64)
 
 
 class IncrementalSearch:
     """One query's search, kept across map changes (see
-    :mod:`planners.search.incremental.protocol` for the rules).
+    :mod:`planners.kernels.engine` for the rules).
 
     Subclasses set ``forward``: true searches from the start towards the goal (LPA*), false
     from the goal towards the start (D* Lite).

@@ -23,7 +23,7 @@ from planners.search.incremental.engine import IncrementalSearch
 
 class LPAStarEngine(IncrementalSearch):
     """A resumable LPA* search of one query that takes map changes
-    (:class:`planners.search.incremental.protocol.IncrementalEngine`)."""
+    (:class:`planners.kernels.engine.IncrementalEngine`)."""
 
     forward = True
     planner = "LPA*"
