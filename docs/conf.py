@@ -69,7 +69,7 @@ numpydoc_validation_exclude = {
     r"\.GridPlanner\.(clear|setup|solve)$",
     r"\.GridValidityChecker\.(clearance|isValid)$",
     r"\.GridMotionValidator\.checkMotion$",
-    r"^study\.stats\.IntervalKind$",
+    r"\.IntervalKind$",
 }
 # Types in "Parameters" are prose ("tuple of ParamSpec", "callable"), not cross-references.
 numpydoc_xref_param_type = False

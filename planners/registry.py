@@ -81,6 +81,9 @@ class PlannerSpec(PlannerParams):
         problem with a per-cell ``enter_cost`` is refused.
     cost_model : str
         The cost that ``optimal`` (and the result's ``cost``) refers to.
+    takes_priority_bias : bool
+        Whether its keys take a per-cell ``priority_bias`` (the paper's ``penalty="paper"``);
+        an incremental search's keys are distances it repairs, so a bias is refused.
     any_angle : bool
         Whether the path is a polyline between cell centres whose segments may cross any
         number of cells (validated by :func:`planners.geometry.validation.validate_polyline`),
@@ -100,6 +103,7 @@ class PlannerSpec(PlannerParams):
     costs: Callable[..., SafetyCosts] | None = field(default=None, repr=False)
     uniform_cost: bool = False
     cost_model: str = "length"
+    takes_priority_bias: bool = True
     any_angle: bool = False
 
     def is_optimal(self, params: Mapping[str, Any]) -> bool:
@@ -509,12 +513,14 @@ PLANNERS: dict[str, PlannerSpec] = {
             "LPA* (Koenig & Likhachev 2002): A* that repairs its search after map changes",
             (MOVEMENT, SMOOTH, KEEP_CLEARANCE),
             LPAStarEngine,
+            takes_priority_bias=False,
         ),
         PlannerSpec(
             "dstar-lite",
             "D* Lite (Koenig & Likhachev 2002): backward LPA* whose start, the robot, moves",
             (MOVEMENT, SMOOTH, KEEP_CLEARANCE),
             DStarLiteEngine,
+            takes_priority_bias=False,
         ),
     )
 }

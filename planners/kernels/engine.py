@@ -80,7 +80,8 @@ Cells = Iterable[tuple[int, int]] | np.ndarray
 @runtime_checkable
 class IncrementalEngine(Engine, Protocol):
     """An :class:`~planners.kernels.engine.Engine` that takes map changes and repairs its
-    search on the next :meth:`advance` instead of starting again."""
+    search on the next :meth:`~planners.kernels.engine.Engine.advance` instead of starting
+    again."""
 
     def change_cells(self, blocked: Cells = (), freed: Cells = ()) -> int:
         """Block and free map cells ``(x, y)``; return how many cells changed state."""

@@ -113,6 +113,7 @@ SMOOTHERS: dict[str, Smoother] = {
         _nav2_simple,
     ),
 }
+"""Every smoother by name, the default first."""
 DEFAULT_SMOOTHER = "shortcut-arcs"
 
 

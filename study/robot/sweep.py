@@ -38,9 +38,10 @@ from planners.geometry.polyline import resample
 from study.robot.body import Body, RobotError
 from study.robot.motion import Motion, path_motion
 
-# The default and the largest allowed gap (m) between the computed sweep and the true one.
 DEFAULT_TOLERANCE_M = 0.005
+"""The default gap (m) allowed between the computed sweep and the true one."""
 MAX_TOLERANCE_M = 0.01
+"""The largest gap (m) allowed between the computed sweep and the true one."""
 
 # How far a mitred corner of a buffer may reach, in buffer distances (GEOS bevels beyond).
 MITRE_LIMIT = 2.0
@@ -174,7 +175,7 @@ def sweep(
         The path in metres in the map's frame (:func:`study.robot.motion.map_metres`).
     tolerance_m : float
         The largest gap between the computed and the true sweep of a rotation (m), at most
-        :data:`MAX_TOLERANCE_M`.
+        :data:`~study.robot.sweep.MAX_TOLERANCE_M`.
 
     Returns
     -------

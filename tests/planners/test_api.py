@@ -46,6 +46,8 @@ def test_registry_names_are_the_public_api():
         "lazy-theta-star",
         "nav2-smac-2d",
         "nav2-theta-star",
+        "lpa-star",
+        "dstar-lite",
     ]
     # Not optimal with their defaults: the paper's two safety planners as the paper defines
     # them, and the any-angle planners (their parents are restricted to the search tree).

@@ -57,7 +57,7 @@ def test_enter_cost_gives_the_weighted_optimum(name, params, movement):
         assert checked == pytest.approx(ref, rel=1e-9)
 
 
-@pytest.mark.parametrize("name", CELL_PATH_PLANNERS)
+@pytest.mark.parametrize("name", [n for n in CELL_PATH_PLANNERS if PLANNERS[n].takes_priority_bias])
 def test_priority_bias_changes_the_order_not_the_cost_model(name):
     for seed in range(6):
         rng, occ, s, g = random_case(seed)
@@ -75,7 +75,7 @@ def test_priority_bias_changes_the_order_not_the_cost_model(name):
 def test_zero_hooks_change_nothing():
     _, occ, s, g = random_case(3)
     zeros = np.zeros(occ.shape)
-    for name in PLANNERS:
+    for name in [n for n, spec in PLANNERS.items() if spec.takes_priority_bias]:
         plain = run(name, make_problem(occ, s, g, "8"))
         hooked = run(name, make_problem(occ, s, g, "8", priority_bias=zeros))
         assert plain == hooked
@@ -106,3 +106,10 @@ def test_jps_refuses_enter_cost_instead_of_ignoring_it(name):
 def test_uniform_cost_is_declared_for_exactly_the_jump_planners():
     declared = {n for n, spec in PLANNERS.items() if spec.uniform_cost}
     assert declared == {"jps", "jps-plus", "bidirectional-jps"}
+
+
+@pytest.mark.parametrize("name", [n for n, s in PLANNERS.items() if not s.takes_priority_bias])
+def test_a_planner_that_takes_no_priority_bias_refuses_it(name):
+    _, occ, s, g = random_case(0)
+    with pytest.raises(PlannerConfigError, match="priority_bias"):
+        run(name, make_problem(occ, s, g, "8", priority_bias=np.zeros(occ.shape)))
