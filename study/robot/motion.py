@@ -26,6 +26,9 @@ from maps.grid import GridMap
 from planners.geometry.polyline import bends, menger_curvatures
 from study.metrics import arc_bends
 
+# Points nearer than this (m) are one point.
+_SAME_POINT_M = 1e-12
+
 
 @dataclass(frozen=True)
 class Motion:
@@ -97,6 +100,9 @@ def path_motion(points_m) -> Motion:
         raise ValueError("a path needs at least one point")
     if not np.isfinite(pts).all():
         raise ValueError("a path's coordinates must be finite numbers")
+    # A point repeated in place (to within rounding, as resampling leaves one) is no motion:
+    # no piece, no bend, no stop.
+    pts = pts[np.r_[True, np.hypot(*np.diff(pts, axis=0).T) > _SAME_POINT_M]]
     vertices, turn = bends(pts)
     steps = np.diff(vertices, axis=0)
     lengths = np.hypot(steps[:, 0], steps[:, 1]) if len(vertices) > 1 else np.zeros(0)

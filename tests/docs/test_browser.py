@@ -91,4 +91,4 @@ def test_search_box_finds_jump_point(docs_url, browser):
     pages = json.dumps(found)
     # The planners' guide and JPS's own module are among the hits.
     assert "user-guide/architecture.html" in pages, pages
-    assert "planners.jps.html" in pages, pages
+    assert "planners.search.jps.search.html" in pages, pages

@@ -102,3 +102,14 @@ def test_a_still_path_takes_no_time():
 def test_a_robot_without_limits_has_no_trip():
     with pytest.raises(RobotError, match="bot has no limits; a trip needs max_speed_mps"):
         trip([(0.0, 0.0), (1.0, 0.0)], Body(BOT.footprint, name="bot"))
+
+
+def test_a_point_repeated_in_place_is_no_stop():
+    from study.robot import Body, Footprint, Limits, trip
+
+    bot = Body(Footprint.rectangle(0.565, 0.537), limits=Limits(1.2, 0.5, 1.0, 1.0, 0.5))
+    once = trip([(2.0, 2.0), (1.0, 0.62)], bot)
+    twice = trip([(2.0, 2.0), (1.0, 0.62), (1.0, 0.62)], bot)
+    rounded = trip([(2.0, 2.0), (1.0, 0.62), (1.0, 0.62 + 1e-16)], bot)
+    assert (twice.stops, twice.time_s) == (once.stops, once.time_s)
+    assert (rounded.stops, rounded.time_s) == pytest.approx((once.stops, once.time_s))
