@@ -259,18 +259,24 @@ def _disc_reading(frame: pd.DataFrame, best: str) -> str:
 
 def rank_agreement(view: pd.DataFrame) -> dict[str, float]:
     """Per map, Kendall's τ between the configurations ranked by median path length and by
-    median travel time (``view``: :func:`per_query_view` of a robot with a body); NaN where
-    fewer than two configurations solved a query of the map.
+    median travel time (``view``: :func:`per_query_view` of a robot with a body), both over the
+    queries of the map that every one of its configurations solved, so that a configuration's
+    failures do not change the sample the others are ranked on; NaN where there are fewer than
+    two configurations or no such query.
 
-    >>> view = pd.DataFrame({"map": ["m"] * 3, "planner_config": ["a", "b", "c"],
+    >>> view = pd.DataFrame({"map": ["m"] * 3, "query_id": ["q"] * 3,
+    ...                      "planner_config": ["a", "b", "c"],
     ...                      "length_cells": [1.0, 2.0, 3.0], "travel_time_s": [3.0, 2.0, 1.0]})
     >>> rank_agreement(view)
     {'m': -1.0}
     """
     taus = {}
     for map_name, rows in view.groupby("map", sort=True):
-        medians = rows.groupby("planner_config")[["length_cells", "travel_time_s"]].median()
-        medians = medians.dropna()
+        rows = rows.dropna(subset=["length_cells", "travel_time_s"])
+        configs = rows["planner_config"].nunique()
+        shared = rows.groupby("query_id")["planner_config"].transform("nunique") == configs
+        medians = rows[shared].groupby("planner_config")[["length_cells", "travel_time_s"]]
+        medians = medians.median()
         if len(medians) < 2:
             taus[str(map_name)] = float("nan")
             continue

@@ -69,3 +69,15 @@ def test_rankings_by_length_and_by_travel_time_agree_as_kendall_s_tau_says():
     # wide: longer and (now) faster; hugging: shorter and slower: the orders are reversed
     assert rank_agreement(view) == pytest.approx({"m": -1.0})
     assert rank_agreement(runs) == pytest.approx({"m": 1.0})
+
+
+def test_rankings_are_compared_on_the_queries_every_configuration_solved():
+    runs = planted()
+    # hugging fails q1 and q2, where wide's paths are short and slow: over its own queries
+    # wide would be the shorter and the slower (tau -1); on q0, the one both solved, it is
+    # longer and slower (the same order).
+    hugging = runs["planner_config"] == "hugging"
+    runs = runs[~(hugging & runs["query_id"].isin(["q1", "q2"]))].copy()
+    wide_late = (runs["planner_config"] == "wide") & runs["query_id"].isin(["q1", "q2"])
+    runs.loc[wide_late, ["length_cells", "travel_time_s"]] = [5.0, 50.0]
+    assert rank_agreement(runs) == pytest.approx({"m": 1.0})
