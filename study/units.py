@@ -81,7 +81,10 @@ class Unit:
     experiment : str
         The experiment's name (the OMPL experiment is named ``<experiment>/<map>/<query_id>``).
     map : str
-        A catalogue name or a map file path.
+        The map's name in the results: a catalogue name, or for a map file the path as the
+        experiment writes it, followed by its loader options if it has any
+        (``"hotel.building.yaml [level=L2]"``), so that each map of an experiment has a name
+        of its own.
     query_id : str
         The query's name within the map (unique per map in an experiment).
     start, goal : tuple of int
@@ -125,6 +128,9 @@ class Unit:
     metrics : tuple of str
         The path metrics to record (:class:`study.metrics.PathMetrics` field names); empty
         records them all.
+    map_source : str
+        The map file loaded, for a map that is not a catalogue name: its absolute path; empty
+        when :attr:`map` is what :func:`maps.load` takes.
     """
 
     experiment: str
@@ -152,6 +158,7 @@ class Unit:
     robot_limits: tuple[float, ...] = ()
     reference_length: float | None = None
     metrics: tuple[str, ...] = ()
+    map_source: str = ""
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "start", tuple(int(v) for v in self.start))
@@ -180,9 +187,18 @@ class Unit:
         """The OMPL experiment name: ``<experiment>/<map>/<query_id>``."""
         return f"{self.experiment}/{self.map}/{self.query_id}"
 
+    @property
+    def map_file(self) -> str:
+        """What :func:`maps.load` takes for this unit's map: :attr:`map_source` or
+        :attr:`map`."""
+        return self.map_source or self.map
+
     def describe(self) -> dict[str, Any]:
         """The unit as plain JSON-ready data (the input of :meth:`key`)."""
         data = asdict(self)
+        if not self.map_source:
+            # A catalogue map's unit keeps the key it had before the field existed.
+            del data["map_source"]
         data["planners"] = [
             {"name": p.name, "planner": p.planner, "params": dict(p.params)} for p in self.planners
         ]
@@ -255,7 +271,7 @@ def load_unit_map(unit: Unit) -> GridMap:
     >>> load_unit_map(unit).shape  # the 0.5 m map at 0.25 m
     (20, 20)
     """
-    return load_run_map(unit.map, dict(unit.map_options), unit.resolution_m)
+    return load_run_map(unit.map_file, dict(unit.map_options), unit.resolution_m)
 
 
 def load_run_map(
@@ -295,11 +311,13 @@ def run_seed(unit_seed: int, config: str, run: int) -> int:
 
 def row_map(runs: pd.DataFrame, map_name: str) -> GridMap:
     """The grid a map's runs were planned on: its loader options and resampling from the first
-    of ``runs``' rows for that map (the columns ``map_options`` and ``resolution_m``).
+    of ``runs``' rows for that map (the columns ``map_source``, ``map_options`` and
+    ``resolution_m``; a folder written without ``map_source`` loads ``map`` itself).
 
     >>> rows = pd.DataFrame({"map": ["paper-20x20"], "map_options": ["{}"], "resolution_m": [1.0]})
     >>> row_map(rows, "paper-20x20").shape  # the 0.5 m map planned at 1 m
     (10, 10)
     """
     row = runs[runs["map"] == map_name].iloc[0]
-    return load_run_map(map_name, json.loads(row["map_options"]), float(row["resolution_m"]))
+    source = row.get("map_source") or map_name
+    return load_run_map(source, json.loads(row["map_options"]), float(row["resolution_m"]))

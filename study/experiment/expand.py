@@ -28,6 +28,23 @@ def _is_int(value: Any) -> bool:
     return isinstance(value, int) and not isinstance(value, bool)
 
 
+def map_name(ref: MapRef) -> str:
+    """The name a map's results carry: its catalogue name or its path as the experiment file
+    writes it, followed by its loader options if it has any, so that two levels of one
+    building file are two maps.
+
+    >>> from study.experiment.spec import MapRef
+    >>> map_name(MapRef("paper-10x10", label="paper-10x10"))
+    'paper-10x10'
+    >>> map_name(MapRef("/abs/hotel.building.yaml", (("level", "L2"),), label="hotel.building.yaml"))
+    'hotel.building.yaml [level=L2]'
+    """
+    name = ref.map if ref.in_catalogue else ref.label or ref.map
+    if not ref.options:
+        return name
+    return f"{name} [" + ", ".join(f"{key}={value}" for key, value in ref.options) + "]"
+
+
 def _with_experiment_values(
     planner: str,
     params: Mapping[str, Any],
@@ -119,7 +136,8 @@ def expand(
             units.append(
                 Unit(
                     experiment=experiment.name,
-                    map=ref.map,
+                    map=map_name(ref),
+                    map_source="" if ref.in_catalogue else ref.map,
                     query_id=query_id,
                     start=start,
                     goal=goal,

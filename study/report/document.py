@@ -24,6 +24,7 @@ Two numbers.
 from __future__ import annotations
 
 import base64
+import hashlib
 import html
 import re
 from collections.abc import Callable
@@ -36,6 +37,29 @@ from matplotlib.figure import Figure
 from study.report import human
 
 FIGURE_DIR = "figures"
+
+# What a figure's file name keeps of its name: a map named by its path gives "/" and spaces.
+_UNSAFE_IN_FILE_NAME = re.compile(r"[^A-Za-z0-9._-]+")
+_STEM_CHARS = 96
+
+
+def file_stem(name: str) -> str:
+    """A figure's name as a file name on every system: unchanged if it is one already, else
+    its safe characters (at most 96) and a short hash of the whole name, so that two names
+    never share a file.
+
+    >>> file_stem("pareto-paper-10x10")
+    'pareto-paper-10x10'
+    >>> file_stem("pareto-/maps/hotel.building.yaml [level=L1]")[:41]
+    'pareto--maps-hotel.building.yaml-level-L1'
+    >>> file_stem("robot-a b") != file_stem("robot-a/b")
+    True
+    """
+    stem = _UNSAFE_IN_FILE_NAME.sub("-", name).strip("-.")[:_STEM_CHARS]
+    if stem == name:
+        return name
+    digest = hashlib.sha256(name.encode("utf-8", "surrogateescape")).hexdigest()[:8]
+    return f"{stem}-{digest}" if stem else digest
 
 
 @dataclass(frozen=True)
@@ -125,8 +149,10 @@ class Document:
         interactive: Callable[[], object] | None = None,
     ) -> None:
         """A figure, drawn only by a writer: linked from the Markdown, embedded in the HTML;
-        ``interactive`` makes the model the HTML shows in its place (the PNG below it)."""
-        self._blocks.append(("figure", FigureBlock(name, caption, draw, interactive)))
+        ``interactive`` makes the model the HTML shows in its place (the PNG below it); its
+        file is named by :func:`file_stem` of ``name``."""
+        block = FigureBlock(file_stem(name), caption, draw, interactive)
+        self._blocks.append(("figure", block))
 
     def details(self, summary: str) -> None:
         """Open a collapsible section (``<details>`` in the HTML) until :meth:`end_details`."""

@@ -66,7 +66,8 @@ def rows_from_experiment(
         "unit_key": unit.key(),
         "map": utf8_text(unit.map),
         "map_family": map_family(unit.map),
-        # What rebuilds the unit's grid for figures (load_unit_map): loader options, resampling.
+        # What rebuilds the unit's grid for figures (row_map): the file, loader options, resampling.
+        "map_source": utf8_text(unit.map_source),
         "map_options": json.dumps(dict(unit.map_options), sort_keys=True),
         "resolution_m": float("nan") if unit.resolution_m is None else unit.resolution_m,
         # Metres per cell of the grid the runs planned on: what converts every cell column.

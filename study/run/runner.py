@@ -128,7 +128,7 @@ def estimate_s(units: Sequence[Unit], workers: int) -> float:
     grids: dict[tuple, GridMap] = {}
     total = 0.0
     for unit in units:
-        ref = (unit.map, unit.map_options, unit.resolution_m)
+        ref = (unit.map_file, unit.map_options, unit.resolution_m)
         if ref not in grids:
             grids[ref] = load_unit_map(unit)
         total += UNIT_START_S + unit.runs * sum(

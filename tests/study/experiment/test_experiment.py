@@ -406,7 +406,7 @@ def test_distance_m_converts_per_map_resolution(tmp_path):
     units = load_experiment(write(tmp_path, **settings)).units()
     # 0.6 m is 1.2 cells of 0.5 m (2 cells) and 2.4 cells of 0.25 m (3 cells).
     cells = {u.map: u.safety_distance_cells for u in units}
-    assert cells == {"paper-10x10": 2, str((tmp_path / "diagonal.yaml").resolve()): 3}
+    assert cells == {"paper-10x10": 2, "diagonal.yaml": 3}
     for unit in units:
         configs = {c.name: c.param_dict for c in unit.planners}
         assert configs["hybrid"]["safety_distance"] == unit.safety_distance_cells
@@ -428,9 +428,11 @@ def test_file_maps_globs_and_options(tmp_path):
     )
     units = load_experiment(path).units()
     files = [str((tmp_path / "maps" / n).resolve()) for n in ("a.yaml", "b.yaml")]
-    assert [(u.map, u.query_id) for u in units[:2]] == [(f, "across") for f in files]
+    assert [(u.map_source, u.query_id) for u in units[:2]] == [(f, "across") for f in files]
+    # Named as the glob found them, relative to the experiment's folder.
+    assert [u.map for u in units[:2]] == ["maps/a.yaml", "maps/b.yaml"]
     arena = units[2:]
-    assert {u.map for u in arena} == {"arena"}
+    assert {(u.map, u.map_source) for u in arena} == {("arena [water=free]", "")}
     assert dict(arena[0].map_options) == {"water": "free"}
     assert len(arena) == len(maps.entry("arena").queries()) + 2
     assert [u.query_id[:5] for u in arena[-2:]] == ["scen-", "scen-"]
@@ -478,4 +480,6 @@ def test_seeds_do_not_depend_on_where_the_files_are(tmp_path):
             "planners: {astar: {planner: astar}}\n"
         )
     (a,), (b,) = (load_experiment(tmp_path / f / "e.yaml").units() for f in ("a", "b"))
-    assert a.map != b.map and a.seed == b.seed
+    assert a.map_source != b.map_source and a.seed == b.seed
+    # The same name in the results too, wherever the files are.
+    assert a.map == b.map == "m.map"
