@@ -51,9 +51,22 @@ def add_page_option(parser: argparse.ArgumentParser, default: str) -> None:
     )
 
 
+def add_readme_option(parser: argparse.ArgumentParser, default: str) -> None:
+    """``--readme FILE``: the Markdown file whose summary of the results to rewrite."""
+    parser.add_argument(
+        "--readme",
+        type=Path,
+        metavar="FILE",
+        help="rewrite the results' summary between FILE's lines "
+        "<!-- results-summary:EXPERIMENT:start --> and <!-- results-summary:EXPERIMENT:end --> "
+        f"(EXPERIMENT: the results' experiment name; {default})",
+    )
+
+
 def command_words(args: argparse.Namespace, *words: object) -> str:
     """The command as a reader would type it again: ``study``, ``words``, and the options of
-    :func:`add_rule_options` and :func:`add_page_option` that were given."""
+    :func:`add_rule_options`, :func:`add_page_option` and :func:`add_readme_option` that were
+    given."""
     default = Rule()
     words = ["study", *words]
     if args.alpha != default.alpha:
@@ -62,6 +75,8 @@ def command_words(args: argparse.Namespace, *words: object) -> str:
         words += ["--threshold", f"{args.threshold:g}"]
     if args.page is not None:
         words += ["--page", args.page]
+    if args.readme is not None:
+        words += ["--readme", args.readme]
     return shlex.join(str(w) for w in words)
 
 
@@ -83,19 +98,25 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--out", type=Path, metavar="DIR", help="where to write (default: RESULTS_DIR)"
     )
     add_page_option(parser, "default: none; the indoor study's is docs/results/indoor.md")
+    add_readme_option(parser, "default: none")
     add_rule_options(parser)
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Write the report; prints the files written."""
-    for option, path in (("--out", args.out), ("--page", args.page)):
+    for option, path in (("--out", args.out), ("--page", args.page), ("--readme", args.readme)):
         if path is not None:
             utf8_path(path, option, "choose a path whose name is UTF-8")
     extra = ["--out", args.out] if args.out is not None else []
     command = command_words(args, "report", args.results, *extra)
     for path in write_report(
-        args.results, args.out, rule_from(args), page=args.page, command=command
+        args.results,
+        args.out,
+        rule_from(args),
+        page=args.page,
+        summary=args.readme,
+        command=command,
     ):
         print(path)
     return 0

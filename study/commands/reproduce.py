@@ -8,11 +8,17 @@ from pathlib import Path
 
 from study.commands import COMMANDS
 from study.commands._args import positive_int, utf8_path
-from study.commands.report import add_page_option, add_rule_options, command_words, rule_from
+from study.commands.report import (
+    add_page_option,
+    add_readme_option,
+    add_rule_options,
+    command_words,
+    rule_from,
+)
 from study.errors import UsageError
 from study.experiment import load_experiment
 from study.report import write_report
-from study.report.page import SUMMARY_END, SUMMARY_START, has_summary_markers
+from study.report.page import has_summary_markers, summary_markers
 from study.results import ResultsError
 from study.run.backends import LocalBackend
 from study.run.folder_lock import writer_lock
@@ -42,7 +48,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
             "Units already in DIR from the same experiment are kept, so an interrupted "
             "reproduction continues where it stopped. Run in a checkout (a folder with docs/) "
             f"without --quick or --out, it also writes the results page {PAGE.as_posix()} and "
-            f"the summary between the results-summary markers of {README}, if it has them."
+            f"the summary between the paper's results-summary markers of {README}, if it has "
+            "them."
         ),
     )
     parser.add_argument(
@@ -58,13 +65,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("--workers", type=positive_int, metavar="N", help="local worker processes")
     add_page_option(parser, f"default: {PAGE.as_posix()} as the description says")
-    parser.add_argument(
-        "--readme",
-        type=Path,
-        metavar="FILE",
-        help="rewrite the results' summary between FILE's <!-- results-summary:start --> and "
-        f"<!-- results-summary:end --> lines (default: {README} as the description says)",
-    )
+    add_readme_option(parser, f"here: paper; default: {README} as the description says")
     add_rule_options(parser)
     parser.set_defaults(func=run)
 
@@ -117,12 +118,13 @@ def targets(args: argparse.Namespace) -> tuple[Path | None, Path | None]:
     checkout = not args.quick and args.out is None and PAGE.parents[1].is_dir()
     page = args.page or (PAGE if checkout else None)
     readme = args.readme
-    if readme is not None and not has_summary_markers(readme):
+    if readme is not None and not has_summary_markers(readme, "paper"):
+        start, end = summary_markers("paper")
         raise UsageError(
-            f"--readme {readme}: not a readable file with the lines {SUMMARY_START} and "
-            f"{SUMMARY_END}, between which the summary goes"
+            f"--readme {readme}: not a readable file with the lines {start} and {end}, between "
+            "which the summary goes"
         )
-    if readme is None and checkout and has_summary_markers(README):
+    if readme is None and checkout and has_summary_markers(README, "paper"):
         readme = README
     return page, readme
 
@@ -135,8 +137,6 @@ def _command(args: argparse.Namespace) -> str:
     ]
     if args.out is not None:
         words += ["--out", args.out]
-    if args.readme is not None:
-        words += ["--readme", args.readme]
     return command_words(args, *words)
 
 

@@ -36,7 +36,8 @@ def map_name(ref: MapRef) -> str:
     >>> from study.experiment.spec import MapRef
     >>> map_name(MapRef("paper-10x10", label="paper-10x10"))
     'paper-10x10'
-    >>> map_name(MapRef("/abs/hotel.building.yaml", (("level", "L2"),), label="hotel.building.yaml"))
+    >>> level = MapRef("/abs/hotel.building.yaml", (("level", "L2"),), label="hotel.building.yaml")
+    >>> map_name(level)
     'hotel.building.yaml [level=L2]'
     """
     name = ref.map if ref.in_catalogue else ref.label or ref.map

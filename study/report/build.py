@@ -72,6 +72,9 @@ class Report:
     table2_document: Document | None = None
     # The paper's claims, one line each (:func:`claims_table`), where the results hold them.
     claims: pd.DataFrame | None = None
+    # What the robot section answers (:func:`study.report.robot.recommendation`), where the
+    # results are of a robot.
+    robot_answer: str | None = None
 
 
 def _grouping(runs: pd.DataFrame) -> tuple[pd.DataFrame, str]:
@@ -174,12 +177,14 @@ def _pareto_section(doc: Document, grouped: pd.DataFrame, unit: str) -> None:
         doc.paragraph(pareto_words(points, bound, metres.get(map_name)))
 
 
-def _robot_section(doc: Document, runs: pd.DataFrame, rule: Rule) -> None:
+def _robot_section(doc: Document, runs: pd.DataFrame, rule: Rule) -> str | None:
+    """The robot section, where the results are of a robot; returns its answer."""
     robot = robot_of(runs)
     if robot is None or "min_clearance_m" not in runs:
-        return
+        return None
     doc.heading("For this robot: which planner keeps it clear, at what cost")
-    doc.paragraph(recommendation(runs, robot, rule))
+    answer = recommendation(runs, robot, rule)
+    doc.paragraph(answer)
     frame = robot_frame(runs, robot)
     doc.table(robot_table(frame))
     planners = configurations(runs)
@@ -211,6 +216,7 @@ def _robot_section(doc: Document, runs: pd.DataFrame, rule: Rule) -> None:
                 interactive.robot_plot, points, robot.radius_m, planners, bound, title=title
             ),
         )
+    return answer
 
 
 def _convergence_section(doc: Document, progress: pd.DataFrame, runs: pd.DataFrame) -> None:
@@ -550,7 +556,7 @@ def build_report(
             "`hybrid-edge-free` runs the other reading."
         )
         report.table2_document.table(readable)
-    _robot_section(doc, runs, rule)
+    report.robot_answer = _robot_section(doc, runs, rule)
     grouped, unit = _grouping(runs)
     _pareto_section(doc, grouped, unit)
     _convergence_section(doc, progress, runs)

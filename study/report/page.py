@@ -8,8 +8,9 @@ into a folder beside the page. Nothing on it is typed by hand, so a number on th
 always one that a command wrote.
 
 The summary (:func:`summary_markdown`) is what a README says of the results: a sentence on
-what was run and one line per claim with its verdict, written between two marker comments of
-a Markdown file by :func:`apply_summary`, which leaves the rest of the file as it was.
+what was run, one line per claim with its verdict and the robot section's answer, written
+between two marker comments of a Markdown file named by the experiment
+(:func:`summary_markers`) by :func:`apply_summary`, which leaves the rest of the file as it was.
 """
 
 from __future__ import annotations
@@ -24,10 +25,18 @@ from study.errors import UsageError
 from study.report.build import Report
 from study.results import atomic_write_text
 
-SUMMARY_START = "<!-- results-summary:start -->"
 
+def summary_markers(experiment: str) -> tuple[str, str]:
+    """The lines between which an experiment's summary goes, so that one README can hold the
+    summaries of several studies.
 
-SUMMARY_END = "<!-- results-summary:end -->"
+    >>> summary_markers("indoor")
+    ('<!-- results-summary:indoor:start -->', '<!-- results-summary:indoor:end -->')
+    """
+    return (
+        f"<!-- results-summary:{experiment}:start -->",
+        f"<!-- results-summary:{experiment}:end -->",
+    )
 
 
 def figures_folder(page: Path) -> Path:
@@ -195,22 +204,25 @@ def summary_markdown(
             "reconstructed here:"
         )
         lines += ["", *(f"- **{row.verdict}**: {row.claim}." for row in report.claims.itertuples())]
+    if report.robot_answer:
+        lines += ["", report.robot_answer]
     return "\n".join(lines) + "\n"
 
 
-def has_summary_markers(file: Path) -> bool:
-    """Whether the Markdown file ``file`` exists and has both markers of :func:`apply_summary`."""
+def has_summary_markers(file: Path, experiment: str) -> bool:
+    """Whether the Markdown file ``file`` exists and has both of the experiment's
+    :func:`summary_markers`."""
     try:
         text = Path(file).read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError):
         return False
-    return SUMMARY_START in text and SUMMARY_END in text
+    return all(marker in text for marker in summary_markers(experiment))
 
 
-def apply_summary(file: Path, summary: str) -> None:
-    """Put ``summary`` between the markers of the Markdown file ``file``
-    (:data:`SUMMARY_START` and :data:`SUMMARY_END`, each on a line of its own), replacing what
-    was there and leaving the rest of the file unchanged.
+def apply_summary(file: Path, summary: str, experiment: str) -> None:
+    """Put ``summary`` between the experiment's :func:`summary_markers` in the Markdown file
+    ``file`` (each on a line of its own), replacing what was there and leaving the rest of the
+    file unchanged.
 
     Raises
     ------
@@ -219,20 +231,21 @@ def apply_summary(file: Path, summary: str) -> None:
         or more than once).
     """
     file = Path(file)
+    start, end = summary_markers(experiment)
     try:
         text = file.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         raise UsageError(f"cannot read {file}: {getattr(exc, 'strerror', None) or exc}") from None
-    if text.count(SUMMARY_START) != 1 or text.count(SUMMARY_END) != 1:
+    if text.count(start) != 1 or text.count(end) != 1:
         raise UsageError(
-            f"{file}: expected the lines {SUMMARY_START} and {SUMMARY_END} once each, to "
-            "write the results' summary between them"
+            f"{file}: expected the lines {start} and {end} once each, to write the results' "
+            "summary between them"
         )
-    before, rest = text.split(SUMMARY_START)
-    if SUMMARY_END not in rest:
-        raise UsageError(f"{file}: {SUMMARY_END} comes before {SUMMARY_START}")
-    after = rest.split(SUMMARY_END)[1]
+    before, rest = text.split(start)
+    if end not in rest:
+        raise UsageError(f"{file}: {end} comes before {start}")
+    after = rest.split(end)[1]
     try:
-        atomic_write_text(file, f"{before}{SUMMARY_START}\n{summary}{SUMMARY_END}{after}")
+        atomic_write_text(file, f"{before}{start}\n{summary}{end}{after}")
     except OSError as exc:
         raise UsageError(f"cannot write {file}: {exc.strerror}") from None

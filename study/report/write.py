@@ -13,7 +13,13 @@ from study.figures import save_figure
 from study.report.build import build_report
 from study.report.document import FIGURE_DIR
 from study.report.ompl_progress import load_progress
-from study.report.page import apply_summary, summary_markdown, write_page
+from study.report.page import (
+    apply_summary,
+    has_summary_markers,
+    summary_markdown,
+    summary_markers,
+    write_page,
+)
 from study.results import atomic_write_text, load_results
 from study.stats import Rule
 
@@ -68,6 +74,14 @@ def write_report(
         written; ``summary`` lacks the markers.
     """
     runs, paths, manifest = load_results(folder)
+    experiment = manifest["experiment"]["name"]
+    # Checked before anything is written: a README without the markers is a usage mistake.
+    if summary is not None and not has_summary_markers(Path(summary), experiment):
+        start, end = summary_markers(experiment)
+        raise UsageError(
+            f"{summary}: not a readable file with the lines {start} and {end}, between which "
+            f"the {experiment} study's summary goes"
+        )
     out = Path(out or folder)
     written = _prepare_out(Path(folder), out)
     report = build_report(runs, paths, manifest, rule, progress=load_progress(folder))
@@ -97,6 +111,7 @@ def write_report(
             summary_markdown(
                 report, runs, manifest, command=command, link=link and link.as_posix()
             ),
+            experiment,
         )
         written.append(summary)
     return written

@@ -16,11 +16,10 @@ from study.errors import UsageError
 from study.experiment import load_experiment
 from study.report import build_report
 from study.report.page import (
-    SUMMARY_END,
-    SUMMARY_START,
     apply_summary,
     figures_folder,
     summary_markdown,
+    summary_markers,
     write_page,
 )
 from study.results import load_results
@@ -28,6 +27,7 @@ from study.run.runner import MANIFEST
 from tests.study.test_report_command_input import tiny_run
 
 WRITTEN = datetime(2026, 1, 2, 3, 4, tzinfo=UTC)
+SUMMARY_START, SUMMARY_END = summary_markers("paper")
 
 
 def section_table(markdown: str, heading: str) -> list[str]:
@@ -116,11 +116,11 @@ def test_the_summary_goes_between_the_markers_and_nothing_else_changes(paper_pag
     summary = summary_markdown(
         report, runs, manifest, command="study reproduce", link="docs/results/paper.md"
     )
-    apply_summary(readme, summary)
+    apply_summary(readme, summary, "paper")
     text = readme.read_text()
     assert text == f"{before}{SUMMARY_START}\n{summary}{SUMMARY_END}{after}"
     assert "old words" not in text
-    apply_summary(readme, summary)  # applied again, the same file
+    apply_summary(readme, summary, "paper")  # applied again, the same file
     assert readme.read_text() == text
     lines = summary.splitlines()
     assert lines[0].startswith("The `paper` study as `study reproduce` last wrote it: 9 queries")
@@ -128,6 +128,8 @@ def test_the_summary_goes_between_the_markers_and_nothing_else_changes(paper_pag
     verdicts = [line for line in lines if line.startswith("- **")]
     assert [v.split("**")[1] for v in verdicts] == list(report.claims["verdict"])
     assert [v.split("**: ")[1] for v in verdicts] == [f"{c}." for c in report.claims["claim"]]
+    # The robot section's answer, as the report words it, closes the summary.
+    assert report.robot_answer and lines[-1] == report.robot_answer
 
 
 @pytest.mark.parametrize(
@@ -138,7 +140,7 @@ def test_a_file_without_its_markers_in_order_is_refused_unchanged(tmp_path, text
     readme = tmp_path / "README.md"
     readme.write_text(text)
     with pytest.raises(UsageError, match=r"README\.md") as error:
-        apply_summary(readme, "summary\n")
+        apply_summary(readme, "summary\n", "paper")
     assert "\n" not in str(error.value)
     assert readme.read_text() == text
 
@@ -200,3 +202,38 @@ def test_report_writes_the_indoor_page(study_results, tmp_path, capsys):
     assert any("robot-" in link for link in links)
     assert all((page.parent / link).exists() for link in links)
     assert str(page) in capsys.readouterr().out.splitlines()
+
+
+def test_report_writes_each_study_s_summary_between_its_own_markers(study_results, tmp_path):
+    results = study_results / "indoor"
+    page = tmp_path / "docs" / "results" / "indoor.md"
+    readme = tmp_path / "README.md"
+    paper_block = f"{SUMMARY_START}\nthe paper's words\n{SUMMARY_END}\n"
+    indoor_start, indoor_end = summary_markers("indoor")
+    readme.write_text(f"# R\n\n{paper_block}\n{indoor_start}\n{indoor_end}\n")
+    out = tmp_path / "report"
+    args = ["report", str(results), "--out", str(out), "--page", str(page), "--readme"]
+    assert main([*args, str(readme)]) == 0
+    text = readme.read_text()
+    assert paper_block in text  # another study's summary is left alone
+    block = text.split(indoor_start)[1].split(indoor_end)[0]
+    assert block.lstrip().startswith("The `indoor` study as `study report ")
+    assert "[The results page](docs/results/indoor.md)" in block
+    # The robot's answer, as the page has it.
+    answer = block.strip().splitlines()[-1]
+    assert answer.startswith("For ") and answer in page.read_text()
+
+
+def test_a_readme_without_the_study_s_markers_is_refused_before_the_report(
+    study_results, tmp_path, capsys
+):
+    readme = tmp_path / "README.md"
+    readme.write_text(f"{SUMMARY_START}\n{SUMMARY_END}\n")  # the paper's, not the indoor's
+    out = tmp_path / "report"
+    status = main(
+        ["report", str(study_results / "indoor"), "--out", str(out), "--readme", str(readme)]
+    )
+    err = capsys.readouterr().err.strip().splitlines()
+    assert status == 2 and len(err) == 1
+    assert "results-summary:indoor:start" in err[0] and str(readme) in err[0]
+    assert not out.exists()
