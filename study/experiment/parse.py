@@ -23,6 +23,7 @@ from planners.grid.movement import DEFAULT_MOVEMENT, MOVEMENTS
 from planners.lookup import planner_names, planner_spec, with_movement
 from planners.params import MapLengthError
 from planners.registry import PLANNERS
+from study.experiment.episodes import parse_episodes
 from study.experiment.errors import ExperimentError
 from study.experiment.expand import _is_int, _with_experiment_values
 from study.experiment.spec import (
@@ -273,6 +274,9 @@ class _Parser:
         queries = self.queries(raw.get("queries", _MISSING), seed)
         configs = self.planners(raw.get("planners", _MISSING), movement, safety, robot)
         metrics = self.metrics(raw.get("metrics", _MISSING))
+        episodes = None
+        if "episodes" in raw:
+            episodes = parse_episodes(self, raw["episodes"], map_refs, configs, seed)
         if self.problems:
             raise ExperimentError(self.path, self.problems)
         return Experiment(
@@ -293,6 +297,7 @@ class _Parser:
             safety=safety,
             metrics=metrics,
             robot=robot,
+            episodes=episodes,
         )
 
     # -- scalar checks ----------------------------------------------------------------------

@@ -38,6 +38,7 @@ TOP_LEVEL_KEYS = (
     "queries",
     "planners",
     "metrics",
+    "episodes",
 )
 
 
@@ -65,6 +66,41 @@ MIN_DISTANCE_KEYS = ("min_distance_cells", "min_distance_m", "min_distance_fract
 
 
 METRIC_NAMES = METRICS
+
+
+EPISODES_KEYS = ("step_m", "max_ticks", "oscillation_window", "hysteresis", "list", "random")
+
+
+EPISODE_KEYS = ("id", "map", "start", "goal", "step_m", "max_ticks", "events")
+
+
+EVENT_KEYS = (
+    "id",
+    "rect_cells",
+    "rect_m",
+    "door",
+    "cart_m",
+    "ahead_m",
+    "at_tick",
+    "within_m",
+    "for_ticks",
+)
+
+
+EVENT_KINDS = ("rect_cells", "rect_m", "door", "cart_m")
+
+
+RANDOM_EPISODE_KEYS = (
+    "maps",
+    "seed",
+    "blocks",
+    "size_m",
+    "ahead_m",
+    "every_ticks",
+    "for_ticks",
+    "step_m",
+    "max_ticks",
+)
 
 
 NAME_PATTERN = "[A-Za-z0-9._-]+"
@@ -231,6 +267,135 @@ class QuerySettings:
 
 
 @dataclass(frozen=True)
+class EventSpec:
+    """One event of a replanning episode: which cells it blocks, when, and for how long.
+
+    Exactly one of ``rect_cells``, ``rect_m``, ``door`` and ``cart_m`` is set (``kind`` names
+    it), and exactly one of ``at_tick`` and ``within_m`` (a cart needs ``at_tick``).
+
+    Attributes
+    ----------
+    id : str
+        The event's name within its episode.
+    kind : str
+        ``"rect_cells"``, ``"rect_m"``, ``"door"`` or ``"cart_m"``.
+    rect_cells : tuple of int or None
+        ``(x0, y0, x1, y1)``: the cells of that rectangle, both corners included.
+    rect_m : tuple of float or None
+        ``(x0, y0, x1, y1)`` in the map's world frame (metres): every cell whose centre lies in
+        the rectangle.
+    door : str or None
+        The name of an Open-RMF door of the episode's level: the cells the closed door blocks.
+    cart_m : tuple of float or None
+        ``(width, height)`` in metres of an axis-aligned cart placed, when the event fires, with
+        its centre on the robot's current path ``ahead_m`` metres ahead of the robot.
+    ahead_m : float or None
+        With ``cart_m``: how far ahead along the path.
+    at_tick : int or None
+        The tick the event fires at.
+    within_m : float or None
+        The event fires at the first tick the robot's cell centre is this close (metres) to a
+        cell centre of the event's cells.
+    for_ticks : int or None
+        The cells are freed again this many ticks after the event fired (the cart moves on,
+        the door opens); ``None``: they stay blocked.
+    """
+
+    id: str
+    kind: str
+    rect_cells: tuple[int, int, int, int] | None = None
+    rect_m: tuple[float, float, float, float] | None = None
+    door: str | None = None
+    cart_m: tuple[float, float] | None = None
+    ahead_m: float | None = None
+    at_tick: int | None = None
+    within_m: float | None = None
+    for_ticks: int | None = None
+
+
+@dataclass(frozen=True)
+class EpisodeSpec:
+    """A replanning episode as the file writes it: a map, a start, a goal and events.
+
+    ``key`` is where the file lists it (``episodes.list[0]``), for messages; ``step_m`` and
+    ``max_ticks`` are the section's unless the episode sets its own.
+    """
+
+    id: str
+    map: str
+    start: tuple[int, int]
+    goal: tuple[int, int]
+    step_m: float
+    max_ticks: int
+    events: tuple[EventSpec, ...] = ()
+    key: str = ""
+
+
+@dataclass(frozen=True)
+class RandomEpisodes:
+    """Seeded random episodes: one per query of each of ``maps`` (the experiment's
+    ``queries``), each with ``blocks`` carts of random size placed on the path ahead.
+
+    Block ``i`` (from 0) fires at tick ``every_ticks * (i + 1)``, its width and height drawn
+    uniformly from ``size_m`` and its distance ahead from ``ahead_m``; it is freed
+    ``for_ticks`` ticks later (never with ``None``).
+    """
+
+    maps: tuple[str, ...]
+    seed: int
+    blocks: int
+    size_m: tuple[float, float]
+    ahead_m: tuple[float, float]
+    every_ticks: int
+    step_m: float
+    max_ticks: int
+    for_ticks: int | None = None
+
+
+@dataclass(frozen=True)
+class Hysteresis:
+    """A configuration that keeps its old remaining path while that path is still free and
+    no longer than ``factor`` times the new path; named ``<config>+hysteresis-<factor>``."""
+
+    config: str
+    factor: float
+
+    @property
+    def name(self) -> str:
+        """The configuration's name, e.g. ``astar+hysteresis-1.1``."""
+        return f"{self.config}+hysteresis-{self.factor:g}"
+
+
+@dataclass(frozen=True)
+class EpisodeSettings:
+    """The ``episodes`` section: replanning episodes run by ``study replan``.
+
+    Attributes
+    ----------
+    step_m : float
+        Metres the robot advances along its current path per tick (default 0.5).
+    max_ticks : int
+        Ticks after which an episode ends even if the robot has not arrived (default 400).
+    oscillation_window : int
+        Ticks within which a switch of side round an obstacle and the switch back count as an
+        oscillation (default 10).
+    hysteresis : tuple of Hysteresis
+        The configurations with hysteresis, beside the experiment's own.
+    episodes : tuple of EpisodeSpec
+        The hand-written episodes.
+    random : RandomEpisodes or None
+        The seeded random ones.
+    """
+
+    step_m: float = 0.5
+    max_ticks: int = 400
+    oscillation_window: int = 10
+    hysteresis: tuple[Hysteresis, ...] = ()
+    episodes: tuple[EpisodeSpec, ...] = ()
+    random: RandomEpisodes | None = None
+
+
+@dataclass(frozen=True)
 class Experiment:
     """A parsed, validated experiment file.
 
@@ -255,6 +420,8 @@ class Experiment:
         The run settings (see the module docstring); ``metrics`` empty means all.
     robot : RobotSettings or None
         The robot the experiment plans for, if it names one.
+    episodes : EpisodeSettings or None
+        Its replanning episodes (``study replan``), if it has an ``episodes`` section.
     """
 
     name: str
@@ -274,6 +441,7 @@ class Experiment:
     safety: SafetySettings = field(default_factory=SafetySettings)
     metrics: tuple[str, ...] = ()
     robot: RobotSettings | None = None
+    episodes: EpisodeSettings | None = None
 
     @property
     def config_names(self) -> tuple[str, ...]:
