@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import planners
 from planners import validate_path
 from study.replan.runner import run_episode
 from tests.study.replan.handmade import (
@@ -46,6 +47,12 @@ def test_dstar_lite_repairs_the_closed_door_with_fewer_expansions_than_a_fresh_a
     assert replan["tick"] == 1 and replan["changed_cells"] == 1
     assert replan["expansions"] < replan["astar_expansions"]
     assert run.summary["expansions"] < run.summary["astar_expansions"]
+    # The repair reused the search: a D* Lite started afresh on that tick's map does more.
+    closed = np.asarray(ep.grid.occupancy).copy()
+    closed[DOOR_A[1], DOOR_A[0]] = True
+    robot = (replan["robot_x"], replan["robot_y"])
+    fresh = planners.solve("dstar-lite", closed, robot, ep.goal)
+    assert replan["expansions"] < fresh.expansions / 2
 
 
 @pytest.mark.parametrize("planner", ["astar", "dstar-lite"])
