@@ -77,6 +77,7 @@ class Fresh:
         self.movement = movement
 
     def plan(self, occupancy, robot, blocked, freed, old) -> Plan:
+        """A search from scratch on ``occupancy`` (see :meth:`Replanner.plan`)."""
         result = planners.solve(
             self.config.planner,
             occupancy,
@@ -104,6 +105,8 @@ class Incremental:
         return self.spec.make_engine(problem, self.params)
 
     def plan(self, occupancy, robot, blocked, freed, old) -> Plan:
+        """The engine's repair after the changes (and the robot's move), or a new engine
+        where it cannot follow the robot (see :meth:`Replanner.plan`)."""
         engine = self.engine
         moved = engine is not None and self._start(engine) != tuple(robot)
         fresh = engine is None or (moved and not isinstance(engine, MovingStartEngine))
@@ -137,6 +140,7 @@ class Hysteresis:
         self.movement = movement
 
     def plan(self, occupancy, robot, blocked, freed, old) -> Plan:
+        """The inner replanner's plan, or ``old`` where it is legal and short enough."""
         new = self.inner.plan(occupancy, robot, blocked, freed, old)
         if old is None or new.path is None or not self._legal(occupancy, old):
             return new

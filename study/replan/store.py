@@ -17,7 +17,8 @@ The folder (``study replan``) holds
     ``cells`` (as in ``path``), ``flipped``, ``shift_m`` (a cart pushed ahead off the robot),
     ``spared`` (cells left free under the robot or on the goal).
 ``episodes.parquet``
-    One row per configuration × episode: ``reached, ticks, replans`` (after tick 0),
+    One row per configuration × episode: ``reached``, ``ticks`` (the ticks it took, or the
+    episode's last tick), ``replans`` (after tick 0),
     ``latency_median_s, latency_p99_s, expansions, astar_expansions, path_moves,
     frechet_median_m, frechet_max_m, switches, oscillations, executed_length_m,
     optimum_length_m, length_ratio, executed_time_s, optimum_time_s, time_ratio`` (the
