@@ -223,7 +223,9 @@ def atomic_write_text(path: Path, text: str) -> None:
         os.replace(partial, path)
 
 
-def _atomic_parquet(frame: pd.DataFrame, path: Path) -> None:
+def atomic_write_parquet(frame: pd.DataFrame, path: Path) -> None:
+    """Write ``frame`` to ``path`` as Parquet, whole or not at all (a partial file replaced
+    into place)."""
     partial = _partial(path)
     with _writing(path):
         frame.to_parquet(partial, index=False)
@@ -643,8 +645,8 @@ class ResultStore:
 
     def consolidate(self) -> None:
         """Write every committed run and path into :attr:`table` and :attr:`paths_table`."""
-        _atomic_parquet(self.read_runs(), self.table)
-        _atomic_parquet(self.read_paths(), self.paths_table)
+        atomic_write_parquet(self.read_runs(), self.table)
+        atomic_write_parquet(self.read_paths(), self.paths_table)
 
 
 def load_results(folder: str | Path) -> tuple[pd.DataFrame, pd.DataFrame, dict]:

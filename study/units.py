@@ -129,8 +129,8 @@ class Unit:
         The path metrics to record (:class:`study.metrics.PathMetrics` field names); empty
         records them all.
     map_source : str
-        The map file loaded, for a map that is not a catalogue name: its absolute path; empty
-        when :attr:`map` is what :func:`maps.load` takes.
+        What :func:`maps.load` takes where :attr:`map` is not it (a map file's absolute path,
+        or the catalogue name of a map with options); empty otherwise.
     """
 
     experiment: str

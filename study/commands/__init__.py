@@ -10,6 +10,7 @@ COMMANDS = {
     "maps": "list and draw the shipped maps",
     "solve": "plan one path with a grid planner",
     "run": "run an experiment (OMPL Benchmarks) into a results folder",
+    "replan": "run an experiment's replanning episodes and write their report",
     "report": "write report.md, report.html and figures for a results folder",
     "reproduce": "run the paper experiment and regenerate its Table II, figures and report",
     "arena": "open a results folder's database in Planner Arena (on 127.0.0.1)",

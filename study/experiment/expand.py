@@ -132,13 +132,14 @@ def expand(
             queries = queries[:max_queries]
         problems.extend(_length_problems(experiment, configs, grid, where))
         cells = experiment.safety.cells(grid)
+        name = map_name(ref)
         planner_configs = tuple(_configure(experiment, c, cells) for c in configs)
         for query_id, start, goal, reference in queries:
             units.append(
                 Unit(
                     experiment=experiment.name,
-                    map=map_name(ref),
-                    map_source="" if ref.in_catalogue else ref.map,
+                    map=name,
+                    map_source="" if name == ref.map else ref.map,
                     query_id=query_id,
                     start=start,
                     goal=goal,

@@ -18,6 +18,7 @@ import numpy as np
 
 from maps.grid import GridMap
 from study.experiment import Experiment, ExperimentError
+from study.experiment.expand import map_name
 from study.experiment.spec import EpisodeSpec, EventSpec, Hysteresis
 from study.replan.doors import door_cells
 from study.robot.body import Body
@@ -120,7 +121,7 @@ def build_episodes(experiment: Experiment, *, max_random: int | None = None) -> 
     settings = experiment.episodes
     if settings is None:
         raise ExperimentError(experiment.path, ["episodes: missing (the experiment has none)"])
-    label_of = {ref.map: ref.label for ref in experiment.maps}
+    label_of = {map_name(ref): ref.label for ref in experiment.maps}
     units = experiment.units(max_queries=max_random)
     first: dict[str, Unit] = {}
     for unit in units:
@@ -260,5 +261,7 @@ def _cells(event: EventSpec, grid: GridMap, unit: Unit) -> np.ndarray | None:
         inside = (wx >= x0) & (wx <= x1) & (wy >= y0) & (wy <= y1)
         return np.column_stack([xs.ravel()[inside], ys.ravel()[inside]]).astype(np.int64)
     if event.kind == "door":
-        return door_cells(grid, unit.map, dict(unit.map_options), unit.resolution_m, event.door)
+        return door_cells(
+            grid, unit.map_file, dict(unit.map_options), unit.resolution_m, event.door
+        )
     return None

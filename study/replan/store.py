@@ -52,8 +52,9 @@ from study.errors import UsageError
 from study.experiment import Experiment
 from study.replan.episodes import Episode
 from study.replan.runner import run_episode
-from study.results import MANIFEST, _atomic_parquet, atomic_write_text
+from study.results import MANIFEST, atomic_write_parquet, atomic_write_text
 from study.run.folder_lock import LOCK_NAME, writer_lock
+from study.run.provenance import provenance
 from study.run.runner import IDENTITY_KEYS, Narrowing, identity, stored_identity
 
 TICKS, CHANGES, SUMMARIES = "replans.parquet", "replan_events.parquet", "episodes.parquet"
@@ -131,6 +132,9 @@ def run_replanning(
         manifest = {
             **wanted,
             "kind": "replanning",
+            # Read by a results page's header, as a study run's are.
+            "provenance": provenance(),
+            "engine": "one process, each episode's configurations in turn",
             "started_at": datetime.now(UTC).isoformat(timespec="seconds"),
             "complete": False,
             "episodes_planned": len(episodes),
@@ -149,14 +153,14 @@ def run_replanning(
                 "ticks": pd.DataFrame([r for run in runs for r in run.ticks]),
                 "changes": pd.DataFrame([r for run in runs for r in run.changes]),
                 "summary": pd.DataFrame([run.summary for run in runs]).assign(
-                    map_source=episode.unit.map,
+                    map_source=episode.unit.map_file,
                     map_options=json.dumps(dict(episode.unit.map_options), sort_keys=True),
                     resolution_m=episode.unit.resolution_m,
                     cell_size_m=episode.grid.resolution_m,
                 ),
             }
             for kind, frame in frames.items():  # the summary last: it marks the episode done
-                _atomic_parquet(
+                atomic_write_parquet(
                     frame.assign(experiment=experiment.name), _part(root, episode, kind)
                 )
             if progress is not None:
@@ -165,7 +169,7 @@ def run_replanning(
             parts = [_part(root, e, kind) for e in episodes]
             frames = [pd.read_parquet(p) for p in parts if p.exists()]
             frames = [f for f in frames if len(f)]
-            _atomic_parquet(
+            atomic_write_parquet(
                 pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(), root / name
             )
         manifest.update(

@@ -72,9 +72,9 @@ class Report:
     table2_document: Document | None = None
     # The paper's claims, one line each (:func:`claims_table`), where the results hold them.
     claims: pd.DataFrame | None = None
-    # What the robot section answers (:func:`study.report.robot.recommendation`), where the
-    # results are of a robot.
-    robot_answer: str | None = None
+    # What the report finds in words, for a summary of it: the robot section's answer
+    # (:func:`study.report.robot.recommendation`), where the results are of a robot.
+    findings: tuple[str, ...] = ()
 
 
 def _grouping(runs: pd.DataFrame) -> tuple[pd.DataFrame, str]:
@@ -556,7 +556,8 @@ def build_report(
             "`hybrid-edge-free` runs the other reading."
         )
         report.table2_document.table(readable)
-    report.robot_answer = _robot_section(doc, runs, rule)
+    answer = _robot_section(doc, runs, rule)
+    report.findings = (answer,) if answer else ()
     grouped, unit = _grouping(runs)
     _pareto_section(doc, grouped, unit)
     _convergence_section(doc, progress, runs)

@@ -15,6 +15,7 @@ between two marker comments of a Markdown file named by the experiment
 
 from __future__ import annotations
 
+import os
 import shutil
 from datetime import UTC, datetime
 from pathlib import Path
@@ -171,18 +172,32 @@ def write_page(
     return [*copied, page]
 
 
+def runs_words(runs: pd.DataFrame) -> str:
+    """What a runs table holds, in words.
+
+    >>> runs_words(pd.DataFrame({"unit_key": ["a", "a", "b"], "map": ["m", "m", "n"],
+    ...                          "planner_config": ["x", "y", "x"]}))
+    '2 queries on 2 maps, 2 planner configurations, 3 runs'
+    """
+    return (
+        f"{runs['unit_key'].nunique():,} queries on {runs['map'].nunique()} maps, "
+        f"{runs['planner_config'].nunique()} planner configurations, {len(runs):,} runs"
+    )
+
+
 def summary_markdown(
-    report: Report, runs: pd.DataFrame, manifest: dict, *, command: str, link: str | None = None
+    report: Report, what: str, manifest: dict, *, command: str, link: str | None = None
 ) -> str:
-    """A few lines on what the results find: what was run and, where the results hold the
-    paper's claims, each claim with its verdict (the lines of the report's claims table).
+    """A few lines on what the results find: what was run, where the results hold the
+    paper's claims each claim with its verdict (the lines of the report's claims table), and
+    the report's findings in words.
 
     Parameters
     ----------
     report : Report
         :func:`study.report.build_report` of the results.
-    runs : pandas.DataFrame
-        Their runs table.
+    what : str
+        What was run, in words (:func:`runs_words` of a runs table).
     manifest : dict
         Their ``manifest.json``.
     command : str
@@ -194,9 +209,8 @@ def summary_markdown(
         f" [The results page]({link}) has every number, the code and the machine." if link else ""
     )
     lines = [
-        f"The `{manifest['experiment']['name']}` study as `{command}` last wrote it: "
-        f"{runs['unit_key'].nunique():,} queries on {runs['map'].nunique()} maps, "
-        f"{runs['planner_config'].nunique()} planner configurations, {len(runs):,} runs." + where
+        f"The `{manifest['experiment']['name']}` study as `{command}` last wrote it: {what}."
+        + where
     ]
     if report.claims is not None:
         lines[0] += (
@@ -204,8 +218,8 @@ def summary_markdown(
             "reconstructed here:"
         )
         lines += ["", *(f"- **{row.verdict}**: {row.claim}." for row in report.claims.itertuples())]
-    if report.robot_answer:
-        lines += ["", report.robot_answer]
+    for finding in report.findings:
+        lines += ["", finding]
     return "\n".join(lines) + "\n"
 
 
@@ -249,3 +263,35 @@ def apply_summary(file: Path, summary: str, experiment: str) -> None:
         atomic_write_text(file, f"{before}{start}\n{summary}{end}{after}")
     except OSError as exc:
         raise UsageError(f"cannot write {file}: {exc.strerror}") from None
+
+
+def write_summary(
+    file: Path, report: Report, what: str, manifest: dict, *, page: Path | None, command: str
+) -> Path:
+    """Rewrite ``file``'s summary of the results (:func:`summary_markdown` between the
+    experiment's :func:`summary_markers`), linking the results page ``page`` if there is one,
+    relative to ``file``; returns ``file``."""
+    file = Path(file)
+    link = None
+    if page is not None:
+        link = Path(os.path.relpath(Path(page).resolve(), file.resolve().parent)).as_posix()
+    text = summary_markdown(report, what, manifest, command=command, link=link)
+    apply_summary(file, text, manifest["experiment"]["name"])
+    return file
+
+
+def check_summary_file(file: Path | None, experiment: str) -> None:
+    """Refuse, before anything runs or is written, a summary file without the experiment's
+    :func:`summary_markers`.
+
+    Raises
+    ------
+    UsageError
+        ``file`` is not a readable Markdown file with both markers.
+    """
+    if file is not None and not has_summary_markers(Path(file), experiment):
+        start, end = summary_markers(experiment)
+        raise UsageError(
+            f"{file}: not a readable file with the lines {start} and {end}, between which "
+            f"the {experiment} study's summary goes"
+        )

@@ -244,16 +244,79 @@ def episode_figure(
     return fig
 
 
+def _verdict(comparisons: pd.DataFrame, metric: str, name: str) -> str:
+    """The verdict of ``name`` against the reference on ``metric``, with its ratio and p."""
+    if comparisons.empty:
+        return "not compared"
+    row = comparisons[(comparisons["metric"] == metric) & (comparisons["planner_b"] == name)]
+    if row.empty:
+        return "not compared"
+    row = row.iloc[0]
+    p = human.p_value(row["p_holm"])
+    return f"{row['verdict']}: {human.ratio(row['ratio'])}, p {p if p[0] in '<>' else '= ' + p}"
+
+
+def replanning_answer(
+    frame: pd.DataFrame, comparisons: pd.DataFrame, n_episodes: int, n_maps: int, reference: str
+) -> str:
+    """What the section finds, in a few sentences made from :func:`summary_frame` and
+    :func:`comparisons_frame` against ``reference``: the quickest replanner, the incremental
+    planners' work beside a fresh A*'s, the steadiest path, oscillations and the trips."""
+    by_name = frame.set_index("configuration")
+    fastest = by_name["latency_median_s"].idxmin()
+    steadiest = by_name["path_changes"].idxmin()
+    sentences = [
+        f"Over {n_episodes} replanning episodes on {n_maps} maps, `{fastest}` replans "
+        "quickest (median "
+        f"{human.duration(by_name.loc[fastest, 'latency_median_s'])} against "
+        f"{human.duration(by_name.loc[reference, 'latency_median_s'])} for `{reference}`; "
+        f"{_verdict(comparisons, 'latency_median_s', fastest)})."
+    ]
+    # Expansions are one unit of work only on A*'s graph: a JPS expansion scans many cells.
+    incremental = [n for n in ("dstar-lite", "lpa-star") if n in by_name.index]
+    latency = by_name.loc[reference, "latency_median_s"]
+    for name in incremental:
+        row = by_name.loc[name]
+        sentences.append(
+            f"`{name}` expands {human.ratio(row['work_vs_astar'])} a fresh A*'s nodes per "
+            f"replan at {human.ratio(row['latency_median_s'] / latency)} `{reference}`'s "
+            "median latency."
+        )
+    changes = by_name["path_changes"]
+    sentences.append(
+        f"The path moves least with `{steadiest}`: {human.count(changes[steadiest])} changes "
+        f"in {human.count(by_name.loc[steadiest, 'replans'])} replans, against "
+        f"{human.count(changes[reference])} for `{reference}` (per episode: "
+        f"{_verdict(comparisons, 'path_moves', steadiest)})."
+    )
+    oscillating = [f"`{n}` ({v})" for n, v in by_name["oscillations"].items() if v > 0]
+    sentences.append(
+        "Oscillations: " + ", ".join(oscillating) + "."
+        if oscillating
+        else "No configuration oscillated (a switch back round the same obstacle)."
+    )
+    reached = by_name["reached"] == by_name["episodes"]
+    ratios = by_name.loc[reached, "length_ratio_median"]
+    if len(ratios):
+        sentences.append(
+            f"{int(reached.sum())} of {len(by_name)} configurations reached the goal in every "
+            f"episode, their executed trips a median {human.ratio(ratios.min())}–"
+            f"{human.ratio(ratios.max())} the hindsight optimum's length."
+        )
+    return " ".join(sentences)
+
+
 def replanning_section(
     doc: Document,
     ticks: pd.DataFrame,
     changes: pd.DataFrame,
     episodes: pd.DataFrame,
     rule: Rule = Rule(),
-) -> None:
-    """Add the replanning section to ``doc`` (nothing without episodes)."""
+) -> str | None:
+    """Add the replanning section to ``doc`` (nothing without episodes); returns what it
+    finds (:func:`replanning_answer`)."""
     if episodes.empty:
-        return
+        return None
     reference = reference_of(episodes)
     n_episodes = episodes[["map", "episode"]].drop_duplicates().shape[0]
     doc.heading("Replanning when the map changes")
@@ -268,12 +331,16 @@ def replanning_section(
         "an obstacle the events placed on the other side; an oscillation is a switch back "
         "round the same obstacle within the window. The trip ratios are the executed trip "
         "over a fresh A* from start to goal on the episode's final map, over the episodes "
-        "whose goal was reached."
+        "whose goal was reached. Expansions are each planner's own: a JPS expansion scans "
+        "many cells, so work against a fresh A*'s compares like with like for the planners "
+        "on A*'s graph (A*, LPA*, D* Lite)."
     )
     frame = summary_frame(ticks, episodes)
+    comparisons = comparisons_frame(episodes, rule)
+    answer = replanning_answer(frame, comparisons, n_episodes, episodes["map"].nunique(), reference)
+    doc.paragraph(answer)
     doc.table(summary_table(frame))
     doc.attach("tables/replanning.csv", frame)
-    comparisons = comparisons_frame(episodes, rule)
     if not comparisons.empty:
         doc.paragraph(
             f"Each configuration against `{reference}`, paired over the episodes both "
@@ -295,3 +362,4 @@ def replanning_section(
             "(green); the run whose path changed most often",
             partial(episode_figure, ticks, changes, episodes, choice),
         )
+    return answer

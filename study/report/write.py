@@ -5,7 +5,6 @@ the summary in a README (:mod:`study.report.page`)."""
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 
 from study.errors import UsageError
@@ -13,13 +12,7 @@ from study.figures import save_figure
 from study.report.build import build_report
 from study.report.document import FIGURE_DIR
 from study.report.ompl_progress import load_progress
-from study.report.page import (
-    apply_summary,
-    has_summary_markers,
-    summary_markdown,
-    summary_markers,
-    write_page,
-)
+from study.report.page import check_summary_file, runs_words, write_page, write_summary
 from study.results import atomic_write_text, load_results
 from study.stats import Rule
 
@@ -74,14 +67,7 @@ def write_report(
         written; ``summary`` lacks the markers.
     """
     runs, paths, manifest = load_results(folder)
-    experiment = manifest["experiment"]["name"]
-    # Checked before anything is written: a README without the markers is a usage mistake.
-    if summary is not None and not has_summary_markers(Path(summary), experiment):
-        start, end = summary_markers(experiment)
-        raise UsageError(
-            f"{summary}: not a readable file with the lines {start} and {end}, between which "
-            f"the {experiment} study's summary goes"
-        )
+    check_summary_file(summary, manifest["experiment"]["name"])
     out = Path(out or folder)
     written = _prepare_out(Path(folder), out)
     report = build_report(runs, paths, manifest, rule, progress=load_progress(folder))
@@ -102,18 +88,9 @@ def write_report(
     if page is not None:
         written += write_page(report, manifest, out, Path(page), command=command)
     if summary is not None:
-        summary = Path(summary)
-        link = None
-        if page is not None:
-            link = Path(os.path.relpath(Path(page).resolve(), summary.resolve().parent))
-        apply_summary(
-            summary,
-            summary_markdown(
-                report, runs, manifest, command=command, link=link and link.as_posix()
-            ),
-            experiment,
-        )
-        written.append(summary)
+        page = None if page is None else Path(page)
+        what = runs_words(runs)
+        written.append(write_summary(summary, report, what, manifest, page=page, command=command))
     return written
 
 

@@ -65,7 +65,7 @@ def rows_from_experiment(
         "experiment": unit.experiment,
         "unit_key": unit.key(),
         "map": utf8_text(unit.map),
-        "map_family": map_family(unit.map),
+        "map_family": map_family(unit.map_file),
         # What rebuilds the unit's grid for figures (row_map): the file, loader options, resampling.
         "map_source": utf8_text(unit.map_source),
         "map_options": json.dumps(dict(unit.map_options), sort_keys=True),

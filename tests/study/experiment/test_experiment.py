@@ -21,7 +21,12 @@ from study.experiment import (
 from study.units import derive_seed
 
 # Units, planner configurations per unit and runs of each shipped experiment.
-SHIPPED = {"paper": (63, 31, 5), "movingai": (160, 10, 3), "indoor": (70, 14, 3)}
+SHIPPED = {
+    "paper": (63, 31, 5),
+    "movingai": (160, 10, 3),
+    "indoor": (70, 14, 3),
+    "replanning": (24, 7, 1),
+}
 
 # A small valid experiment, one top-level key a line, to which each test makes a few changes.
 BASE = {
@@ -81,7 +86,7 @@ def error_of(path, *, expand=False):
 
 
 def grid_of(unit):
-    grid = maps.load(unit.map, **dict(unit.map_options))
+    grid = maps.load(unit.map_file, **dict(unit.map_options))
     return grid if unit.resolution_m is None else grid.at_resolution(unit.resolution_m)
 
 
@@ -127,7 +132,7 @@ def test_shipped_experiment_expands(name, shipped_units):
             grids[unit.map] = grid_of(unit)
         grid = grids[unit.map]
         assert grid.is_free(*unit.start) and grid.is_free(*unit.goal), unit.benchmark_name
-        assert unit.seed == derive_seed(experiment.seed, unit.map, unit.map_options, unit.query_id)
+        assert unit.seed == derive_seed(experiment.seed, unit.map_file, unit.map_options, unit.query_id)
     assert len({u.benchmark_name for u in units}) == len(units)
 
 
@@ -432,7 +437,7 @@ def test_file_maps_globs_and_options(tmp_path):
     # Named as the glob found them, relative to the experiment's folder.
     assert [u.map for u in units[:2]] == ["maps/a.yaml", "maps/b.yaml"]
     arena = units[2:]
-    assert {(u.map, u.map_source) for u in arena} == {("arena [water=free]", "")}
+    assert {(u.map, u.map_source) for u in arena} == {("arena [water=free]", "arena")}
     assert dict(arena[0].map_options) == {"water": "free"}
     assert len(arena) == len(maps.entry("arena").queries()) + 2
     assert [u.query_id[:5] for u in arena[-2:]] == ["scen-", "scen-"]

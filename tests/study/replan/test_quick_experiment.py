@@ -1,9 +1,11 @@
 """The shipped replanning experiment at its quick size, end to end: the tables, the report
-section and its figure, and a resumed run that changes nothing."""
+section and its figure, a resumed run that changes nothing, and the results page and README
+summary the command writes."""
 
 from __future__ import annotations
 
 import argparse
+import shutil
 
 import pandas as pd
 import pytest
@@ -12,6 +14,7 @@ from study.commands import replan
 from study.errors import UsageError
 from study.experiment import load_experiment
 from study.replan.store import CHANGES, SUMMARIES, TICKS
+from study.report.page import summary_markers
 
 
 def command(*words: str) -> int:
@@ -73,3 +76,30 @@ def test_a_resumed_run_keeps_its_episodes_and_a_new_one_needs_resume(quick):
         command("replanning", "--quick", "--out", str(quick))
     with pytest.raises(UsageError, match="holds a run of a different narrowing"):
         command("replanning", "--max-queries", "2", "--out", str(quick), "--resume")
+
+
+def test_the_page_and_the_readme_summary_say_what_the_report_finds(quick, tmp_path):
+    page = tmp_path / "docs" / "results" / "replanning.md"
+    readme = tmp_path / "README.md"
+    start, end = summary_markers("replanning")
+    readme.write_text(f"# R\n\n{start}\n{end}\n")
+    out = tmp_path / "results"
+    shutil.copytree(quick, out)  # resumed: every episode is done, nothing runs again
+    words = ["--quick", "--out", str(out), "--resume", "--page", str(page), "--readme"]
+    assert command("replanning", *words, str(readme)) == 0
+    text = page.read_text()
+    assert text.startswith("# The replanning study\n")
+    assert "## Replanning when the map changes" in text and "- **Code**: commit" in text
+    block = readme.read_text().split(start)[1].split(end)[0].strip().splitlines()
+    assert block[0].startswith("The `replanning` study as `study replan replanning --quick")
+    assert "[The results page](docs/results/replanning.md)" in block[0]
+    assert block[-1].startswith("Over ") and block[-1] in text
+
+
+def test_a_readme_without_the_markers_is_refused_before_any_episode_runs(tmp_path):
+    readme = tmp_path / "README.md"
+    readme.write_text("# R\n")
+    out = tmp_path / "results"
+    with pytest.raises(UsageError, match="results-summary:replanning:start"):
+        command("replanning", "--quick", "--out", str(out), "--readme", str(readme))
+    assert not out.exists()

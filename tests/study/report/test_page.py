@@ -18,6 +18,7 @@ from study.report import build_report
 from study.report.page import (
     apply_summary,
     figures_folder,
+    runs_words,
     summary_markdown,
     summary_markers,
     write_page,
@@ -114,7 +115,7 @@ def test_the_summary_goes_between_the_markers_and_nothing_else_changes(paper_pag
     before, after = "# Project\n\nIntro.\n\n", "\n\n## More\n\nText.\n"
     readme.write_text(f"{before}{SUMMARY_START}\nold words\n{SUMMARY_END}{after}")
     summary = summary_markdown(
-        report, runs, manifest, command="study reproduce", link="docs/results/paper.md"
+        report, runs_words(runs), manifest, command="study reproduce", link="docs/results/paper.md"
     )
     apply_summary(readme, summary, "paper")
     text = readme.read_text()
@@ -129,7 +130,7 @@ def test_the_summary_goes_between_the_markers_and_nothing_else_changes(paper_pag
     assert [v.split("**")[1] for v in verdicts] == list(report.claims["verdict"])
     assert [v.split("**: ")[1] for v in verdicts] == [f"{c}." for c in report.claims["claim"]]
     # The robot section's answer, as the report words it, closes the summary.
-    assert report.robot_answer and lines[-1] == report.robot_answer
+    assert len(report.findings) == 1 and lines[-1] == report.findings[0]
 
 
 @pytest.mark.parametrize(
