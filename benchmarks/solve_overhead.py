@@ -53,6 +53,7 @@ from planners.grid.problem import check_cell, pose
 from planners.kernels.state import release_now
 from planners.lookup import grid_planner_spec
 from planners.query.prepared import prepared
+from planners.query.route import build_result, counts, found_path
 
 SIZES = (3, 10, 20)
 OURS: dict[str, dict[str, Any]] = {
@@ -148,9 +149,9 @@ def stages(
         status = int(engine.advance(2**62))
         route = engine.route()
         t4 = clock()
-        found = route.found_path(spec, problem, route)
-        expansions, generated = route.counts(engine.counters)
-        result = route.build_result(
+        found = found_path(spec, problem, route)
+        expansions, generated = counts(engine.counters)
+        result = build_result(
             spec, prep.config.params, prep.config.optimal, s, g, status, found,
             expansions, generated, t4 - t3,
         )  # fmt: skip
