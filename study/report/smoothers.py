@@ -25,6 +25,8 @@ SMOOTHER_METRICS = (
     "max_curvature",
     "min_clearance_cells",
     "smoothing_time_s",
+    # The robot's trip along the path, where the experiment's robot has limits.
+    "travel_time_s",
 )
 
 
@@ -69,7 +71,7 @@ def smoother_frame(runs: pd.DataFrame, group: list[str]) -> pd.DataFrame:
         medians = {
             metric: stats.per_query(shared, metric).groupby("planner_config")[metric].median()
             for metric in SMOOTHER_METRICS
-            if metric in shared
+            if metric in on_group and on_group[metric].notna().any()
         }
         for config in group:
             rows.append(
@@ -110,7 +112,8 @@ def smoother_table(runs: pd.DataFrame, frame: pd.DataFrame) -> pd.DataFrame:
 
 def smoother_words(frame: pd.DataFrame) -> str:
     """What the table shows per map: the least total turning, the fastest smoother, the
-    smoothers whose median clearance is below the unsmoothed cell path's, and every
+    quickest trip (where the robot has limits), the smoothers whose median clearance is below
+    the unsmoothed cell path's, and every
     configuration that lost a query to an invalid path."""
     sentences = []
     for map_name, rows in frame.groupby("map", sort=False):
@@ -131,6 +134,12 @@ def smoother_words(frame: pd.DataFrame) -> str:
             parts.append(
                 f"fastest smoother `{fastest}` "
                 f"({human.duration(smoothed.loc[fastest, 'smoothing_time_s'])})"
+            )
+        if "travel_time_s" in rows and rows["travel_time_s"].notna().any():
+            quickest = rows["travel_time_s"].idxmin()
+            parts.append(
+                f"quickest trip `{quickest}` "
+                f"({human.duration(rows.loc[quickest, 'travel_time_s'])})"
             )
         cell_path = rows.index[rows["smoothing"] == "none"]
         if len(cell_path) and rows["min_clearance_cells"].notna().any():

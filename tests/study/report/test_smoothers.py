@@ -81,3 +81,23 @@ def test_the_words_say_what_the_numbers_show():
     table = smoother_table(runs, frame)
     assert list(table["valid paths"]) == ["3 of 3", "2 of 3", "3 of 3"]
     assert {"path length (cells)", "total turning (rad)", "smoothing time (s)"} <= set(table)
+
+
+def test_a_robot_s_trip_time_is_a_column_and_the_quickest_is_named():
+    # The robot's trip along each path: the arcs' curve is the quickest, the spline's slowest.
+    trip = {"0e0": 30.0, "spline x": 35.0, "arcs": 25.0, "other": 30.0}
+    runs = _runs().assign(travel_time_s=lambda r: r["planner_config"].map(trip))
+    frame = smoother_frame(runs, ["0e0", "spline x", "arcs"])
+    assert frame.set_index("planner_config")["travel_time_s"].to_dict() == {
+        "0e0": 30.0,
+        "spline x": 35.0,
+        "arcs": 25.0,
+    }
+    assert "travel time (s)" in smoother_table(runs, frame).columns
+    assert "quickest trip `arcs` (25.0 s)" in smoother_words(frame)
+
+
+def test_without_a_robot_s_limits_there_is_no_trip_column():
+    runs = _runs().assign(travel_time_s=float("nan"))
+    frame = smoother_frame(runs, ["0e0", "spline x", "arcs"])
+    assert "travel_time_s" not in frame and "quickest trip" not in smoother_words(frame)
