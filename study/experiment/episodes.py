@@ -6,6 +6,7 @@ The section (every key optional but one of ``list`` and ``random``)::
       step_m: 0.5               # metres the robot advances along its path per tick (default 0.5)
       max_ticks: 400            # an episode ends after this many ticks (default 400)
       oscillation_window: 10    # ticks of an A -> B -> A oscillation (default 10)
+      replan: every-tick        # or on-change: only on ticks whose events changed the map
       hysteresis:               # extra configurations: keep the old path unless ...
         - {config: astar, factor: 1.1}       # ... the new one is shorter by this factor
       list:                     # hand-written episodes
@@ -42,6 +43,7 @@ from study.experiment.spec import (
     EVENT_KINDS,
     NAME_PATTERN,
     RANDOM_EPISODE_KEYS,
+    REPLAN_WHEN,
     EpisodeSettings,
     EpisodeSpec,
     EventSpec,
@@ -84,6 +86,13 @@ def parse_episodes(
         default=10,
         where="episodes.oscillation_window",
     )
+    replan = data.get("replan", "every-tick")
+    if replan not in REPLAN_WHEN:
+        parser.add(
+            "episodes.replan",
+            f"expected one of {', '.join(REPLAN_WHEN)}, got {short_repr(replan)}",
+        )
+        replan = "every-tick"
     for config in configs:
         spec = planner_spec(config.planner)
         # The robot drives the planner's cell path; an any-angle path has no cells to drive.
@@ -104,7 +113,7 @@ def parse_episodes(
         random = _random(parser, data["random"], labels, seed, step_m, max_ticks)
     if "list" not in data and "random" not in data:
         parser.add("episodes", "has no episodes; give list, random or both")
-    return EpisodeSettings(step_m, max_ticks, window, hysteresis, episodes, random)
+    return EpisodeSettings(step_m, max_ticks, window, hysteresis, episodes, random, replan)
 
 
 def _hysteresis(

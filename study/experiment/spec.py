@@ -68,7 +68,20 @@ MIN_DISTANCE_KEYS = ("min_distance_cells", "min_distance_m", "min_distance_fract
 METRIC_NAMES = METRICS
 
 
-EPISODES_KEYS = ("step_m", "max_ticks", "oscillation_window", "hysteresis", "list", "random")
+EPISODES_KEYS = (
+    "step_m",
+    "max_ticks",
+    "oscillation_window",
+    "replan",
+    "hysteresis",
+    "list",
+    "random",
+)
+
+# When a configuration replans: every tick, as a navigation stack's periodic replanning does
+# (so a planner whose path moves on a map that did not change shows it), or only on the ticks
+# whose events changed the map.
+REPLAN_WHEN = ("every-tick", "on-change")
 
 
 EPISODE_KEYS = ("id", "map", "start", "goal", "step_m", "max_ticks", "events")
@@ -379,6 +392,8 @@ class EpisodeSettings:
     oscillation_window : int
         Ticks within which a switch of side round an obstacle and the switch back count as an
         oscillation (default 10).
+    replan : str
+        When a configuration replans (:data:`REPLAN_WHEN`; default ``"every-tick"``).
     hysteresis : tuple of Hysteresis
         The configurations with hysteresis, beside the experiment's own.
     episodes : tuple of EpisodeSpec
@@ -393,6 +408,7 @@ class EpisodeSettings:
     hysteresis: tuple[Hysteresis, ...] = ()
     episodes: tuple[EpisodeSpec, ...] = ()
     random: RandomEpisodes | None = None
+    replan: str = "every-tick"
 
 
 @dataclass(frozen=True)

@@ -73,6 +73,8 @@ class Episode:
         The robot, for the trip's time where it has limits.
     unit : Unit
         A unit of the same map: its map name, options and resolution.
+    replan : str
+        When a configuration replans (:data:`study.experiment.spec.REPLAN_WHEN`).
     """
 
     id: str
@@ -88,6 +90,7 @@ class Episode:
     oscillation_window: int
     body: Body | None
     unit: Unit
+    replan: str = "every-tick"
 
     @property
     def key(self) -> str:
@@ -152,6 +155,7 @@ def build_episodes(experiment: Experiment, *, max_random: int | None = None) -> 
             settings.oscillation_window,
             body,
             unit,
+            settings.replan,
         )
 
     for spec in settings.episodes:

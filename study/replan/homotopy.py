@@ -58,7 +58,8 @@ def switched_sides(old: np.ndarray, new: np.ndarray, obstacle: np.ndarray) -> bo
     Returns
     -------
     bool or None
-        ``None`` where ``old`` runs through the obstacle (a forced change, no side to keep).
+        ``None`` where ``old`` runs through the obstacle (a forced change, no side to keep),
+        or the obstacle has no cells (an event all of whose cells were spared: no sides).
 
     Examples
     --------
@@ -67,7 +68,11 @@ def switched_sides(old: np.ndarray, new: np.ndarray, obstacle: np.ndarray) -> bo
     >>> right = np.array([[0, 1], [1, 2], [2, 1]])
     >>> switched_sides(left, right, pillar), switched_sides(left, left, pillar)
     (True, False)
+    >>> switched_sides(left, right, np.zeros((0, 2), dtype=int)) is None
+    True
     """
+    if len(obstacle) == 0:
+        return None
     blocked = {tuple(c) for c in np.asarray(obstacle).tolist()}
     if any(tuple(c) in blocked for c in np.asarray(old).tolist()):
         return None

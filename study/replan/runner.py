@@ -3,12 +3,13 @@
 At each tick ``t`` (from 0 to the episode's ``max_ticks``):
 
 1. the events of ``t`` change the robot's map (:class:`study.replan.events.EpisodeMap`);
-2. at tick 0, and at every tick whose events changed a cell, the configuration replans from
-   the robot's cell to the goal (:mod:`study.replan.planning`) and, for comparison, a fresh
-   A* plans the same query on the same map. A tick on which nothing changed replans nothing
-   and moves no path: the robot's remaining path is still the one its planner chose on this
-   very map (a part of an optimal path is optimal), and planning it again could only break
-   ties anew;
+2. the configuration replans from the robot's cell to the goal
+   (:mod:`study.replan.planning`) and, for comparison, a fresh A* plans the same query on the
+   same map: at every tick with the episode's ``replan: every-tick`` (a navigation stack's
+   periodic replanning: a planner whose path moves on a map that did not change shows it,
+   counted apart as a change on an unchanged map), or, with ``on-change``, at tick 0 and at
+   every tick whose events changed a cell (the remaining path of a tick on which nothing
+   changed is then kept as it is);
 3. the robot advances ``step_m`` metres along its path: to the last cell of the path no
    further than that (what is left over carries to the next tick). Without a path it waits.
 
@@ -74,7 +75,9 @@ def run_episode(episode: Episode, configuration: Configuration) -> EpisodeRun:
             "changed_cells": len(blocked) + len(freed),
             "replanned": False,
         }
-        if tick == 0 or len(blocked) or len(freed):
+        changed = bool(len(blocked) or len(freed))
+        row["map_changed"] = changed
+        if tick == 0 or changed or episode.replan == "every-tick":
             occupancy = world.occupancy
             plan = planner.plan(occupancy, robot, blocked, freed, path)
             reference = planners.solve(
@@ -177,7 +180,10 @@ def _summary(episode, keys, ticks, executed, world, reached, last_tick, switch_t
         "latency_p99_s": float(np.percentile(times, 99)) if len(times) else math.nan,
         "expansions": int(sum(t["expansions"] for t in replans)),
         "astar_expansions": int(sum(t["astar_expansions"] for t in replans)),
+        "replan": episode.replan,
         "path_moves": len(moved),
+        # Of those, the moves on a tick whose map did not change: the path's own instability.
+        "path_moves_unchanged": sum(1 for t in moved if not t["map_changed"]),
         "frechet_median_m": float(np.median([t["frechet_m"] for t in moved])) if moved else 0.0,
         "frechet_max_m": float(max((t["frechet_m"] for t in moved), default=0.0)),
         "switches": int(sum(t["switches"] for t in replans)),

@@ -5,8 +5,9 @@ The folder (``study replan``) holds
 ``replans.parquet``
     One row per configuration × episode × tick: ``map, episode, configuration, planner, tick,
     robot_x, robot_y`` (the robot's cell at the tick), ``changed_cells`` (cells the tick's
-    events flipped), ``replanned``; on the ticks that replanned ``solved``, ``time_s`` (the
-    planner's own search time, its repair of the changes included), ``expansions``,
+    events flipped), ``map_changed`` (whether any did), ``replanned``; on the ticks that
+    replanned ``solved``, ``time_s`` (the planner's own search time, its repair of the changes
+    included), ``expansions``,
     ``astar_expansions`` and ``astar_time_s`` (a fresh A* on the same query and map),
     ``kept`` (hysteresis kept the old path), ``moved`` (the path changed), ``frechet_m`` (the
     discrete Fréchet distance between the old remaining path and the new one, metres),
@@ -18,9 +19,10 @@ The folder (``study replan``) holds
     ``spared`` (cells left free under the robot or on the goal).
 ``episodes.parquet``
     One row per configuration × episode: ``reached``, ``ticks`` (the ticks it took, or the
-    episode's last tick), ``replans`` (after tick 0),
-    ``latency_median_s, latency_p99_s, expansions, astar_expansions, path_moves,
-    frechet_median_m, frechet_max_m, switches, oscillations, executed_length_m,
+    episode's last tick), ``replan`` (when it replanned: ``every-tick`` or ``on-change``),
+    ``replans`` (after tick 0), ``latency_median_s, latency_p99_s, expansions,
+    astar_expansions, path_moves``, ``path_moves_unchanged`` (the moves on ticks whose map did
+    not change), ``frechet_median_m, frechet_max_m, switches, oscillations, executed_length_m,
     optimum_length_m, length_ratio, executed_time_s, optimum_time_s, time_ratio`` (the
     optimum: a fresh A* from start to goal on the episode's final map; times: the robot's
     trip under its limits, where the experiment's robot has them); ``map_source``,

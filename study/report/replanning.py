@@ -30,6 +30,7 @@ COMPARED = (
     ("latency_median_s", "median replanning latency", True),
     ("expansions", "expansions over the episode", True),
     ("path_moves", "path changes", True),
+    ("path_moves_unchanged", "path changes on an unchanged map", True),
     ("frechet_median_m", "median path change (Fréchet, m)", True),
     ("oscillations", "oscillations", True),
     ("length_ratio", "executed length / hindsight optimum", True),
@@ -79,6 +80,7 @@ def summary_frame(ticks: pd.DataFrame, episodes: pd.DataFrame) -> pd.DataFrame:
                 "expansions_per_replan": mine["expansions"].mean(),
                 "work_vs_astar": mine["expansions"].sum() / max(mine["astar_expansions"].sum(), 1),
                 "path_changes": len(moved),
+                "changes_unchanged_map": int(own["path_moves_unchanged"].sum()),
                 "frechet_median_m": moved["frechet_m"].median(),
                 "switches": int(own["switches"].sum()),
                 "oscillations": int(own["oscillations"].sum()),
@@ -103,6 +105,7 @@ def summary_table(frame: pd.DataFrame) -> pd.DataFrame:
             "expansions per replan": [human.sig(v) for v in frame["expansions_per_replan"]],
             "work / fresh A*": [human.ratio(v) for v in frame["work_vs_astar"]],
             "path changes": [human.count(v) for v in frame["path_changes"]],
+            "of them on an unchanged map": [human.count(v) for v in frame["changes_unchanged_map"]],
             "change: median Fréchet": [
                 f"{human.sig(v)} m" if v == v else human.NO_VALUE for v in frame["frechet_median_m"]
             ],
@@ -256,6 +259,16 @@ def _verdict(comparisons: pd.DataFrame, metric: str, name: str) -> str:
     return f"{row['verdict']}: {human.ratio(row['ratio'])}, p {p if p[0] in '<>' else '= ' + p}"
 
 
+def _when(episodes: pd.DataFrame) -> str:
+    """When the configurations replanned, in words (the episodes' ``replan``)."""
+    modes = set(episodes["replan"]) if "replan" in episodes else {"on-change"}
+    if modes == {"every-tick"}:
+        return "at every tick"
+    if modes == {"on-change"}:
+        return "at every tick whose events changed the map"
+    return "at every tick (or, in the episodes set to replan on change, only when the map changed)"
+
+
 def replanning_answer(
     frame: pd.DataFrame, comparisons: pd.DataFrame, n_episodes: int, n_maps: int, reference: str
 ) -> str:
@@ -266,8 +279,8 @@ def replanning_answer(
     fastest = by_name["latency_median_s"].idxmin()
     steadiest = by_name["path_changes"].idxmin()
     sentences = [
-        f"Over {n_episodes} replanning episodes on {n_maps} maps, `{fastest}` replans "
-        "quickest (median "
+        f"Over {n_episodes} replanning episodes on {n_maps} maps, `{fastest}` has the lowest "
+        "median replanning latency ("
         f"{human.duration(by_name.loc[fastest, 'latency_median_s'])} against "
         f"{human.duration(by_name.loc[reference, 'latency_median_s'])} for `{reference}`; "
         f"{_verdict(comparisons, 'latency_median_s', fastest)})."
@@ -289,6 +302,13 @@ def replanning_answer(
         f"{human.count(changes[reference])} for `{reference}` (per episode: "
         f"{_verdict(comparisons, 'path_moves', steadiest)})."
     )
+    unsteady = [f"`{n}` ({v})" for n, v in by_name["changes_unchanged_map"].items() if v > 0]
+    if unsteady:
+        sentences.append(
+            "On ticks whose map did not change, the path still moved for "
+            + ", ".join(unsteady)
+            + f" and for none of the other {len(by_name) - len(unsteady)}."
+        )
     oscillating = [f"`{n}` ({v})" for n, v in by_name["oscillations"].items() if v > 0]
     sentences.append(
         "Oscillations: " + ", ".join(oscillating) + "."
@@ -323,12 +343,13 @@ def replanning_section(
     doc.paragraph(
         f"{n_episodes} episodes on {episodes['map'].nunique()} maps, each driven by every "
         f"configuration's own robot ({episodes['configuration'].nunique()} configurations): "
-        "at every tick whose events changed the map the configuration replans from its "
-        "robot's cell, and a fresh A* plans the same query beside it. Latency is the "
-        "planner's own search time (an incremental planner's repair of the changes "
-        "included); a path change is a replan whose path differs from the old remaining one, "
-        "measured by their discrete Fréchet distance; a side switch is a replan that passes "
-        "an obstacle the events placed on the other side; an oscillation is a switch back "
+        f"{_when(episodes)} the configuration replans from its robot's cell, and a fresh A* "
+        "plans the same query beside it. Latency is the planner's own search time (an "
+        "incremental planner's repair of the changes included); a path change is a replan "
+        "whose path differs from the old remaining one, measured by their discrete Fréchet "
+        "distance, and a change on an unchanged map one on a tick whose events changed no "
+        "cell (the path's own instability); a side switch is a replan that passes an "
+        "obstacle the events placed on the other side; an oscillation is a switch back "
         "round the same obstacle within the window. The trip ratios are the executed trip "
         "over a fresh A* from start to goal on the episode's final map, over the episodes "
         "whose goal was reached. Expansions are each planner's own: a JPS expansion scans "

@@ -132,7 +132,9 @@ def test_shipped_experiment_expands(name, shipped_units):
             grids[unit.map] = grid_of(unit)
         grid = grids[unit.map]
         assert grid.is_free(*unit.start) and grid.is_free(*unit.goal), unit.benchmark_name
-        assert unit.seed == derive_seed(experiment.seed, unit.map_file, unit.map_options, unit.query_id)
+        assert unit.seed == derive_seed(
+            experiment.seed, unit.map_file, unit.map_options, unit.query_id
+        )
     assert len({u.benchmark_name for u in units}) == len(units)
 
 

@@ -57,11 +57,28 @@ def configurations(names=PLANNERS, hysteresis=None):
     return tuple(configs)
 
 
-def episode(occupancy, start, goal, events, configs, *, step_m=0.5, resolution_m=0.1):
+def episode(
+    occupancy, start, goal, events, configs, *, step_m=0.5, resolution_m=0.1, replan="on-change"
+):
+    """A hand-made episode; ``replan`` as the episodes section's (these tests' answers are
+    those of replanning on change unless a test says otherwise)."""
     grid = GridMap(np.asarray(occupancy, dtype=bool), resolution_m=resolution_m, name="hand")
     unit = Unit("hand", "hand", "q", start, goal, (), seed=1)
     return Episode(
-        "hand", "hand", grid, start, goal, step_m, 200, tuple(events), configs, "8", 10, None, unit
+        "hand",
+        "hand",
+        grid,
+        start,
+        goal,
+        step_m,
+        200,
+        tuple(events),
+        configs,
+        "8",
+        10,
+        None,
+        unit,
+        replan,
     )
 
 

@@ -18,6 +18,7 @@ def planted(**changes) -> pd.DataFrame:
             "latency_median_s": [100e-6, 20e-6, 300e-6, 110e-6],
             "work_vs_astar": [1.0, 0.01, 0.25, 1.0],
             "path_changes": [30, 31, 28, 12],
+            "changes_unchanged_map": [0, 3, 0, 0],
             "oscillations": [0, 0, 0, 0],
             "length_ratio_median": [1.02, 1.03, 1.10, 1.04],
         }
@@ -38,10 +39,16 @@ COMPARISONS = pd.DataFrame(
 
 def test_the_finding_names_what_the_table_shows():
     text = replanning_answer(planted(), COMPARISONS, 10, 2, "astar")
-    assert text.startswith("Over 10 replanning episodes on 2 maps, `jps` replans quickest")
+    assert text.startswith(
+        "Over 10 replanning episodes on 2 maps, `jps` has the lowest median replanning latency"
+    )
     assert "20.0 µs against 100 µs for `astar`; better: 0.200×" in text
     assert "`dstar-lite` expands 0.250× a fresh A*'s nodes per replan at 3.00×" in text
     assert "moves least with `astar+hysteresis-1.1`: 12 changes in 40 replans, against 30" in text
+    assert (
+        "On ticks whose map did not change, the path still moved for `jps` (3) and for none "
+        "of the other 3." in text
+    )
     assert "No configuration oscillated" in text
     # dstar-lite missed one goal: the trips are of the three that reached every goal.
     assert "3 of 4 configurations reached the goal in every episode" in text

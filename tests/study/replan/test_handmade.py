@@ -1,7 +1,10 @@
 """Hand-made episodes with known answers: a door closing on the short way, a pillar with
-noise, ticks on which nothing changes, events on the robot's own cell."""
+noise, ticks on which nothing changes (replanning on change and every tick), events on the
+robot's own cell."""
 
 from __future__ import annotations
+
+import dataclasses
 
 import numpy as np
 import pytest
@@ -126,3 +129,52 @@ def test_a_cart_that_would_cover_the_robot_is_pushed_ahead_along_the_path():
     assert change["shift_m"] > 0
     assert run.summary["reached"]
     assert not placed & cells(run.executed[run.executed.tolist().index(list(robot)) :])
+
+
+def wall_episode(configs, replan="every-tick"):
+    """Open ground with a wall between start and goal; one cell far from every path changes
+    at tick 4: every other tick's map is the tick before's."""
+    occ = np.zeros((20, 40), dtype=bool)
+    occ[5:15, 20] = True
+    return episode(occ, (1, 10), (38, 10), [rect("far", 0, 0, 1, 0, at=4)], configs, replan=replan)
+
+
+@pytest.mark.parametrize("planner", PLANNERS)
+def test_replanning_every_tick_counts_each_move_and_those_of_an_unchanged_map(planner):
+    ep = wall_episode(configurations([planner]))
+    run = run_episode(ep, ep.configurations[0])
+    assert run.summary["reached"] and all(t["replanned"] for t in run.ticks)
+    moved_unchanged = 0
+    for before, row in zip(run.ticks, run.ticks[1:], strict=False):
+        old = np.asarray(before["path"]).reshape(-1, 2)
+        robot = [row["robot_x"], row["robot_y"]]
+        remaining = old[old.tolist().index(robot) :]
+        new = np.asarray(row["path"]).reshape(-1, 2)
+        # A move is exactly a new path other than the old remaining one.
+        assert row["moved"] == (not np.array_equal(new, remaining))
+        assert row["map_changed"] == (row["tick"] == 4)
+        moved_unchanged += row["moved"] and not row["map_changed"]
+    assert run.summary["path_moves_unchanged"] == moved_unchanged
+    assert run.summary["replan"] == "every-tick"
+
+
+def test_ties_move_dijkstra_s_path_on_a_map_that_did_not_change():
+    """The measure sees what it is for: a planner whose ties fall anew from each new start."""
+    ep = wall_episode(configurations(["dijkstra"]))
+    assert run_episode(ep, ep.configurations[0]).summary["path_moves_unchanged"] > 0
+
+
+@pytest.mark.parametrize("make", [wall_episode, pillar_episode, door_episode])
+def test_dstar_lite_and_every_hysteresis_move_no_path_on_a_map_that_did_not_change(make):
+    """D* Lite follows the same goal-rooted values from a cell of its old path, and hysteresis
+    keeps a remaining path that is still free and no longer than the new one allows."""
+    configs = (
+        configurations(["dstar-lite"]) + configurations(PLANNERS, hysteresis=1.1)[len(PLANNERS) :]
+    )
+    ep = make(configs)
+    if make is not wall_episode:
+        ep = dataclasses.replace(ep, replan="every-tick")
+    for config in ep.configurations:
+        summary = run_episode(ep, config).summary
+        assert summary["reached"], config.name
+        assert summary["path_moves_unchanged"] == 0, config.name

@@ -168,3 +168,22 @@ def test_a_door_on_a_map_without_doors_is_refused(tmp_path):
     text = "episodes:\n  list:\n" + EVENT.format(event="{id: d, door: L1_door1, at_tick: 1}")
     message = one_line_error(write(tmp_path, text), build=True)
     assert "episodes.list[0].events[0].door: paper-20x20 is not an Open-RMF level" in message
+
+
+@pytest.mark.parametrize(
+    ("line", "expected"),
+    [
+        ("", "every-tick"),
+        ("  replan: on-change\n", "on-change"),
+        ("  replan: every-tick\n", "every-tick"),
+    ],
+)
+def test_when_to_replan_defaults_to_every_tick(tmp_path, line, expected):
+    text = GOOD_EPISODE.replace("  step_m: 0.5\n", "  step_m: 0.5\n" + line)
+    assert load_experiment(write(tmp_path, text)).episodes.replan == expected
+
+
+def test_an_unknown_time_to_replan_is_one_line_naming_the_key(tmp_path):
+    text = GOOD_EPISODE.replace("  step_m: 0.5\n", "  step_m: 0.5\n  replan: sometimes\n")
+    message = one_line_error(write(tmp_path, text))
+    assert "episodes.replan: expected one of every-tick, on-change, got 'sometimes'" in message
