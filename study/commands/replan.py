@@ -91,7 +91,7 @@ def _narrow(episodes, names: tuple[str, ...] | None):
     ]
 
 
-def write_report(
+def write_replanning_report(
     folder: Path,
     title: str,
     rule: Rule = Rule(),
@@ -165,7 +165,7 @@ def run(args: argparse.Namespace) -> int:
     if args.planners is not None:
         words += ["--planners", args.planners]
     command = command_words(args, "replan", args.experiment, *words)
-    for path in write_report(
+    for path in write_replanning_report(
         Path(out),
         experiment.name,
         rule_from(args),

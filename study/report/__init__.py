@@ -1,5 +1,6 @@
-"""The study's reports: :func:`build_report` (results → document, nothing drawn) and
-:func:`write_report` (the files: Table II, figures, ``report.md``, ``report.html``).
+"""The study's reports: :func:`~study.report.build_report` (results → document, nothing drawn)
+and :func:`~study.report.write_report` (the files: Table II, figures, ``report.md``,
+``report.html``).
 
 The two are loaded on first use, so that the formatting module :mod:`study.report.human` can be
 imported by the paper's tables, which the report itself imports.
