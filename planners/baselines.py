@@ -7,6 +7,14 @@ runs with the problem's exact grid validity checker and motion validator (set by
 Parameters: ``range`` (the longest motion a tree planner adds, in cells; 0 keeps OMPL's default,
 a fraction of the space's extent) and, for the roadmap and FMT planners, nothing else yet.
 
+The ``…-se2`` planners plan the robot's body itself: its pose in SE(2), checked against the
+footprint along the motion its drive makes (:mod:`study.robot.se2`; a differential drive turns
+on the spot and drives straight, a car-like one drives Reeds–Shepp curves of its least turning
+radius ``min_turning_radius_m``). They need an experiment whose robot has a footprint
+(:attr:`BaselineSpec.needs_footprint`). PRM and PRM* are not among them: with the goal offered
+at several headings, PRM's solution thread asks the Python checker about goal states while the
+planning thread, holding the interpreter, waits for the roadmap's lock (a deadlock, seen).
+
 >>> BASELINES["ompl-rrtstar"].resolve({"range": "2"})
 {'range': 2.0}
 >>> BASELINES["ompl-rrtstar"].anytime, BASELINES["ompl-rrtconnect"].anytime
@@ -52,6 +60,9 @@ class BaselineSpec(PlannerParams):
         at a finite time).
     anytime : bool
         Whether it goes on improving until the time limit (a run costs the whole limit).
+    needs_footprint : bool
+        Whether it plans the robot's pose against its footprint, so that it runs only for a
+        robot with one.
     """
 
     # A baseline samples the continuous space; it does not search the grid's graph.
@@ -63,12 +74,25 @@ class BaselineSpec(PlannerParams):
     params: tuple[ParamSpec, ...] = ()
     optimising: bool = False
     anytime: bool = False
+    needs_footprint: bool = False
 
     def is_optimal(self, params: Mapping[str, Any]) -> bool:
         """Never: a sampling planner stops with a path of unknown quality, at best
         asymptotically optimal."""
         return False
 
+
+TURNING_RADIUS = ParamSpec(
+    "min_turning_radius_m",
+    float,
+    0.5,
+    "a car-like robot's least turning radius in metres (not used for a differential drive)",
+    bounds=(1e-3, None),
+    map_length="m",
+)
+
+# What the planners over the robot's pose accept.
+POSE_PARAMS = (RANGE, TURNING_RADIUS)
 
 BASELINES: dict[str, BaselineSpec] = {
     b.name: b
@@ -89,5 +113,30 @@ BASELINES: dict[str, BaselineSpec] = {
         BaselineSpec("ompl-prmstar", "OMPL PRM*", "PRMstar", (), True, True),
         BaselineSpec("ompl-fmt", "OMPL FMT*", "FMT", (), True),
         BaselineSpec("ompl-kpiece1", "OMPL KPIECE1", "KPIECE1", (RANGE,)),
+        BaselineSpec(
+            "ompl-rrtconnect-se2",
+            "OMPL RRT-Connect over the body's pose (SE(2), footprint)",
+            "RRTConnect",
+            POSE_PARAMS,
+            needs_footprint=True,
+        ),
+        BaselineSpec(
+            "ompl-rrtstar-se2",
+            "OMPL RRT* over the body's pose (SE(2), footprint; path length)",
+            "RRTstar",
+            POSE_PARAMS,
+            True,
+            True,
+            needs_footprint=True,
+        ),
+        BaselineSpec(
+            "ompl-bitstar-se2",
+            "OMPL BIT* over the body's pose (SE(2), footprint; path length)",
+            "BITstar",
+            (TURNING_RADIUS,),
+            True,
+            True,
+            needs_footprint=True,
+        ),
     )
 }

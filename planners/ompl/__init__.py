@@ -23,6 +23,7 @@ from maps.grid import GridMap
 from planners.lookup import planner_spec
 from planners.ompl.adapter import GridPlanner
 from planners.ompl.baselines import make_baseline
+from planners.ompl.se2 import make_pose_setup
 from planners.ompl.setup import (
     CheckerCounts,
     GridMotionValidator,
@@ -53,7 +54,8 @@ def make_ompl_planner(
     planner : str
         A grid planner (``planners.PLANNERS``) or a baseline (``ompl-rrtstar``, ``ompl-prm``, …).
     si : ob.SpaceInformation
-        From :func:`make_setup`.
+        From :func:`make_setup` (or, for a planner over the robot's pose such as
+        ``ompl-rrtstar-se2``, :func:`make_pose_setup`).
     grid : GridMap or ndarray of bool
         The map (the grid planners search it; the baselines use ``si``'s checkers).
     display_name : str, optional
@@ -77,6 +79,7 @@ __all__ = [
     "GridValidityChecker",
     "checker_counts",
     "make_ompl_planner",
+    "make_pose_setup",
     "make_setup",
     "reset_checker_counts",
 ]

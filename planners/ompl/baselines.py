@@ -16,6 +16,7 @@ from ompl import base as ob
 from ompl import geometric as og
 
 from planners.baselines import BASELINES
+from planners.errors import PlannerConfigError
 
 # Planners that are not classes of ompl.geometric, by registry name: a planner written in
 # Python (the tests' misbehaving ones) is registered here and, as data, in BASELINES.
@@ -27,6 +28,12 @@ def make_baseline(name: str, si: ob.SpaceInformation, params: Mapping[str, Any])
     :meth:`planners.baselines.BaselineSpec.resolve`)."""
     spec = BASELINES[name]
     values = spec.resolve(params)
+    if spec.needs_footprint and not isinstance(si.getStateSpace(), ob.SE2StateSpace):
+        raise PlannerConfigError(
+            f"planner {name!r} plans the robot's pose: it needs a setup over SE(2) with the "
+            "robot's footprint (study.robot.se2.make_body_setup), not this "
+            f"{si.getStateSpace().getName()} one"
+        )
     factory = FACTORIES.get(name) or getattr(og, spec.ompl_class)
     planner = factory(si)
     if values.get("range"):

@@ -1,11 +1,21 @@
 """Measuring each run of a unit's Benchmark: the pre- and post-run events (each run's path
 measured, its values collected per planner, the first run's path kept), the anytime planners'
 solutions over time, the values written back into OMPL's records, and the untimed warm runs
-before the clocks start."""
+before the clocks start.
+
+A planner over the robot's pose (:mod:`study.robot.se2`) returns poses. Its path's metrics
+(length, clearance, ``path valid`` …) are those of the centre's path, as for every planner:
+for a differential drive the polyline through the poses' positions (it drives straight between
+them), for a car-like one its Reeds–Shepp curves sampled at the checker's step. Its footprint
+columns are the sweep of the motion it planned, with its planned headings
+(:func:`study.robot.se2.sweep_poses`, :func:`study.robot.se2.sweep_curves`), not of headings
+re-derived from the centre's path. Its trip is timed along the centre's path
+(:func:`study.robot.trip.trip`): the turns to and from a pose's own heading are not timed."""
 
 from __future__ import annotations
 
 import bisect
+import itertools
 import logging
 import math
 import time
@@ -26,7 +36,8 @@ from planners.ompl.setup import run_check_counts, stop_watch, watch_best_cost
 from study.columns import LOG_TYPES, METRICS
 from study.metrics import path_metrics
 from study.robot.motion import map_metres
-from study.robot.sweep import sweep
+from study.robot.se2 import FootprintChecker, cells_to_metres, sweep_curves, sweep_poses
+from study.robot.sweep import Sweep, sweep
 from study.robot.trip import trip
 from study.run.convergence import (
     BEST_COST_KEYS,
@@ -58,8 +69,11 @@ class RunCollector:
         grid: GridMap,
         ss: og.SimpleSetup,
         search_times: dict[str, SearchTimes],
+        checker: FootprintChecker | None = None,
     ) -> None:
         self._unit = unit
+        # A planner over the robot's pose: its states are poses, checked by this checker.
+        self._checker = checker
         self._search_times = search_times
         self._grid = grid
         self._ss = ss
@@ -200,7 +214,19 @@ class RunCollector:
         return record
 
     def _points(self, path: og.PathGeometric) -> np.ndarray:
-        return np.array([(s[0], s[1]) for s in path.getStates()], dtype=np.float64)
+        """The centre's path in cell units (module docstring)."""
+        if self._checker is None:
+            return np.array([(s[0], s[1]) for s in path.getStates()], dtype=np.float64)
+        poses = self._poses(path)
+        if self._body.turns_in_place or len(poses) < 2:
+            return np.ascontiguousarray(poses[:, :2])
+        curves = [self._checker.curve_poses(*a, *b) for a, b in itertools.pairwise(poses)]
+        return np.ascontiguousarray(np.concatenate(curves)[:, :2])
+
+    def _poses(self, path: og.PathGeometric) -> np.ndarray:
+        return np.array(
+            [(s.getX(), s.getY(), s.getYaw()) for s in path.getStates()], dtype=np.float64
+        )
 
     def _is_valid(self, points: np.ndarray) -> bool:
         h, w = self._occupancy.shape
@@ -229,15 +255,27 @@ class RunCollector:
         }
         out["path valid"] = self._is_valid(points)
         if self._body is not None:
-            out.update(self._body_values(points))
+            out.update(self._body_values(points, None if self._checker is None else path))
         return out
 
-    def _body_values(self, points: np.ndarray) -> dict[str, Any]:
-        """The robot's footprint swept along the path and its trip (study.robot), in metres."""
-        key = points.tobytes()
+    def _swept(self, points: np.ndarray, path: og.PathGeometric | None) -> Sweep:
+        """The footprint's sweep: along the 2-D path, or along a pose path's planned motion."""
+        if path is None:
+            return sweep(self._grid, self._body, map_metres(self._grid, points))
+        poses = self._poses(path)
+        if self._body.turns_in_place:
+            return sweep_poses(self._grid, self._body, cells_to_metres(self._grid, poses))
+        return sweep_curves(self._checker, poses)
+
+    def _body_values(
+        self, points: np.ndarray, path: og.PathGeometric | None = None
+    ) -> dict[str, Any]:
+        """The robot's footprint swept along the path and its trip (study.robot), in metres;
+        with a pose path, its sweep is that of the planned motion (:meth:`_swept`)."""
+        key = points.tobytes() if path is None else self._poses(path).tobytes()
         if key not in self._body_values_of:
             metres = map_metres(self._grid, points)
-            swept = sweep(self._grid, self._body, metres)
+            swept = self._swept(points, path)
             values: dict[str, Any] = {
                 "footprint feasible": swept.feasible,
                 "body clearance m": swept.min_clearance_m,

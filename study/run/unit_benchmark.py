@@ -39,6 +39,12 @@ Our columns, added to every planner's runs (grid planners and OMPL's alike, so t
   path valid`` and ``simplification time`` — separate columns, because the simplifier turns a
   grid path into another path; the headline columns are always the planner's own path.
 
+Planners over the robot's pose (``ompl-rrtstar-se2``, ``ompl-bitstar-se2``, …; they need a robot
+with a footprint) plan in SE(2) (:mod:`study.robot.se2`), another state space: they run in a
+Benchmark of their own with the same request and events, and their recorded runs join the first
+Benchmark's record before its log is written, so that they sit in the same log and rows. Their
+work columns count their footprint checks; ``cells examined`` stays 0.
+
 Before the Benchmark, after the searches are timed, each grid configuration runs once and a
 path is measured, untimed, on the unit's own map (:func:`study.run.measure.warm_runs`): nothing a
 run does compiles or loads inside its clock.
@@ -57,13 +63,16 @@ import time
 from collections.abc import Callable
 
 from ompl import base as ob
+from ompl import geometric as og
 from ompl import tools as ot
 
 import planners
+from planners.errors import PlannerConfigError
 from planners.lookup import planner_spec, with_movement
 from planners.ompl import GridPlanner, make_ompl_planner, make_setup
 from planners.ompl.setup import stop_watch
 from study.columns import TEXT
+from study.robot.se2 import DEFAULT_TURNING_RADIUS_M, make_body_setup
 from study.run.convergence import (
     PROGRESS_PERIOD_S,
 )
@@ -79,6 +88,7 @@ from study.run.measure import (
 )
 from study.run.search_timing import time_searches
 from study.units import (
+    PlannerConfig,
     Unit,
     UnitOutcome,
     derive_seed,
@@ -86,6 +96,11 @@ from study.units import (
 )
 
 logger = logging.getLogger(__name__)
+
+# The parameter of a planner over a car's pose that sizes its problem (its space's curves),
+# and the key of a differential drive's one problem over its pose.
+TURNING = "min_turning_radius_m"
+DIFFERENTIAL = 0.0
 
 
 def _experiment_parameters(unit: Unit) -> dict[str, tuple[str, str]]:
@@ -130,6 +145,34 @@ def _robot_parameters(unit: Unit) -> dict[str, tuple[str, str]]:
     }
 
 
+def _pose_groups(unit: Unit) -> list[tuple[float | None, list[PlannerConfig]]]:
+    """The unit's configurations by the OMPL problem they plan in: ``None`` for the grid's
+    (every grid planner and the R² baselines), else a planner over the robot's pose, by the
+    turning radius of its setup (one setup for a differential drive, which does not use it).
+
+    Raises
+    ------
+    PlannerConfigError
+        For a planner over the robot's pose when the robot has no footprint.
+    """
+    body = unit.robot_body()
+    groups: dict[float | None, list[PlannerConfig]] = {}
+    for config in unit.planners:
+        spec = planner_spec(config.planner)
+        key = None
+        if getattr(spec, "needs_footprint", False):
+            if body is None:
+                raise PlannerConfigError(
+                    f"planner configuration {config.name!r} ({config.planner}) plans the "
+                    "robot's body: the experiment's robot needs a footprint_m"
+                )
+            # a differential drive's problem has no turning radius: one problem for all
+            key = DIFFERENTIAL if body.turns_in_place else spec.resolve(config.param_dict)[TURNING]
+        groups.setdefault(key, []).append(config)
+    # the grid's problem first: its Benchmark is the one the others' runs are merged into
+    return sorted(groups.items(), key=lambda item: item[0] is not None)
+
+
 def run_unit(
     unit: Unit, *, planner_factory: Callable[..., ob.Planner] = make_ompl_planner
 ) -> UnitOutcome:
@@ -151,43 +194,45 @@ def run_unit(
     -----
     Run it in a fresh process per unit (:mod:`study.run.backends` does) for the log's seed line
     to be right and for stochastic runs to be reproducible from the recorded seed.
+
+    The planners over the robot's pose (``ompl-rrtstar-se2`` …) plan in another state space,
+    so they run in a Benchmark of their own over :func:`study.robot.se2.make_body_setup`'s
+    problem, with the same request and events; their recorded runs are then added to the
+    first Benchmark's record, in the unit's order of configurations, and the log and the rows
+    are written from that one record. Its header (setup, total time) is the first problem's.
     """
     t0 = time.perf_counter()
     seed_ompl(unit.seed)
+    groups = _pose_groups(unit)
     grid = load_unit_map(unit)
     grid_planners = [c.planner for c in unit.planners if planner_spec(c.planner).grid]
     warm_up_s = planners.warm_up(grid_planners) if grid_planners else 0.0
-    ss = make_setup(grid, unit.start, unit.goal, movement=unit.movement)
-    si = ss.getSpaceInformation()
-    # The Benchmark holds only a C++ reference to ss: without ss alive, benchmark() segfaults.
-    benchmark = ot.Benchmark(ss, benchmark_name(unit))
+    benchmarks: list[tuple[ot.Benchmark, og.SimpleSetup, RunCollector]] = []
     try:
-        for name, (kind, value) in _experiment_parameters(unit).items():
-            benchmark.addExperimentParameter(name, kind, value)
-        made = []
-        for config in unit.planners:
-            params = with_movement(config.planner, config.param_dict, unit.movement)
-            # A planner's own generator is made with it: seeded per configuration, so that
-            # it does not depend on which configurations were made before.
-            seed_ompl(derive_seed(unit.seed, config.name))
-            made.append(
-                planner_factory(config.planner, si, grid, display_name=config.name, **params)
+        for turning_radius_m, configs in groups:
+            checker = None
+            if turning_radius_m is None:
+                ss = make_setup(grid, unit.start, unit.goal, movement=unit.movement)
+            else:
+                ss, checker = make_body_setup(
+                    grid,
+                    unit.robot_body(),
+                    unit.start,
+                    unit.goal,
+                    turning_radius_m=(
+                        DEFAULT_TURNING_RADIUS_M
+                        if turning_radius_m == DIFFERENTIAL
+                        else turning_radius_m
+                    ),
+                )
+            # The Benchmark holds only a C++ reference to ss: without ss alive, benchmark()
+            # segfaults.
+            benchmark = ot.Benchmark(ss, benchmark_name(unit))
+            collector, warm_s = _prepared(
+                benchmark, ss, checker, configs, unit, grid, planner_factory
             )
-            benchmark.addPlanner(made[-1])
-        search_times = time_searches(
-            {p.getName(): (p.planner, p.params) for p in made if isinstance(p, GridPlanner)},
-            grid,
-            unit.start,
-            unit.goal,
-            runs=unit.runs,
-            time_limit_s=unit.time_limit_s,
-            seed=derive_seed(unit.seed, "search timing"),
-        )
-        collector = RunCollector(unit, grid, ss, search_times)
-        warm_up_s += warm_runs([p for p in made if isinstance(p, GridPlanner)], ss, collector, unit)
-        del made
-        benchmark.setPreRunEvent(collector.before)
-        benchmark.setPostRunEvent(collector)
+            benchmarks.append((benchmark, ss, collector))
+            warm_up_s += warm_s
         request = ot.Request(
             maxTime=float(unit.time_limit_s),
             maxMem=float(unit.memory_limit_mb),
@@ -197,20 +242,83 @@ def run_unit(
             saveConsoleOutput=False,
             simplify=False,  # see the module docstring: simplified columns are our own
         )
-        benchmark.benchmark(request)
-        add_convergence(benchmark, collector.values, collector.events, unit)
-        write_back(benchmark, collector.values)
-        log = saved_log(benchmark)
-        rows = rows_from_experiment(benchmark, unit, grid)
-        paths = paths_with_identity(collector.paths, unit, rows)
+        for benchmark, _, collector in benchmarks:
+            benchmark.benchmark(request)
+            add_convergence(benchmark, collector.values, collector.events, unit)
+            write_back(benchmark, collector.values)
+        main = benchmarks[0][0]
+        _merge_records(main, [b for b, _, _ in benchmarks[1:]], unit)
+        log = saved_log(main)
+        rows = rows_from_experiment(main, unit, grid)
+        paths = paths_with_identity([p for _, _, c in benchmarks for p in c.paths], unit, rows)
     finally:
-        # nanobind reports callbacks that still hold OMPL objects at exit as leaks (a watch
-        # holds a planner).
-        stop_watch(ss)
-        benchmark.setPreRunEvent(lambda planner: None)
-        benchmark.setPostRunEvent(lambda planner, run: None)
+        for benchmark, ss, _ in benchmarks:
+            # nanobind reports callbacks that still hold OMPL objects at exit as leaks (a watch
+            # holds a planner).
+            stop_watch(ss)
+            benchmark.setPreRunEvent(lambda planner: None)
+            benchmark.setPostRunEvent(lambda planner, run: None)
     wall_s = time.perf_counter() - t0
     for row in rows:
         row.update(unit_warm_up_s=warm_up_s, unit_wall_s=wall_s)
     logger.info("%s: %d runs in %.2f s", unit.benchmark_name, len(rows), wall_s)
     return UnitOutcome(unit.key(), log, rows, paths, warm_up_s, wall_s)
+
+
+def _prepared(
+    benchmark: ot.Benchmark,
+    ss: og.SimpleSetup,
+    checker,
+    configs: list[PlannerConfig],
+    unit: Unit,
+    grid,
+    planner_factory: Callable[..., ob.Planner],
+) -> tuple[RunCollector, float]:
+    """Give ``benchmark`` the unit's parameters and ``configs``' planners, time the grid
+    planners' searches, warm their runs up, and set its events; its collector, and the
+    warm-up's seconds."""
+    si = ss.getSpaceInformation()
+    for name, (kind, value) in _experiment_parameters(unit).items():
+        benchmark.addExperimentParameter(name, kind, value)
+    made = []
+    for config in configs:
+        params = with_movement(config.planner, config.param_dict, unit.movement)
+        # A planner's own generator is made with it: seeded per configuration, so that
+        # it does not depend on which configurations were made before.
+        seed_ompl(derive_seed(unit.seed, config.name))
+        made.append(planner_factory(config.planner, si, grid, display_name=config.name, **params))
+        benchmark.addPlanner(made[-1])
+    grid_made = [p for p in made if isinstance(p, GridPlanner)]
+    search_times = time_searches(
+        {p.getName(): (p.planner, p.params) for p in grid_made},
+        grid,
+        unit.start,
+        unit.goal,
+        runs=unit.runs,
+        time_limit_s=unit.time_limit_s,
+        seed=derive_seed(unit.seed, "search timing"),
+    )
+    collector = RunCollector(unit, grid, ss, search_times, checker)
+    # warm_runs measures a path of the grid's problem; a pose problem's checker warms itself
+    warm_s = warm_runs(grid_made, ss, collector, unit) if checker is None else 0.0
+    benchmark.setPreRunEvent(collector.before)
+    benchmark.setPostRunEvent(collector)
+    return collector, warm_s
+
+
+def _merge_records(main: ot.Benchmark, others: list[ot.Benchmark], unit: Unit) -> None:
+    """Add the other Benchmarks' recorded planners to ``main``'s record, in the unit's order of
+    configurations."""
+    if not others:
+        return
+    order = {c.name: i for i, c in enumerate(unit.planners)}
+    exp = main.getRecordedExperimentData()
+    recorded = exp.planners
+    for other in others:
+        theirs = other.getRecordedExperimentData()
+        recorded += theirs.planners
+        exp.totalDuration += theirs.totalDuration
+        del theirs
+    recorded.sort(key=lambda p: order[p.name.removeprefix("geometric_")])
+    exp.planners = recorded
+    del exp, recorded
