@@ -151,8 +151,8 @@ def sweep_poses(
     Returns
     -------
     Sweep
-        ``turns_in_place`` counts the positions where the robot turns (at a pose it may turn
-        twice: to the pose's heading and on to the next piece); ``turn_in_place_rad`` is the
+        ``turns_in_place`` counts the stops where the robot turns (at a pose it may turn twice,
+        to the pose's heading and on to the next piece: one stop); ``turn_in_place_rad`` is the
         total of every turn.
 
     Examples
@@ -178,8 +178,10 @@ def sweep_poses(
         if clearance > NEAR_M:  # a farther cell may be nearer than any searched: look out to it
             cells, _ = _blocked_near(grid, motion.vertices, reach + clearance)
             clearance = _nearest(parts, cells)
-    # bend k turns at vertex k + 1, which is position (k + 1) // 2
-    turning = np.unique((np.flatnonzero(motion.corner) + 1) // 2)
+    # A stop is a run of turns with no driving between them: bend k follows piece k, so the
+    # pieces driven up to it number the stop it belongs to.
+    driven = np.cumsum(motion.lengths > 0.0)[:-1]
+    turning = np.unique(driven[motion.corner])
     return Sweep(
         feasible=feasible,
         min_clearance_m=clearance,
