@@ -91,8 +91,17 @@ TURNING_RADIUS = ParamSpec(
     map_length="m",
 )
 
+TURN_WEIGHT = ParamSpec(
+    "turn_weight_m",
+    float,
+    0.0,
+    "metres of path one radian of turning on the spot costs in the objective of a differential "
+    "drive (0: path length alone, in C++; more: a Python objective, fewer iterations)",
+    bounds=(0.0, None),
+)
+
 # What the planners over the robot's pose accept.
-POSE_PARAMS = (RANGE, TURNING_RADIUS)
+POSE_PARAMS = (RANGE, TURNING_RADIUS, TURN_WEIGHT)
 
 BASELINES: dict[str, BaselineSpec] = {
     b.name: b
@@ -133,7 +142,7 @@ BASELINES: dict[str, BaselineSpec] = {
             "ompl-bitstar-se2",
             "OMPL BIT* over the body's pose (SE(2), footprint; path length)",
             "BITstar",
-            (TURNING_RADIUS,),
+            (TURNING_RADIUS, TURN_WEIGHT),
             True,
             True,
             needs_footprint=True,

@@ -28,6 +28,13 @@ are 0 apart) still satisfies the triangle inequality the nearest-neighbour struc
 In ``"reeds-shepp"`` and ``"dubins"`` the distance is OMPL's own, the length of the shortest
 curve of the given turning radius, which is the path a car drives.
 
+**Turning in the objective.** With ``turn_weight`` > 0 (``"se2"`` only) the objective is the
+length plus ``turn_weight`` cells per radian the robot turns on the spot, as the caller's
+``motion_turn(x1, y1, yaw1, x2, y2, yaw2)`` counts it (:class:`LengthAndTurnObjective`; in
+Python, so a planner makes fewer iterations in its time, and never for PRM: a Python objective
+deadlocks it). Path length alone leaves the headings of a path's poses to chance, and the
+robot turns to each of them on the way.
+
 **Headings of the query.** A query gives cells, not headings, and the grid planners' paths
 start and end facing along their first and last pieces. Here the start and the goal are each
 their cell's centre at every one of ``headings`` evenly spaced headings at which the body fits
@@ -50,6 +57,7 @@ from planners.ompl.setup import GridMotionValidator, GridValidityChecker, _clock
 
 PoseFree = Callable[[float, float, float], bool]
 MotionFree = Callable[[float, float, float, float, float, float], bool]
+MotionTurn = Callable[[float, float, float, float, float, float], float]
 
 SPACES = ("se2", "reeds-shepp", "dubins")
 """The pose spaces: a differential drive's SE(2), a car that may reverse, one that may not."""
@@ -128,14 +136,41 @@ class PoseMotionValidator(GridMotionValidator):
         return valid
 
 
+class LengthAndTurnObjective(ob.OptimizationObjective):
+    """The length the centre travels plus ``turn_weight`` (cells per radian) times the turning
+    on the spot ``motion_turn`` counts; its heuristic, the length alone, never overestimates.
+
+    A subclass of ``ob.OptimizationObjective`` with both costs in Python: the 2.0.1 binding
+    ignores a ``StateCostIntegralObjective`` subclass's overrides.
+    """
+
+    def __init__(self, si: ob.SpaceInformation, turn_weight: float, motion_turn: MotionTurn):
+        super().__init__(si)
+        self._weight = float(turn_weight)
+        self._turn = motion_turn
+
+    def stateCost(self, state) -> ob.Cost:
+        return ob.Cost(0.0)
+
+    def motionCost(self, s1, s2) -> ob.Cost:
+        x1, y1, yaw1 = s1.getX(), s1.getY(), s1.getYaw()
+        x2, y2, yaw2 = s2.getX(), s2.getY(), s2.getYaw()
+        turn = self._turn(x1, y1, yaw1, x2, y2, yaw2)
+        return ob.Cost(math.hypot(x2 - x1, y2 - y1) + self._weight * turn)
+
+    def motionCostHeuristic(self, s1, s2) -> ob.Cost:
+        return ob.Cost(math.hypot(s2.getX() - s1.getX(), s2.getY() - s1.getY()))
+
+
 def pose_space(
     width: int, height: int, space: str = "se2", turning_radius_cells: float = 0.0
 ) -> ob.StateSpace:
     """The pose space over a ``width`` × ``height`` map in cell units (see the module
     docstring for its distance).
 
-    >>> pose_space(8, 4).distance  # doctest: +ELLIPSIS
-    <bound method ...>
+    >>> space = pose_space(8, 4)
+    >>> space.getName().startswith("SE2"), space.getSubspaceWeight(1)
+    (True, 0.0)
     """
     if space not in SPACES:
         raise ValueError(f"unknown pose space {space!r}; valid: {', '.join(SPACES)}")
@@ -169,6 +204,8 @@ def make_pose_setup(
     space: str = "se2",
     turning_radius_cells: float = 0.0,
     headings: int = DEFAULT_HEADINGS,
+    turn_weight: float = 0.0,
+    motion_turn: MotionTurn | None = None,
 ) -> og.SimpleSetup:
     """A ``SimpleSetup`` for the query ``start`` → ``goal`` (cells ``(x, y)``) over the robot's
     pose.
@@ -187,13 +224,18 @@ def make_pose_setup(
         The car's least turning radius, in cells (``"reeds-shepp"`` and ``"dubins"``).
     headings : int
         How many evenly spaced headings the start and the goal are offered at.
+    turn_weight : float
+        Cells of length per radian of turning on the spot in the objective (0: the C++
+        path-length objective); only in ``"se2"``.
+    motion_turn : callable, optional
+        The turning on the spot of the motion between two poses (radians), with a turn weight.
 
     Returns
     -------
     og.SimpleSetup
         With the checkers, the start states and goal states at which the body fits (one at
         heading 0 where it fits at none, so that OMPL reports the start or goal invalid), and
-        the C++ path-length objective.
+        the objective (the C++ path length without a turn weight).
 
     Examples
     --------
@@ -229,6 +271,11 @@ def make_pose_setup(
             state.setYaw(yaw)
             add(state)
     ss.setGoal(goals)
-    # C++, as make_setup's: a Python objective deadlocks PRM and PRM*.
-    ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
+    if turn_weight > 0:
+        if space != "se2" or motion_turn is None:
+            raise ValueError("a turn weight needs the se2 space and a motion_turn function")
+        ss.setOptimizationObjective(LengthAndTurnObjective(si, turn_weight, motion_turn))
+    else:
+        # C++, as make_setup's: a Python objective deadlocks PRM and PRM*.
+        ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
     return ss

@@ -58,6 +58,7 @@ from study.robot.sweep import (
     _worst_overlap,
     swept_parts,
 )
+from study.robot.trip import Trip, ramp_time
 
 DEFAULT_TURNING_RADIUS_M = 0.5
 """The least turning radius assumed for a car-like robot whose data give none (m)."""
@@ -130,6 +131,21 @@ def pose_motion(poses_m) -> Motion:
     )
 
 
+def motion_turn_rad(x1: float, y1: float, yaw1: float, x2: float, y2: float, yaw2: float) -> float:
+    """How far a differential drive turns on the spot between two poses (radians): the total of
+    :func:`pose_motion`'s turns, for one motion, in plain floats (an objective asks it often).
+    Either frame: a mirror changes the turns' signs, not their sizes.
+
+    >>> round(motion_turn_rad(0.0, 0.0, 0.0, 1.0, 1.0, 0.0), 6)  # π/4 there and back
+    1.570796
+    """
+    dx, dy = x2 - x1, y2 - y1
+    if math.hypot(dx, dy) <= _SAME_POINT_M:
+        return abs(float(_wrap(yaw2 - yaw1)))
+    facing = math.atan2(dy, dx)
+    return abs(float(_wrap(facing - yaw1))) + abs(float(_wrap(yaw2 - facing)))
+
+
 def cells_to_metres(grid: GridMap, poses_cells) -> np.ndarray:
     """Poses ``(x, y, yaw)`` in the planner's cell frame as poses in metres in the map's frame.
 
@@ -189,6 +205,42 @@ def sweep_poses(
         turns_in_place=int(turning.size),
         turn_in_place_rad=float(np.abs(motion.turn).sum()),
     )
+
+
+def pose_trip(poses_m, body: Body) -> Trip:
+    """A differential drive's trip along a path of poses, by the motion :func:`pose_motion`
+    plans: it stops for every turn on the spot and turns from rest to rest under the angular
+    limits, and drives each straight run between two turns from rest to rest under the speed
+    and acceleration limits (:func:`study.robot.trip.ramp_time`, the trip's own profiles). A
+    path of poses has no arcs: no sideways acceleration.
+
+    Examples
+    --------
+    >>> from study.robot.body import Footprint, Limits
+    >>> bot = Body(Footprint.rectangle(0.5, 0.5), limits=Limits(1.0, 0.5, 1.0, 1.0, 0.5))
+    >>> t = pose_trip([(0.0, 0.0, 0.0), (2.0, 0.0, math.pi / 2), (2.0, 2.0, math.pi / 2)], bot)
+    >>> round(t.time_s, 6), t.stops  # 2 x (L/v + v/a) + φ/ω + ω/α, as study.robot.trip
+    (10.570796, 1)
+    """
+    limits = body.limits
+    if limits is None:
+        raise RobotError(f"{body.name or 'the robot'} has no limits: a trip needs them")
+    motion = pose_motion(poses_m)
+    turning = sum(
+        ramp_time(abs(turn), limits.max_angular_speed_radps, limits.max_angular_acceleration_radps2)
+        for turn in motion.turn[motion.corner]
+    )
+    # piece j belongs to the straight run after the turns among bends 0 .. j - 1
+    run = np.concatenate([[0], np.cumsum(motion.corner)])
+    driving = sum(
+        ramp_time(length, limits.max_speed_mps, limits.max_acceleration_mps2)
+        for length in np.bincount(run, motion.lengths)
+        if length > 0.0
+    )
+    # the stops between start and goal: turns with driving before and after them
+    driven = np.cumsum(motion.lengths > 0.0)[:-1][motion.corner]
+    stops = np.unique(driven[(driven > 0) & (driven < np.count_nonzero(motion.lengths))])
+    return Trip(True, float(driving + turning), 0.0, int(stops.size), float(turning))
 
 
 def blocked_boxes(grid: GridMap) -> np.ndarray:
@@ -408,10 +460,13 @@ def make_body_setup(
     *,
     tolerance_m: float = DEFAULT_TOLERANCE_M,
     turning_radius_m: float = DEFAULT_TURNING_RADIUS_M,
+    turn_weight_m: float = 0.0,
 ) -> tuple[og.SimpleSetup, FootprintChecker]:
     """An OMPL problem over the robot's pose for the query ``start`` → ``goal`` (cells): SE(2)
     for a differential drive, :data:`CAR_SPACE` for a car-like one, with the footprint's checks
-    of :class:`FootprintChecker` (:func:`planners.ompl.se2.make_pose_setup`).
+    of :class:`FootprintChecker` (:func:`planners.ompl.se2.make_pose_setup`). The objective is
+    the centre's path length, plus ``turn_weight_m`` metres per radian turned on the spot
+    (:func:`motion_turn_rad`) for a differential drive when it is > 0.
 
     Returns
     -------
@@ -439,6 +494,8 @@ def make_body_setup(
         motion_free=checker.motion_free,
         space=CAR_SPACE if car else "se2",
         turning_radius_cells=turning_radius_m / grid.resolution_m if car else 0.0,
+        turn_weight=0.0 if car else turn_weight_m / grid.resolution_m,
+        motion_turn=motion_turn_rad,
     )
     return ss, checker
 

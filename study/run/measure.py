@@ -9,8 +9,9 @@ for a differential drive the polyline through the poses' positions (it drives st
 them), for a car-like one its Reeds–Shepp curves sampled at the checker's step. Its footprint
 columns are the sweep of the motion it planned, with its planned headings
 (:func:`study.robot.se2.sweep_poses`, :func:`study.robot.se2.sweep_curves`), not of headings
-re-derived from the centre's path. Its trip is timed along the centre's path
-(:func:`study.robot.trip.trip`): the turns to and from a pose's own heading are not timed."""
+re-derived from the centre's path; so is a differential drive's trip
+(:func:`study.robot.se2.pose_trip`: every planned turn on the spot timed). A car's trip is
+timed along its sampled curves (:func:`study.robot.trip.trip`)."""
 
 from __future__ import annotations
 
@@ -36,9 +37,15 @@ from planners.ompl.setup import run_check_counts, stop_watch, watch_best_cost
 from study.columns import LOG_TYPES, METRICS
 from study.metrics import path_metrics
 from study.robot.motion import map_metres
-from study.robot.se2 import FootprintChecker, cells_to_metres, sweep_curves, sweep_poses
+from study.robot.se2 import (
+    FootprintChecker,
+    cells_to_metres,
+    pose_trip,
+    sweep_curves,
+    sweep_poses,
+)
 from study.robot.sweep import Sweep, sweep
-from study.robot.trip import trip
+from study.robot.trip import Trip, trip
 from study.run.convergence import (
     BEST_COST_KEYS,
     anytime_values,
@@ -267,6 +274,12 @@ class RunCollector:
             return sweep_poses(self._grid, self._body, cells_to_metres(self._grid, poses))
         return sweep_curves(self._checker, poses)
 
+    def _trip(self, metres: np.ndarray, path: og.PathGeometric | None) -> Trip:
+        """The trip along the 2-D path, or along a differential drive's planned motion."""
+        if path is None or not self._body.turns_in_place:
+            return trip(metres, self._body)
+        return pose_trip(cells_to_metres(self._grid, self._poses(path)), self._body)
+
     def _body_values(
         self, points: np.ndarray, path: og.PathGeometric | None = None
     ) -> dict[str, Any]:
@@ -284,7 +297,7 @@ class RunCollector:
                 "turn in place rad": swept.turn_in_place_rad,
             }
             if self._body.limits is not None:
-                timed = trip(metres, self._body)
+                timed = self._trip(metres, path)
                 values.update(
                     {
                         "travel time s": timed.time_s,

@@ -97,10 +97,10 @@ from study.units import (
 
 logger = logging.getLogger(__name__)
 
-# The parameter of a planner over a car's pose that sizes its problem (its space's curves),
-# and the key of a differential drive's one problem over its pose.
+# The parameters of a planner over the robot's pose that make its problem: a car's turning
+# radius (its space's curves) and a differential drive's turn weight (its objective).
 TURNING = "min_turning_radius_m"
-DIFFERENTIAL = 0.0
+TURN_WEIGHT = "turn_weight_m"
 
 
 def _experiment_parameters(unit: Unit) -> dict[str, tuple[str, str]]:
@@ -145,10 +145,11 @@ def _robot_parameters(unit: Unit) -> dict[str, tuple[str, str]]:
     }
 
 
-def _pose_groups(unit: Unit) -> list[tuple[float | None, list[PlannerConfig]]]:
+def _pose_groups(unit: Unit) -> list[tuple[tuple[float, float] | None, list[PlannerConfig]]]:
     """The unit's configurations by the OMPL problem they plan in: ``None`` for the grid's
-    (every grid planner and the R² baselines), else a planner over the robot's pose, by the
-    turning radius of its setup (one setup for a differential drive, which does not use it).
+    (every grid planner and the R² baselines), else a planner over the robot's pose, by what
+    its problem is made with: the turning radius (not used by a differential drive) and the
+    objective's turn weight (not used by a car), ``(radius, weight)``.
 
     Raises
     ------
@@ -156,7 +157,7 @@ def _pose_groups(unit: Unit) -> list[tuple[float | None, list[PlannerConfig]]]:
         For a planner over the robot's pose when the robot has no footprint.
     """
     body = unit.robot_body()
-    groups: dict[float | None, list[PlannerConfig]] = {}
+    groups: dict[tuple[float, float] | None, list[PlannerConfig]] = {}
     for config in unit.planners:
         spec = planner_spec(config.planner)
         key = None
@@ -166,8 +167,11 @@ def _pose_groups(unit: Unit) -> list[tuple[float | None, list[PlannerConfig]]]:
                     f"planner configuration {config.name!r} ({config.planner}) plans the "
                     "robot's body: the experiment's robot needs a footprint_m"
                 )
-            # a differential drive's problem has no turning radius: one problem for all
-            key = DIFFERENTIAL if body.turns_in_place else spec.resolve(config.param_dict)[TURNING]
+            values = spec.resolve(config.param_dict)
+            if body.turns_in_place:
+                key = (DEFAULT_TURNING_RADIUS_M, values.get(TURN_WEIGHT, 0.0))
+            else:
+                key = (values[TURNING], 0.0)
         groups.setdefault(key, []).append(config)
     # the grid's problem first: its Benchmark is the one the others' runs are merged into
     return sorted(groups.items(), key=lambda item: item[0] is not None)
@@ -209,9 +213,9 @@ def run_unit(
     warm_up_s = planners.warm_up(grid_planners) if grid_planners else 0.0
     benchmarks: list[tuple[ot.Benchmark, og.SimpleSetup, RunCollector]] = []
     try:
-        for turning_radius_m, configs in groups:
+        for problem, configs in groups:
             checker = None
-            if turning_radius_m is None:
+            if problem is None:
                 ss = make_setup(grid, unit.start, unit.goal, movement=unit.movement)
             else:
                 ss, checker = make_body_setup(
@@ -219,11 +223,8 @@ def run_unit(
                     unit.robot_body(),
                     unit.start,
                     unit.goal,
-                    turning_radius_m=(
-                        DEFAULT_TURNING_RADIUS_M
-                        if turning_radius_m == DIFFERENTIAL
-                        else turning_radius_m
-                    ),
+                    turning_radius_m=problem[0],
+                    turn_weight_m=problem[1],
                 )
             # The Benchmark holds only a C++ reference to ss: without ss alive, benchmark()
             # segfaults.

@@ -18,10 +18,13 @@ from study.robot.se2 import (
     FootprintChecker,
     cells_to_metres,
     make_body_setup,
+    motion_turn_rad,
     pose_motion,
+    pose_trip,
     sweep_curves,
     sweep_poses,
 )
+from study.robot.sweep import DEFAULT_TOLERANCE_M
 
 RES = 0.05
 # Not symmetric under a mirror through its axis, so that a heading of the wrong sign shows.
@@ -171,10 +174,13 @@ def wall_with_gap(gap_cells: int, thickness_cells: int = 6) -> GridMap:
 
 
 def test_a_gap_narrower_than_the_body_is_never_passed():
-    grid = wall_with_gap(10)  # 0.50 m, the body is 0.537 m wide
-    for planner in ("ompl-rrtconnect-se2", "ompl-rrtstar-se2"):
-        ss, _ = solve(grid, Body(BELLABOT), (10, 30), (70, 30), planner, 1.0)
-        assert not ss.getProblemDefinition().hasExactSolution()
+    # 0.35 m: wider than the arrow's inscribed disc (0.30 m across) and narrower than the arrow
+    # at any heading (0.37 m); the rectangle's 0.537 m width and a 0.50 m gap
+    for footprint, gap in ((ARROW, 7), (BELLABOT, 10)):
+        grid = wall_with_gap(gap)
+        for planner in ("ompl-rrtconnect-se2", "ompl-rrtstar-se2"):
+            ss, _ = solve(grid, Body(footprint), (10, 30), (70, 30), planner, 1.0)
+            assert not ss.getProblemDefinition().hasExactSolution()
 
 
 def test_a_doorway_passable_only_straight_through_is_passed():
@@ -224,6 +230,58 @@ def test_a_car_never_turns_in_place_and_its_curves_are_clear():
         )
         < 1e-9
     )
-    # the curve's samples are no farther apart than the stated step
-    steps = np.hypot(*np.diff(cells_to_metres(grid, samples)[:, :2], axis=0).T)
-    assert steps.max() <= checker.car_step_m + 1e-9
+    # the curve's samples are no farther apart than the stated step 2 b / (1 + ρ / R)
+    bound = DEFAULT_TOLERANCE_M
+    step = 2 * bound / (1 + body.footprint.circumscribed_radius_m / 0.6)
+    gaps = np.hypot(*np.diff(cells_to_metres(grid, samples)[:, :2], axis=0).T)
+    assert gaps.max() <= step + 1e-9
+
+
+def test_the_turn_in_the_objective_is_the_motion_s():
+    rng = np.random.default_rng(8)
+    grid = GridMap(np.zeros((40, 60), bool), resolution_m=RES)
+    ss, _ = make_body_setup(grid, Body(ARROW), (5, 5), (50, 30), turn_weight_m=0.2)
+    objective = ss.getOptimizationObjective()
+    si = ss.getSpaceInformation()
+    a, b = si.allocState(), si.allocState()
+    for _ in range(200):
+        p, q = rng.random((2, 3)) * [60, 40, 6.3] - [0, 0, 3.15]
+        if rng.random() < 0.2:
+            q[:2] = p[:2]  # a turn on the spot alone
+        turn = np.abs(pose_motion(cells_to_metres(grid, [p, q])).turn).sum()
+        assert motion_turn_rad(*p, *q) == pytest.approx(turn, abs=1e-9)
+        a.setXY(*p[:2]), a.setYaw(p[2])
+        b.setXY(*q[:2]), b.setYaw(q[2])
+        cost = objective.motionCost(a, b).value()
+        assert cost == pytest.approx(math.dist(p[:2], q[:2]) + 0.2 / RES * turn)
+    # without a turn weight: OMPL's own path length, the centres' distance
+    ss, _ = make_body_setup(grid, Body(ARROW), (5, 5), (50, 30))
+    assert ss.getOptimizationObjective().motionCost(a, b).value() == pytest.approx(
+        math.dist(p[:2], q[:2])
+    )
+
+
+def test_a_pose_path_s_trip_times_every_planned_turn():
+    from study.robot.body import Limits
+    from study.robot.trip import ramp_time, trip
+
+    bot = Body(ARROW, limits=Limits(1.0, 0.5, 1.0, 1.0, 0.5))
+    points = [(0.0, 0.0), (2.0, 0.0), (2.0, 3.0), (-1.0, 4.0)]
+    steps = np.diff(points, axis=0)
+    facing = np.arctan2(steps[:, 1], steps[:, 0])
+    # headings along the path: the 2-D trip exactly
+    aligned = np.column_stack([points, np.r_[facing[0], facing]])
+    expected = trip(points, bot)
+    got = pose_trip(aligned, bot)
+    assert (got.time_s, got.stops, got.turning_time_s) == pytest.approx(
+        (expected.time_s, expected.stops, expected.turning_time_s)
+    )
+    # a pose facing elsewhere: a turn to it and one back, each from rest to rest
+    detour = aligned.copy()
+    detour[1, 2] = math.pi / 2 + 1.0
+    extra = pose_trip(detour, bot).turning_time_s - expected.turning_time_s
+    assert extra == pytest.approx(
+        ramp_time(1.0, 1.0, 1.0)
+        + ramp_time(math.pi / 2 + 1.0, 1.0, 1.0)
+        - ramp_time(math.pi / 2, 1.0, 1.0)
+    )
