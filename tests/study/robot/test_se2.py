@@ -285,3 +285,24 @@ def test_a_pose_path_s_trip_times_every_planned_turn():
         + ramp_time(math.pi / 2 + 1.0, 1.0, 1.0)
         - ramp_time(math.pi / 2, 1.0, 1.0)
     )
+
+
+def test_a_pose_path_facing_along_its_pieces_sweeps_as_the_2d_path():
+    from study.robot.sweep import sweep
+
+    grid = random_map(9)
+    rng = np.random.default_rng(10)
+    body = Body(ARROW)
+    feasible = []
+    for _ in range(40):
+        points = np.cumsum(rng.normal(0, 0.3, (5, 2)), axis=0) + np.array([2.0, 1.5])
+        steps = np.diff(points, axis=0)
+        facing = np.arctan2(steps[:, 1], steps[:, 0])
+        poses = np.column_stack([points, np.r_[facing[0], facing]])
+        flat, posed = sweep(grid, body, points), sweep_poses(grid, body, poses)
+        assert posed.feasible == flat.feasible
+        assert posed.min_clearance_m == pytest.approx(flat.min_clearance_m, abs=1e-12)
+        assert posed.worst_overlap_m2 == pytest.approx(flat.worst_overlap_m2, abs=1e-12)
+        assert posed.turn_in_place_rad == pytest.approx(flat.turn_in_place_rad)
+        feasible.append(flat.feasible)
+    assert 5 < sum(feasible) < 35
