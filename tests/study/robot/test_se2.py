@@ -306,3 +306,14 @@ def test_a_pose_path_facing_along_its_pieces_sweeps_as_the_2d_path():
         assert posed.turn_in_place_rad == pytest.approx(flat.turn_in_place_rad)
         feasible.append(flat.feasible)
     assert 5 < sum(feasible) < 35
+
+
+def test_touching_is_clear_a_corridor_of_exactly_the_body_s_width():
+    occ = np.ones((20, 40), dtype=bool)
+    occ[7:13, :] = False  # 6 cells: 0.30 m
+    grid = GridMap(occ, resolution_m=RES)
+    checker = FootprintChecker(grid, Body(Footprint.rectangle(0.4, 0.3)))
+    assert checker.pose_free(10.0, 10.0, 0.0) and checker.pose_free(10.0, 10.0, math.pi)
+    assert checker.motion_free(10.0, 10.0, 0.0, 30.0, 10.0, 0.0)
+    assert not checker.pose_free(10.0, 10.0, 0.01)
+    assert not checker.motion_free(10.0, 10.0, 0.0, 30.0, 10.2, 0.0)  # sideways: not straight
