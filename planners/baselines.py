@@ -11,7 +11,10 @@ The ``…-se2`` planners plan the robot's body itself: its pose in SE(2), checke
 footprint along the motion its drive makes (:mod:`study.robot.se2`; a differential drive turns
 on the spot and drives straight, a car-like one drives Reeds–Shepp curves of its least turning
 radius ``min_turning_radius_m``). They need an experiment whose robot has a footprint
-(:attr:`BaselineSpec.needs_footprint`). PRM and PRM* are not among them: with the goal offered
+(:attr:`BaselineSpec.needs_footprint`). ``min_turning_radius_m`` and ``turn_weight_m`` (the
+objective's metres per radian turned on the spot) make the problem they plan in, not the
+planner: :func:`study.robot.se2.make_body_setup` takes them, and a unit makes one problem for
+each pair of values among its configurations. PRM and PRM* are not among them: with the goal offered
 at several headings, PRM's solution thread asks the Python checker about goal states while the
 planning thread, holding the interpreter, waits for the roadmap's lock (a deadlock, seen).
 

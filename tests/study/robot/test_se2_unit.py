@@ -31,9 +31,9 @@ def house_unit(**kwargs) -> Unit:
         "robot_drive": "differential",
         **BODY,
     }
-    options = {"experiment": "t", "seed": 3, "runs": 2, "time_limit_s": 0.5, **robot} | kwargs
+    options = {"experiment": "t", "seed": 3, "runs": 2, "time_limit_s": 0.5, "planners": CONFIGS}
     return Unit(
-        map="paper-20x20", query_id=q.name, start=q.start, goal=q.goal, planners=CONFIGS, **options
+        map="paper-20x20", query_id=q.name, start=q.start, goal=q.goal, **(options | robot | kwargs)
     )
 
 
@@ -69,3 +69,20 @@ def test_an_se2_planner_needs_a_footprint():
     unit = house_unit(robot_footprint_m=(), robot_drive="")
     with pytest.raises(PlannerConfigError, match=r"'rrtstar-se2' .* needs a footprint_m$"):
         run_unit(unit)
+
+
+def test_a_car_like_robot_plans_its_curves_in_the_unit():
+    configs = (
+        PlannerConfig("astar", "astar"),
+        PlannerConfig("car", "ompl-rrtconnect-se2", (("min_turning_radius_m", 0.4),)),
+    )
+    unit = house_unit(robot_drive="car-like", planners=configs, runs=1, time_limit_s=10.0)
+    outcome = run_unit(unit)
+    rows = pd.DataFrame(outcome.rows).set_index("planner_config")
+    car = rows.loc["car"]
+    (path,) = [p for p in outcome.paths if p["planner_config"] == "car"]
+    # the centre's path is the curves sampled (about a centimetre apart on 0.5 m cells)
+    assert len(path["points_x"]) > 100
+    assert car["solved"] and car["footprint_feasible"] and car["turns_in_place"] == 0
+    # its length is its curves' (sampled), at least the straight line's
+    assert car["length_cells"] >= np.hypot(*np.subtract(house_unit().goal, house_unit().start))
