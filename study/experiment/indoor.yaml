@@ -9,8 +9,9 @@ description: >-
 seed: 2024
 movement: "8"
 runs: 3
-# Buildings are hundreds of cells across; RRT* and PRM use the whole limit on every run:
-# 70 queries x 3 runs x 2 planners x 2 s = 840 s, about 7 minutes on 2 cores before the rest.
+# Buildings are hundreds of cells across; RRT*, PRM and the two RRT* of the body's pose use the
+# whole limit on every run: 70 queries x 3 runs x 4 planners x 2 s = 1,680 s, about 14 minutes
+# on 2 cores before the rest.
 time_limit_s: 2.0
 memory_limit_mb: 4096
 simplify: false
@@ -82,3 +83,10 @@ planners:
   ompl-rrtconnect: {planner: ompl-rrtconnect}
   ompl-rrtstar: {planner: ompl-rrtstar}
   ompl-prm: {planner: ompl-prm}
+  # The body itself planned in SE(2): OMPL's planners on (x, y, heading), the footprint checked
+  # along the motion a differential drive makes between two poses (turn, drive, turn). With
+  # path length alone the headings between poses are left to chance; the turn weight charges
+  # 0.3 m of length per radian turned in place.
+  rrtconnect-se2: {planner: ompl-rrtconnect-se2}
+  rrtstar-se2: {planner: ompl-rrtstar-se2}
+  rrtstar-se2-turn: {planner: ompl-rrtstar-se2, turn_weight_m: 0.3}

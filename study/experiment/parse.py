@@ -415,6 +415,17 @@ class _Parser:
         if not isinstance(name, str):
             self.add("robot.name", f"expected text, got {short_repr(name)}")
             name = ""
+        turning = None
+        if footprint is not None:
+            turning = self.number(
+                data, "min_turning_radius_m", above=0.0, default=None,
+                where="robot.min_turning_radius_m",
+            )  # fmt: skip
+        if turning is not None and drive != "car-like":
+            self.add(
+                "robot.min_turning_radius_m",
+                f"is a car-like drive's; this robot's drive is {drive} (it turns in place)",
+            )
         if radius is None:
             return None
         if footprint is not None and radius > footprint.circumscribed_radius_m:
@@ -439,6 +450,7 @@ class _Parser:
             footprint=footprint,
             drive=drive,
             limits=limits,
+            min_turning_radius_m=turning,
         )
 
     def body(self, data: Mapping) -> tuple[Footprint | None, str, Limits | None]:
@@ -450,7 +462,7 @@ class _Parser:
             except RobotError as exc:
                 self.add("robot.footprint_m", str(exc))
         else:
-            for key in ("drive", "limits"):
+            for key in ("drive", "limits", "min_turning_radius_m"):
                 if key in data:
                     self.add(
                         f"robot.{key}",
@@ -744,6 +756,14 @@ class _Parser:
         problem = _costs_problem(planner, params, movement, safety, robot)
         if problem:
             self.add(key, problem)
+            return None
+        if getattr(planner_spec(planner), "needs_footprint", False) and (
+            robot is None or robot.footprint is None
+        ):
+            self.add(
+                key,
+                f"planner {planner!r} plans the robot's body in SE(2): it needs robot.footprint_m",
+            )
             return None
         return PlannerConfig(name, planner, params)
 

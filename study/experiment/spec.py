@@ -53,6 +53,7 @@ ROBOT_KEYS = (
     "footprint_m",
     "drive",
     "limits",
+    "min_turning_radius_m",
 )
 
 
@@ -174,6 +175,9 @@ class RobotSettings:
         ``"differential"`` (turns in place; the default) or ``"car-like"`` (does not).
     limits : Limits or None
         Speed and acceleration limits, for the trip.
+    min_turning_radius_m : float or None
+        A car-like body's least turning radius in metres, for the planners of its pose
+        (``None``: theirs).
     """
 
     radius_m: float
@@ -183,6 +187,7 @@ class RobotSettings:
     footprint: Footprint | None = None
     drive: str = "differential"
     limits: Limits | None = None
+    min_turning_radius_m: float | None = None
 
     def body(self) -> Body | None:
         """The robot's body for the sweep and the trip, or ``None`` for a disc robot."""
@@ -192,11 +197,14 @@ class RobotSettings:
 
     def planner_params(self) -> dict[str, float]:
         """The planner parameters the robot sets, by name."""
-        return {
+        params = {
             "robot_radius_m": self.radius_m,
             "inflation_radius_m": self.inflation_radius_m,
             "cost_scaling_factor": self.cost_scaling_factor,
         }
+        if self.min_turning_radius_m is not None:
+            params["min_turning_radius_m"] = self.min_turning_radius_m
+        return params
 
 
 @dataclass(frozen=True)

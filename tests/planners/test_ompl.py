@@ -51,7 +51,11 @@ def test_grid_planners_in_simple_setup(map_name, planner):
         assert path.length() == pytest.approx(core.length_cells)
 
 
-@pytest.mark.parametrize("baseline", list(BASELINES))
+# The planners of the robot's body need its footprint: tests/study/robot/test_se2*.py run them.
+PLANE_BASELINES = [n for n, b in BASELINES.items() if not b.needs_footprint]
+
+
+@pytest.mark.parametrize("baseline", PLANE_BASELINES)
 def test_baselines_return_only_exactly_free_paths(baseline):
     grid = maps.load("paper-20x20")
     (q,) = maps.entry("paper-20x20").queries()

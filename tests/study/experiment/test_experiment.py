@@ -24,7 +24,7 @@ from study.units import derive_seed
 SHIPPED = {
     "paper": (63, 31, 5),
     "movingai": (160, 10, 3),
-    "indoor": (70, 14, 3),
+    "indoor": (70, 17, 3),
     "replanning": (24, 7, 1),
 }
 
@@ -160,7 +160,7 @@ def test_paper_experiment(shipped_units):
             assert math.dist(unit.start, unit.goal) >= 0.33 * side - 1e-9
             assert bfs_connected(maps.load(unit.map), unit.start, unit.goal)
     baselines = [c.planner for c in experiment.planner_configs if c.planner.startswith("ompl-")]
-    assert sorted(baselines) == sorted(BASELINES)
+    assert sorted(baselines) == sorted(n for n, b in BASELINES.items() if not b.needs_footprint)
 
 
 def test_movingai_experiment_covers_the_family(shipped_units):

@@ -109,3 +109,44 @@ def test_a_body_mistake_is_one_line_naming_the_key(tmp_path, robot, expected):
     assert "\n" not in message and message.startswith(f"{path}: ")
     assert expected in message
     assert len(info.value.problems) == 1
+
+
+def test_a_planner_of_the_body_without_a_footprint_is_refused_when_the_file_is_read(tmp_path):
+    path = write(
+        tmp_path,
+        robot="{radius_m: 0.2}",
+        planners="{a: {planner: astar}, body: {planner: ompl-rrtstar-se2}}",
+    )
+    with pytest.raises(ExperimentError) as error:
+        load_experiment(path)
+    message = str(error.value)
+    assert "\n" not in message
+    assert "planners.body: planner 'ompl-rrtstar-se2' plans the robot's body in SE(2)" in message
+
+
+def test_a_car_s_turning_radius_reaches_the_planners_of_its_pose(tmp_path):
+    robot = f"{{footprint_m: {SQUARE}, drive: car-like, min_turning_radius_m: 0.8}}"
+    path = write(tmp_path, robot=robot, planners="{body: {planner: ompl-rrtstar-se2}}")
+    experiment = load_experiment(path)
+    assert experiment.robot.min_turning_radius_m == 0.8
+    (config,) = experiment.units()[0].planners
+    assert config.param_dict["min_turning_radius_m"] == 0.8
+
+
+@pytest.mark.parametrize(
+    ("robot", "expected"),
+    [
+        (
+            f"{{footprint_m: {SQUARE}, min_turning_radius_m: 0.8}}",
+            "robot.min_turning_radius_m: is a car-like drive's; this robot's drive is differential",
+        ),
+        ("{radius_m: 0.2, min_turning_radius_m: 0.8}", "robot.min_turning_radius_m: needs"),
+        (
+            f"{{footprint_m: {SQUARE}, drive: car-like, min_turning_radius_m: -1}}",
+            "robot.min_turning_radius_m: expected a number > 0",
+        ),
+    ],
+)
+def test_a_turning_radius_only_for_a_car_s_body(tmp_path, robot, expected):
+    with pytest.raises(ExperimentError, match=expected.replace("(", r"\(")):
+        load_experiment(write(tmp_path, robot=robot))

@@ -106,21 +106,23 @@ def test_deterministic_rows_repeat_exactly(paper_store):
 
 
 def test_every_baseline_returns_only_exactly_valid_paths():
+    # The paper units have no footprint: the body's planners are tests/study/robot/test_se2*.py's.
+    plane = [n for n, b in BASELINES.items() if not b.needs_footprint]
     configs = tuple(
         PlannerConfig(
             name,
             name,
             {"range": 3.0} if any(p.name == "range" for p in BASELINES[name].params) else {},
         )
-        for name in BASELINES
+        for name in plane
     )
     # in worker processes: BIT* leaves a C++ reference cycle that nanobind reports at exit
     units = [paper_unit(name, configs, runs=1, time_limit_s=0.2) for name in PAPER_MAPS]
     for _, outcome in LocalBackend(2).run(units):
         rows = pd.DataFrame(outcome.rows)
-        assert set(rows["planner_config"]) == set(BASELINES)
+        assert set(rows["planner_config"]) == set(plane)
         exact = rows[rows["status"] == "exact solution"]
-        assert len(exact) >= len(BASELINES) - 1, rows[["planner_config", "status"]]
+        assert len(exact) >= len(plane) - 1, rows[["planner_config", "status"]]
         assert exact["path_valid"].all() and exact["solved"].all()
         assert exact["expanded_nodes"].isna().all()  # ours only
 
