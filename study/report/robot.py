@@ -2,7 +2,8 @@
 what cost in path length and time.
 
 Where the experiment's robot has a footprint, a path keeps it clear when the footprint swept
-along the path (turning in place at its corners; :mod:`study.robot.sweep`) enters no blocked
+along the path (turning in place at its corners, :mod:`study.robot.sweep`; to the planned
+headings for the planners of its pose, :mod:`study.robot.se2`) enters no blocked
 cell, and its trip under the robot's limits is timed (:mod:`study.robot.trip`). Beside it
 stands the reading Nav2's 2D planners use, and the only one for a robot without a footprint: a
 path keeps a round robot of inscribed radius r clear when its minimum clearance (the exact least
@@ -21,6 +22,7 @@ from dataclasses import dataclass
 import pandas as pd
 from scipy import stats as scipy_stats
 
+from planners.baselines import BASELINES
 from study import stats
 from study.figures.style import budget_bound
 from study.report import human
@@ -183,6 +185,12 @@ def _time(row: pd.Series) -> str:
     return f"{text}, its time limit" if row["budget_bound"] else text
 
 
+def plans_poses(runs: pd.DataFrame) -> bool:
+    """Whether any of ``runs``' planners plans the robot's pose (its paths carry headings)."""
+    names = [p for p in runs["planner"].dropna().unique() if p in BASELINES]
+    return any(BASELINES[p].needs_footprint for p in names)
+
+
 def recommendation(runs: pd.DataFrame, robot: Robot, rule: Rule = Rule()) -> str:
     """The paragraph that answers the robot's question from the numbers: the configuration
     that keeps the robot clear on the most queries, what it costs in length and time, whether
@@ -195,11 +203,14 @@ def recommendation(runs: pd.DataFrame, robot: Robot, rule: Rule = Rule()) -> str
     n = int(runs[["map", "query_id"]].drop_duplicates().shape[0])
     best = frame.index[0]
     top = frame.loc[best]
-    how = (
-        "its footprint, swept along the path and turning in place at its corners"
-        if robot.body
-        else f"minimum clearance at least {human.sig(robot.radius_m)} m"
-    )
+    how = f"minimum clearance at least {human.sig(robot.radius_m)} m"
+    if robot.body:
+        how = "its footprint, swept along the path and turning in place at its corners"
+        if plans_poses(runs):
+            how = (
+                "its footprint, swept along the motion it makes: turning in place at a path's "
+                "corners, or to the planned headings on a path of poses"
+            )
     sentences = [
         f"For {robot.title}, over {n} queries on {runs['map'].nunique()} maps, "
         f"`{best}` keeps the robot clear of every obstacle ({how}) on the most queries: "

@@ -81,3 +81,12 @@ def test_rankings_are_compared_on_the_queries_every_configuration_solved():
     wide_late = (runs["planner_config"] == "wide") & runs["query_id"].isin(["q1", "q2"])
     runs.loc[wide_late, ["length_cells", "travel_time_s"]] = [5.0, 50.0]
     assert rank_agreement(runs) == pytest.approx({"m": 1.0})
+
+
+def test_the_words_say_how_a_path_of_poses_is_swept_where_a_planner_plans_them():
+    runs = planted()
+    robot = robot_of(runs)
+    assert "turning in place at its corners)" in recommendation(runs, robot)
+    runs.loc[runs["planner_config"] == "wide", "planner"] = "ompl-rrtstar-se2"
+    text = recommendation(runs, robot)
+    assert "or to the planned headings on a path of poses" in text
