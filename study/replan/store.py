@@ -57,7 +57,7 @@ from study.replan.runner import run_episode
 from study.results import MANIFEST, atomic_write_parquet, atomic_write_text
 from study.run.folder_lock import LOCK_NAME, writer_lock
 from study.run.provenance import provenance
-from study.run.runner import IDENTITY_KEYS, Narrowing, identity, stored_identity
+from study.run.runner import Narrowing, check_same_run, identity, stored_identity
 
 TICKS, CHANGES, SUMMARIES = "replans.parquet", "replan_events.parquet", "episodes.parquet"
 PARTS = "parts"
@@ -77,16 +77,9 @@ def _check_folder(root: Path, wanted: dict, resume: bool) -> None:
         raise UsageError(
             f"{root} is not empty: pass --resume to continue the run there, or choose another --out"
         )
-    before = stored_identity(root)
-    if before is None:
+    if stored_identity(root) is None:
         raise UsageError(f"{root} has no {MANIFEST}: it is not a replanning run's results")
-    for key in IDENTITY_KEYS:
-        if before.get(key) != wanted[key]:
-            raise UsageError(
-                f"{root} holds a run of a different {key} ({before.get(key)}; now "
-                f"{wanted[key]}): resume it with the same file, options and code, or choose "
-                "another --out"
-            )
+    check_same_run(root, wanted)
 
 
 def run_replanning(

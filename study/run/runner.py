@@ -187,11 +187,23 @@ def _check_out_dir(store: ResultStore, wanted: dict[str, Any], resume: bool) -> 
         if _has_results(store.root):
             raise UsageError(f"{store.root} has no {MANIFEST}: it is not a study's results")
         return
-    before = stored_identity(store.root)
+    check_same_run(store.root, wanted)
+
+
+def check_same_run(root: Path, wanted: dict[str, Any]) -> None:
+    """Refuse to resume in ``root`` a run whose stored identity is not ``wanted``
+    (:func:`identity`), naming the first part that differs.
+
+    Raises
+    ------
+    UsageError
+        The experiment file, the narrowing or the code differ.
+    """
+    before = stored_identity(root) or {}
     for key in IDENTITY_KEYS:
         if before.get(key) != wanted[key]:
             raise UsageError(
-                f"{store.root} holds a run of a different {key} ({before.get(key)}; now "
+                f"{root} holds a run of a different {key} ({before.get(key)}; now "
                 f"{wanted[key]}): resume it with the same file, options and code, or choose "
                 "another --out"
             )

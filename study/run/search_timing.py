@@ -2,7 +2,8 @@
 
 Inside OMPL's Benchmark a run's search follows the previous run's post-processing (the OMPL
 path, smoothing, the metrics), which evicts the caches the search works in: two configurations
-whose searches are identical measured 1.3–1.4× apart there, the one that smooths being slower.
+whose searches are identical read apart there, the one that smooths slower
+(``benchmarks.search_isolation`` measures both readings).
 So the study times the searches here, in the unit's process, before its Benchmark starts, with
 nothing between two clocks but searches and their set-up (problem and tables).
 
@@ -20,10 +21,11 @@ Why blocks, and why the warm time: a search timed right after another configurat
 is slower than in a run of its own, by an amount that depends on which configuration ran
 before it, even with an untimed run of its own in between; and a unit process's first
 searches stay slow for longer than one untimed run (with one, A*'s timed search on the paper's
-10×10 map read 8.1 µs in units of A* and the hybrid alone and 5.4 µs in units of every grid
+10×10 map read slower in units of A* and the hybrid alone than in units of every grid
 configuration, where it is seldom the first block). Either way a configuration's time depended
 on which other configurations the experiment ran; ``benchmarks.verdict_stability`` runs the
-paper's time verdicts with different companion configurations and shows they no longer do.
+paper's time verdicts with different companion configurations to check that it no longer
+does.
 
 A search time is :meth:`planners.Search.search_time_s`: the expansions and the reconstruction of
 the found path, not the result, smoothing or metrics. The searches are deterministic, so the
