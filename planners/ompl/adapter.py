@@ -24,8 +24,8 @@ What the OMPL 2.0.1 binding requires, and why the code looks as it does:
 
 What a run costs besides the search and the smoothing (``benchmarks/adapter_cost.py`` takes
 a run in OMPL's Benchmark apart): the OMPL path is built straight from the result's cells or
-curve, one state per point, three binding calls each (two coordinates and ``append``; about
-0.25 µs a point, most of this code's part of a run on a smoothed curve of hundreds of points).
+curve, one state per point, three binding calls each (two coordinates and ``append``: most of
+this code's part of a run on a smoothed curve of hundreds of points).
 Most of the rest is OMPL's: the Benchmark hands ``solve`` a termination condition whose
 helper thread polls the time limit, sleeping about a millisecond at a time, and the
 condition's last owner waits for that sleep to end as ``solve`` returns, inside the run's

@@ -79,7 +79,7 @@ class _Shared:
     def poll(self, now: float) -> None:
         """Read the watched best cost; keep it, with the time since the watch began, when it
         changed to a finite value; poll again ``period_s`` later. On every check that is due,
-        so kept short (about 2 µs, half of it the planner's ``bestCost()``)."""
+        so kept short (half of it the planner's ``bestCost()``)."""
         value = self.best_cost()
         if value != self.last:
             self.last = value
@@ -301,10 +301,9 @@ class CheckerCounts:
 
     Counted by the checkers of :func:`make_setup` from their last reset on. Work in these units
     does not depend on the language a checker is written in; the times do, and they cover the
-    Python bodies only: the C++ → Python crossing of each call (about 0.2 µs for ``isValid``
-    and 0.4–0.5 µs for ``checkMotion``, which wraps two states) is outside them, and the
-    timing itself adds two clock reads (about 0.13–0.15 µs) to each call; both are measured by
-    ``benchmarks/ompl_checkers.py``.
+    Python bodies only: the C++ → Python crossing of each call (``checkMotion``'s, which wraps
+    two states, about twice ``isValid``'s) is outside them, and the timing itself adds two
+    clock reads to each call; ``benchmarks/ompl_checkers.py`` measures both.
 
     Attributes
     ----------

@@ -34,6 +34,7 @@ rows of ``r`` metres.
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 
@@ -51,11 +52,8 @@ from study.robot.sweep import (
     CONTACT_EPS_M,
     DEFAULT_TOLERANCE_M,
     MITRE_LIMIT,
-    NEAR_M,
     Sweep,
-    _blocked_near,
-    _nearest,
-    _worst_overlap,
+    sweep_motion,
     swept_parts,
 )
 from study.robot.trip import Trip, ramp_time
@@ -181,27 +179,12 @@ def sweep_poses(
     (True, 1, 1.5708)
     """
     motion = pose_motion(poses_m)
-    parts, owner = swept_parts(body, motion, tolerance_m)
-    reach = body.footprint.circumscribed_radius_m + tolerance_m
-    cells, shrunk = _blocked_near(grid, motion.vertices, reach + NEAR_M)
-    tree = shapely.STRtree(shrunk)
-    hit_part, hit_cell = tree.query(parts, predicate="intersects")
-    worst = _worst_overlap(parts, owner, shrunk, hit_part, hit_cell)
-    feasible = hit_part.size == 0
-    clearance = 0.0
-    if feasible:
-        clearance = _nearest(parts, cells)
-        if clearance > NEAR_M:  # a farther cell may be nearer than any searched: look out to it
-            cells, _ = _blocked_near(grid, motion.vertices, reach + clearance)
-            clearance = _nearest(parts, cells)
     # A stop is a run of turns with no driving between them: bend k follows piece k, so the
     # pieces driven up to it number the stop it belongs to.
     driven = np.cumsum(motion.lengths > 0.0)[:-1]
     turning = np.unique(driven[motion.corner])
-    return Sweep(
-        feasible=feasible,
-        min_clearance_m=clearance,
-        worst_overlap_m2=worst,
+    return dataclasses.replace(
+        sweep_motion(grid, body, motion, tolerance_m=tolerance_m),
         turns_in_place=int(turning.size),
         turn_in_place_rad=float(np.abs(motion.turn).sum()),
     )

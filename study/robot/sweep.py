@@ -192,7 +192,15 @@ def sweep(
     >>> sweep(grid, box, [(0.05, 0.5), (0.8, 0.5)]).feasible  # starts half off the map
     False
     """
-    motion = path_motion(points_m)
+    return sweep_motion(grid, body, path_motion(points_m), tolerance_m=tolerance_m)
+
+
+def sweep_motion(
+    grid: GridMap, body: Body, motion: Motion, *, tolerance_m: float = DEFAULT_TOLERANCE_M
+) -> Sweep:
+    """Check the footprint's sweep along ``motion`` (a path's, :func:`path_motion`, or a path
+    of poses', :func:`study.robot.se2.pose_motion`) against ``grid``'s blocked cells; its
+    turns in place are ``motion``'s own count."""
     parts, owner = swept_parts(body, motion, tolerance_m)
     reach = body.footprint.circumscribed_radius_m + tolerance_m
     cells, shrunk = _blocked_near(grid, motion.vertices, reach + NEAR_M)
