@@ -67,8 +67,9 @@ numpydoc_class_members_toctree = False
 numpydoc_validation_checks = {"GL08"}
 numpydoc_validation_exclude = {
     r"\.GridPlanner\.(clear|setup|solve)$",
-    r"\.GridValidityChecker\.(clearance|isValid)$",
-    r"\.GridMotionValidator\.checkMotion$",
+    r"\.(Grid|Pose)ValidityChecker\.(clearance|isValid)$",
+    r"\.(Grid|Pose)MotionValidator\.checkMotion$",
+    r"\.LengthAndTurnObjective\.(motionCost|motionCostHeuristic|stateCost)$",
     r"\.IntervalKind$",
 }
 # Types in "Parameters" are prose ("tuple of ParamSpec", "callable"), not cross-references.

@@ -286,6 +286,13 @@ class FootprintChecker:
         The sweep's tolerance (a turn's sweep, and ``b`` of a car's curve).
     turning_radius_m : float
         A car-like drive's least turning radius (m).
+
+    Attributes
+    ----------
+    car_step_m : float
+        The arc length (m) between two checked poses of a car's curve, at most: the footprint
+        grown by the tolerance ``b`` covers the body between them, ``2 b / (1 + ρ / R)`` for
+        the circumscribed radius ``ρ`` and the turning radius ``R``.
     """
 
     def __init__(

@@ -16,6 +16,7 @@ import maps
 from maps import GridMap
 from planners import PLANNERS, PlannerConfigError, Search, solve, validate_path
 from planners.geometry.traversal import colliding_segments
+from planners.params import MapLengthError
 from study.metrics import path_metrics
 from tests.planners.reference import distances
 
@@ -230,6 +231,11 @@ def test_hybrid_never_raises_and_returns_valid_paths(seed, flags, stop, rule, mo
     (sy, sx), (gy, gx) = free[rng.integers(len(free), size=2)]
     start, goal = (int(sx), int(sy)), (int(gx), int(gy))
     params = dict(flags, stop=stop, safety_rule=rule, movement=movement, safety_distance=s)
+    if s > math.hypot(*occ.shape):
+        # A safety distance beyond the map's diagonal means nothing there: a one-line refusal.
+        with pytest.raises(MapLengthError, match="longer than the diagonal"):
+            solve("improved-hybrid-astar", occ, start, goal, **params)
+        return
     result = solve("improved-hybrid-astar", occ, start, goal, **params)
     reachable = math.isfinite(distances(occ, movement, start)[gy, gx])
     assert result.solved == reachable
