@@ -54,6 +54,10 @@ CELL_PREFIX = 1  # cells a block scan tests one by one before it reads words
 # bodies inside that kind's entry point (see straight), where each is inlined once or twice;
 # inlined at every call site of every kind, the JPS kernels took minutes to compile.
 jit_inline = nb.njit(cache=True, _nrt=False, inline="always")
+# planners.kernels.jit.jit, inlined by LLVM into its callers: numba types and compiles the
+# function once per signature and LLVM copies the compiled body into each caller, which costs
+# a fraction of numba's inlining (that types the body again at every call site).
+jit_llvm_inline = nb.njit(cache=True, _nrt=False, forceinline=True)
 
 
 @jit_inline
@@ -469,10 +473,11 @@ def branches(ddx, ddy):
 # kernels apart: ``table`` (JPS+) or ``events`` (block scans: ``(row_ev, col_ev, step_ev)``)
 # not None; both None for the cell scans. Numba drops the branches on a None argument before
 # it types a function — also in bodies inlined into it, whose arguments are then its own — so
-# each compiled function holds one kind's scans only. The scans are calls (``jump``, only a
-# choice between two, is inlined): inlining their bodies at every call site took minutes to
-# compile.
-@jit
+# each compiled function holds one kind's scans only. ``straight`` and ``stepping`` are
+# inlined by LLVM into their callers (a call per scanned direction, with the tables' dozens of
+# words as arguments, made bidirectional JPS, which scans every direction through ``jump``,
+# up to a third slower); inlined by numba at every call site they took minutes to compile.
+@jit_llvm_inline
 def straight(free, events, table, wp, model, c, x, y, ddx, ddy, target, tx, ty):
     """Steps from ``c = (x, y)`` along the straight ``(ddx, ddy)`` to the next jump point, or 0
     if none, by the scan kind of the tables given."""
@@ -483,7 +488,7 @@ def straight(free, events, table, wp, model, c, x, y, ddx, ddy, target, tx, ty):
     return _straight_cells(free, wp, model, c, ddx, ddy, target, _NO_LIMIT)
 
 
-@jit
+@jit_llvm_inline
 def stepping(free, events, table, wp, model, c, x, y, ddx, ddy, target, tx, ty):
     """:func:`straight` for a stepping direction (:func:`is_stepping`)."""
     if table is not None:
