@@ -510,7 +510,7 @@ def jump(free, events, table, wp, model, c, x, y, ddx, ddy, target, tx, ty):
 BRANCHED, DEAD_END, JUMP_HERE = 0, 1, 2
 
 
-@jit
+@jit_llvm_inline
 def branch_scan(free, events, table, wp, model, c, x, y, ddx, ddy, target, tx, ty):
     """A stepping scan (:func:`is_stepping`) with intermediate pruning (Harabor & Grastien
     2014): from ``c = (x, y)`` to the next cell from which a branch finds something.
