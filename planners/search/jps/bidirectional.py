@@ -87,20 +87,24 @@ def _bidirectional_jps_kernel(
             break
         done += 1
         expansions += 1
+        # One expansion site for both directions (the expansion is inlined into it).
         if turn == 0:
-            u, size_f = pop(nodes_f, keys_f, gs_f, st_f, size_f)
-            size_f, gen, cand, node, hit = jps_expand(
-                free, events, table, wp, model, hmode, tx, ty, goal_u, bias,
-                st_f, came_f, nodes_f, keys_f, gs_f, touched_f, nt_f, size_f, u, st_b,
-                first_meeting, False,
-            )  # fmt: skip
+            st, came, nodes, keys, gs = st_f, came_f, nodes_f, keys_f, gs_f
+            touched, nt, other, size = touched_f, nt_f, st_b, size_f
+            ex, ey, end = tx, ty, goal_u
         else:
-            u, size_b = pop(nodes_b, keys_b, gs_b, st_b, size_b)
-            size_b, gen, cand, node, hit = jps_expand(
-                free, events, table, wp, model, hmode, sx, sy, start_u, bias,
-                st_b, came_b, nodes_b, keys_b, gs_b, touched_b, nt_b, size_b, u, st_f,
-                first_meeting, False,
-            )  # fmt: skip
+            st, came, nodes, keys, gs = st_b, came_b, nodes_b, keys_b, gs_b
+            touched, nt, other, size = touched_b, nt_b, st_f, size_b
+            ex, ey, end = sx, sy, start_u
+        u, size = pop(nodes, keys, gs, st, size)
+        size, gen, cand, node, hit = jps_expand(
+            free, events, table, wp, model, hmode, ex, ey, end, bias,
+            st, came, nodes, keys, gs, touched, nt, size, u, other, first_meeting, False,
+        )  # fmt: skip
+        if turn == 0:
+            size_f = size
+        else:
+            size_b = size
         turn = 1 - turn
         generated += gen
         if hit >= 0:

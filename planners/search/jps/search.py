@@ -87,6 +87,7 @@ from planners.search.jps.scans import (
     event_lines,
     is_stepping,
     jit_inline,
+    jit_llvm_inline,
     jump,
     offset,
     stepping_lines,
@@ -198,7 +199,7 @@ def _expand_pruned(
                 generated += pushed
 
 
-@jit
+@jit_llvm_inline
 def jps_expand(
     free, events, table, wp, model, hmode, tx, ty, target, bias, st, came,
     nodes, keys, gs, touched, n_touched, size, u, other, first_meeting, prune,
