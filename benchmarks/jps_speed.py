@@ -4,10 +4,10 @@ For every map, its long queries — the longest scenarios of its Moving AI ``.sc
 the ROS and Open-RMF maps the longest of seeded random pairs of cells in the largest connected
 region — are solved by ``jps`` with ``scan="cell"`` (the cell-wise kernel), ``jps`` (block
 scans), ``jps-plus`` and ``astar``, taking turns query by query and repeat by repeat (each
-repeat in a rotated order), so that machine load hits them alike. A query's time is the best of
-its repeats of ``SearchResult.time_s`` — the search alone: no argument checks, no result
-building, no per-map tables — and a map's figure is the median over its queries. Every query's
-costs must agree across the four planners.
+repeat in its own seeded random order), so that machine load hits them alike. A query's time
+is the best of its repeats of ``SearchResult.time_s`` — the search alone: no argument checks,
+no result building, no per-map tables — and a map's figure is the median over its queries.
+Every query's costs must agree across the four planners.
 
 The per-map tables are built before any query and never timed; their build times are reported
 beside (a fresh copy of the map's padded grid, so the cache is not what is timed).
@@ -26,7 +26,11 @@ ours measured both ways (what ``time_s`` covers may differ between the two versi
 whole call is like with like).
 
 By default a query's repeats go round the planners in rotation, so that every run finds the
-caches as the other planners left them: *cold*, like a planner called now and then. With
+caches as the other planners left them: *cold*, like a planner called now and then. Each
+repeat takes them in a fresh order: in one order rotated by one per repeat, a planner follows
+the same one in almost every repeat, and what that one leaves (a process that waited on the
+other's run, a sweep of a table) moved a planner's best run by more than the differences
+measured here. With
 ``--in-a-row`` each planner runs its repeats of a query one after the other (the first planner
 rotated query by query), so that its best run is *warm*, like a planner called in a tight loop
 — as benchmarks that repeat one search commonly measure. On short searches the two differ by
@@ -211,16 +215,23 @@ for line in sys.stdin:
 """
 BASE_PREFIX = "baseline "  # the label of a baseline planner's runs: prefix + name
 BASE_LABEL = BASE_PREFIX + "jps"
+ORDER_SEED = 20261222  # of the order in which a repeat's configurations run
 
 
 def run_order(n_configs: int, repeat: int, query: int, in_a_row: bool) -> list[int]:
     """The order in which a query's configurations run: by default each repeat goes round all
-    of them, in an order rotated by one per repeat, so that every run finds the caches as the
-    others left them (*cold*); ``in_a_row``: each configuration's repeats one after the other,
-    the first configuration rotated by one per query, so that the best run is *warm*."""
+    of them, each repeat in its own random order (seeded by the query and the repeat), so that
+    every run finds the caches as the others left them (*cold*) and a configuration's best run
+    does not depend on which one always ran before it; ``in_a_row``: each configuration's
+    repeats one after the other, the first configuration rotated by one per query, so that the
+    best run is *warm*."""
     if in_a_row:
         return [(k + query) % n_configs for k in range(n_configs) for _ in range(repeat)]
-    return [(k + rep) % n_configs for rep in range(repeat) for k in range(n_configs)]
+    return [
+        int(k)
+        for rep in range(repeat)
+        for k in np.random.default_rng((ORDER_SEED, query, rep)).permutation(n_configs)
+    ]
 
 
 def time_queries(
