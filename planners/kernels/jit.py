@@ -28,5 +28,8 @@ from planners.kernels.cache_guard import drop_stale_caches
 # The whole package: a kernel compiles in helpers and constants from other sub-packages.
 drop_stale_caches(Path(__file__).parents[1], "planners")
 
-jit = nb.njit(cache=True, _nrt=False)
-jit_allocating = nb.njit(cache=True)
+# forceinline stated, not left unset: numba gives a function it first compiles inside one that
+# LLVM inlines (forceinline=True) that flag too, so which kernel compiled first would decide
+# how a shared helper is compiled for every other kernel.
+jit = nb.njit(cache=True, _nrt=False, forceinline=False)
+jit_allocating = nb.njit(cache=True, forceinline=False)
