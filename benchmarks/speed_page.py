@@ -79,6 +79,11 @@ class Outcome:
     load_after: float
 
 
+def _code() -> dict:
+    """The checkout's code and machine facts now (not cached: the checkout may change)."""
+    return dict(provenance.__wrapped__())
+
+
 def _load() -> float:
     """The machine's one-minute load average (NaN where the system does not tell)."""
     try:
@@ -136,9 +141,12 @@ def section(outcome: Outcome, cores: int) -> list[str]:
     return lines
 
 
-def page_markdown(outcomes: Sequence[Outcome], *, command: str, written: datetime) -> str:
-    """The whole page: title, header, one section per benchmark."""
-    prov = provenance()
+def page_markdown(
+    outcomes: Sequence[Outcome], *, command: str, written: datetime, prov: dict, changed: bool
+) -> str:
+    """The whole page: title, header (``prov``: the code and machine when the benchmarks
+    started; ``changed``: whether the checkout changed while they ran), one section per
+    benchmark."""
     state = "with uncommitted changes" if prov.get("dirty") else "no uncommitted changes"
     cores = int(prov.get("cpu_count") or 0)
     lines = [
@@ -148,7 +156,8 @@ def page_markdown(outcomes: Sequence[Outcome], *, command: str, written: datetim
         "printed it; {doc}`../design/speed` says what each measures and how it is timed.",
         "",
         f"- **Written by**: `{command}`, {written.strftime('%Y-%m-%d %H:%M')} UTC",
-        f"- **Code**: commit `{str(prov.get('commit', 'unknown'))[:12]}` ({state})",
+        f"- **Code**: commit `{str(prov.get('commit', 'unknown'))[:12]}` ({state})"
+        + ("; **the checkout changed while the benchmarks ran**" if changed else ""),
         f"- **Machine**: `{prov.get('host')}`, {prov.get('cpu')}, {cores} cores; "
         f"{prov.get('platform')}",
         f"- **Software**: Python {prov.get('python_version')}, OMPL {prov.get('ompl_version')}, "
@@ -182,11 +191,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         words += ["--out", str(args.out)]
     if args.only is not None:
         words += ["--only", args.only]
+    # The code the benchmarks run is the checkout's when they start; each process imports it.
+    before = _code()
     outcomes = []
     for benchmark in chosen:
         print(f"speed_page: {benchmark.command} …", file=sys.stderr, flush=True)
         outcomes.append(run_benchmark(benchmark))
-    text = page_markdown(outcomes, command=shlex.join(words), written=datetime.now(UTC))
+    text = page_markdown(
+        outcomes,
+        command=shlex.join(words),
+        written=datetime.now(UTC),
+        prov=before,
+        changed=_code() != before,
+    )
     try:
         atomic_write_text(args.out, text + "\n")
     except OSError as exc:

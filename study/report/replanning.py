@@ -278,16 +278,31 @@ def replanning_answer(
     by_name = frame.set_index("configuration")
     fastest = by_name["latency_median_s"].idxmin()
     steadiest = by_name["path_changes"].idxmin()
-    sentences = [
-        f"Over {n_episodes} replanning episodes on {n_maps} maps, `{fastest}` has the lowest "
-        "median replanning latency ("
-        f"{human.duration(by_name.loc[fastest, 'latency_median_s'])} against "
-        f"{human.duration(by_name.loc[reference, 'latency_median_s'])} for `{reference}`; "
-        f"{_verdict(comparisons, 'latency_median_s', fastest)})."
-    ]
+    latencies = by_name["latency_median_s"]
+    lead = f"Over {n_episodes} replanning episodes on {n_maps} maps, "
+    if fastest == reference:
+        # The reference itself is quickest: say how the next compares with it.
+        runner_up = latencies.drop(reference).idxmin() if len(latencies) > 1 else None
+        text = (
+            f"`{reference}`, the reference, has the lowest median replanning latency "
+            f"({human.duration(latencies[reference])}"
+        )
+        if runner_up is not None:
+            text += (
+                f"; the next, `{runner_up}`, {human.duration(latencies[runner_up])}: "
+                f"{_verdict(comparisons, 'latency_median_s', runner_up)}"
+            )
+        sentences = [lead + text + ")."]
+    else:
+        sentences = [
+            lead + f"`{fastest}` has the lowest median replanning latency ("
+            f"{human.duration(latencies[fastest])} against "
+            f"{human.duration(latencies[reference])} for `{reference}`; "
+            f"{_verdict(comparisons, 'latency_median_s', fastest)})."
+        ]
     # Expansions are one unit of work only on A*'s graph: a JPS expansion scans many cells.
     incremental = [n for n in ("dstar-lite", "lpa-star") if n in by_name.index]
-    latency = by_name.loc[reference, "latency_median_s"]
+    latency = latencies[reference]
     for name in incremental:
         row = by_name.loc[name]
         sentences.append(

@@ -58,3 +58,16 @@ def test_the_shipped_list_names_benchmark_modules():
 
     for benchmark in BENCHMARKS:
         assert importlib.util.find_spec(f"benchmarks.{benchmark.module}"), benchmark.module
+
+
+def test_a_checkout_changed_while_the_benchmarks_ran_is_said_on_the_page(
+    two, tmp_path, monkeypatch
+):
+    states = iter([{"commit": "a" * 40, "dirty": False}, {"commit": "b" * 40, "dirty": False}])
+    monkeypatch.setattr(speed_page, "_code", lambda: next(states))
+    page = tmp_path / "speed.md"
+    speed_page.main(["--out", str(page), "--only", "solve_overhead"])
+    text = page.read_text()
+    assert (
+        "commit `aaaaaaaaaaaa`" in text and "the checkout changed while the benchmarks ran" in text
+    )

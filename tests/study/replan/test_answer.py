@@ -58,3 +58,13 @@ def test_the_finding_names_what_the_table_shows():
 def test_oscillations_are_named_with_their_count():
     text = replanning_answer(planted(oscillations=[2, 0, 1, 0]), COMPARISONS, 10, 2, "astar")
     assert "Oscillations: `astar` (2), `dstar-lite` (1)." in text
+
+
+def test_where_the_reference_is_quickest_the_next_is_compared_with_it():
+    frame = planted(latency_median_s=[20e-6, 25e-6, 300e-6, 110e-6])
+    comparisons = COMPARISONS.assign(verdict=["no difference", "better"], p_holm=[0.4, 0.004])
+    text = replanning_answer(frame, comparisons, 10, 2, "astar")
+    assert (
+        "`astar`, the reference, has the lowest median replanning latency (20.0 µs; the next, "
+        "`jps`, 25.0 µs: no difference: 0.200×, p = 0.40)." in text
+    )
