@@ -53,6 +53,7 @@ from study.robot.sweep import (
     DEFAULT_TOLERANCE_M,
     MITRE_LIMIT,
     Sweep,
+    off_map_boxes,
     sweep_motion,
     swept_parts,
 )
@@ -245,17 +246,7 @@ def blocked_boxes(grid: GridMap) -> np.ndarray:
     _, last = np.nonzero(edge == -1)
     boxes = [np.stack([first, height - 1 - rows, last, height - rows], axis=1) * res]
     far = (height + width + 1) * res + 10.0
-    x1, y1 = width * res, height * res
-    boxes.append(
-        np.array(
-            [
-                [-far, -far, 0.0, y1 + far],
-                [x1, -far, x1 + far, y1 + far],
-                [0.0, -far, x1, 0.0],
-                [0.0, y1, x1, y1 + far],
-            ]
-        )
-    )
+    boxes.append(off_map_boxes(width * res, height * res, far))
     b = np.concatenate(boxes).astype(np.float64)
     e = CONTACT_EPS_M
     return shapely.box(b[:, 0] + e, b[:, 1] + e, b[:, 2] - e, b[:, 3] - e)

@@ -269,6 +269,19 @@ def _nearest(parts: np.ndarray, cells: np.ndarray) -> float:
     return float(distance.min())
 
 
+def off_map_boxes(x1: float, y1: float, far: float) -> np.ndarray:
+    """Off a map of ``x1`` × ``y1`` metres is blocked: four boxes ``(x0, y0, x1, y1)`` round
+    it, reaching ``far`` beyond it."""
+    return np.array(
+        [
+            [-far, -far, 0.0, y1 + far],
+            [x1, -far, x1 + far, y1 + far],
+            [0.0, -far, x1, 0.0],
+            [0.0, y1, x1, y1 + far],
+        ]
+    )
+
+
 def _blocked_near(
     grid: GridMap, vertices: np.ndarray, distance_m: float
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -299,17 +312,7 @@ def _blocked_near(
         boxes.append(np.stack([c, height - 1 - r, c + 1, height - r], axis=1) * res)
     # Off the map is blocked: four boxes around it, reaching past the path.
     far = distance_m + float(np.abs(vertices).max()) + (height + width + 1) * res
-    x1, y1 = width * res, height * res
-    boxes.append(
-        np.array(
-            [
-                [-far, -far, 0.0, y1 + far],
-                [x1, -far, x1 + far, y1 + far],
-                [0.0, -far, x1, 0.0],
-                [0.0, y1, x1, y1 + far],
-            ]
-        )
-    )
+    boxes.append(off_map_boxes(width * res, height * res, far))
     b = np.concatenate(boxes)
     e = CONTACT_EPS_M
     return (
