@@ -10,12 +10,14 @@ names every one.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Sequence
 
 import numpy as np
 import pandas as pd
 from adjustText import adjust_text
 from matplotlib.axes import Axes
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
@@ -211,6 +213,39 @@ def _label(
         force_text=(0.5, 1.0),
         arrowprops={"arrowstyle": "-", "color": REFERENCE_LINE, "lw": 0.4},
     )
+    _separate(ax, texts)
+
+
+# Rounds of _separate before it gives up (each moves every label still overlapping once).
+_SEPARATE_ROUNDS = 50
+
+
+def _separate(ax: Axes, texts: list) -> None:
+    """Move apart the labels adjustText left overlapping (its iterations end where they end,
+    which depends on the data): the later label of an overlapping pair goes just above the
+    earlier one, or just below it where above would leave the axes."""
+    canvas = ax.figure.canvas
+    renderer = (
+        canvas if hasattr(canvas, "get_renderer") else FigureCanvasAgg(ax.figure)
+    ).get_renderer()
+    frame = ax.get_window_extent(renderer)
+    to_data = ax.transData.inverted()
+    for _ in range(_SEPARATE_ROUNDS):
+        boxes = [t.get_window_extent(renderer) for t in texts]
+        moved = False
+        for i, j in itertools.combinations(range(len(texts)), 2):
+            a, b = boxes[i], boxes[j]
+            if not a.overlaps(b):
+                continue
+            dy = a.y1 - b.y0 + 1.0
+            if b.y1 + dy > frame.y1:
+                dy = a.y0 - b.y1 - 1.0
+            x, y = ax.transData.transform(texts[j].get_position())
+            texts[j].set_position(to_data.transform((x, y + dy)))
+            boxes[j] = texts[j].get_window_extent(renderer)
+            moved = True
+        if not moved:
+            return
 
 
 def _legend(
