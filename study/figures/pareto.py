@@ -17,7 +17,6 @@ import numpy as np
 import pandas as pd
 from adjustText import adjust_text
 from matplotlib.axes import Axes
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
@@ -224,6 +223,8 @@ def _separate(ax: Axes, texts: list) -> None:
     """Move apart the labels adjustText left overlapping (its iterations end where they end,
     which depends on the data): the later label of an overlapping pair goes just above the
     earlier one, or just below it where above would leave the axes."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg  # not a name of this module
+
     canvas = ax.figure.canvas
     renderer = (
         canvas if hasattr(canvas, "get_renderer") else FigureCanvasAgg(ax.figure)
